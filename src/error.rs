@@ -1,0 +1,59 @@
+//! The library's one error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in swingtwist, each variant saying what and where.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A joint definition is malformed or its limits are out of range.
+    #[error("{source_name}: line {line}: `{key}`: {message}")]
+    JointFile {
+        /// The file path or preset name the definition came from.
+        source_name: String,
+        /// 1-based line of the offending key (0 when the problem concerns the whole file).
+        line: usize,
+        /// Dotted key path, e.g. `swing.radii_deg`.
+        key: String,
+        /// What is wrong and how to fix it.
+        message: String,
+    },
+    /// A joint built in code has limits out of range.
+    #[error("invalid joint limits: {0}")]
+    InvalidLimits(String),
+    /// An orientation input file (.npy or CSV) is malformed.
+    #[error("{path}: {location}: {message}", path = path.display())]
+    InputFile {
+        /// The input file.
+        path: PathBuf,
+        /// Where in the file: "header", "line 12", "byte 128".
+        location: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `--joint` argument names neither an existing file nor a preset.
+    #[error("no joint file or preset named `{name}` (presets: {presets})")]
+    UnknownJoint {
+        /// What was asked for.
+        name: String,
+        /// The presets that exist, comma-separated.
+        presets: String,
+    },
+    /// An operating-system I/O failure, with the path it concerned.
+    #[error("{path}: {source}", path = path.display())]
+    Io {
+        /// The file being read or written.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// The library's result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io { path: path.into(), source }
+    }
+}

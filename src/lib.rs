@@ -1,0 +1,62 @@
+//! Swing-and-twist range-of-motion limits for ball-and-socket joints (Baerlocher & Boulic).
+//!
+//! An orientation q (a unit quaternion `[x, y, z, w]` mapping the joint's local frame into its
+//! parent's) splits as q = q_swing ⊗ q_twist: the swing points the limb, which lies along local
+//! +z, in the direction d = q·z; the twist turns it about itself. A [`Joint`] limits each part:
+//! the swing by an ellipse or a polygon in the swing-parameter plane or by a spherical polygon,
+//! the twist by a constant range or one that varies with the swing. The library API uses
+//! radians; joint files and the command line use degrees.
+//!
+//! ```
+//! use swingtwist::{Joint, Status};
+//!
+//! let joint = Joint::load("shoulder")?; // ellipse radii 80° × 50°, twist −50°..55°
+//! // 60° about local x: inside the 80° radius, zero twist.
+//! let half = 30f64.to_radians();
+//! let c = joint.classify([half.sin(), 0.0, 0.0, half.cos()]);
+//! assert_eq!(c.status, Status::Valid);
+//! assert!((c.swing_margin - 20f64.to_radians()).abs() < 1e-9);
+//!
+//! // 100° about local x is outside; clamp brings the limb back to the 80° boundary.
+//! let half = 50f64.to_radians();
+//! let q = [half.sin(), 0.0, 0.0, half.cos()];
+//! assert_eq!(joint.classify(q).status, Status::SwingOut);
+//! let clamped = joint.clamp(q);
+//! assert_eq!(joint.classify(clamped).status, Status::Valid);
+//! assert!((clamped[0] - 40f64.to_radians().sin()).abs() < 1e-9);
+//! # Ok::<(), swingtwist::Error>(())
+//! ```
+//!
+//! Building a joint in code and decomposing an orientation:
+//!
+//! ```
+//! use swingtwist::limits::{Ellipse, SwingLimit, TwistLimit, TwistRange};
+//! use swingtwist::{Joint, Parametrization};
+//! use glam::DQuat;
+//!
+//! let joint = Joint::new(
+//!     "cone",
+//!     Parametrization::AxisAngle,
+//!     SwingLimit::Ellipse(Ellipse::new([0.5, 0.5])?),
+//!     TwistLimit::Constant(TwistRange::new(-0.3, 0.3)?),
+//! );
+//! let q = DQuat::from_rotation_y(0.2) * DQuat::from_rotation_z(0.4);
+//! let parts = joint.parametrization.decompose(q);
+//! assert!((parts.swing[1] - 0.2).abs() < 1e-12 && (parts.twist - 0.4).abs() < 1e-12);
+//! let c = joint.classify(q.to_array());
+//! assert_eq!(c.status, swingtwist::Status::TwistOut);
+//! assert!((c.twist_margin + 0.1).abs() < 1e-12);
+//! # Ok::<(), swingtwist::Error>(())
+//! ```
+
+pub mod error;
+pub mod io;
+pub mod joint;
+mod joint_file;
+pub mod limits;
+pub mod presets;
+pub mod swing_twist;
+
+pub use error::{Error, Result};
+pub use joint::{BOUNDARY_TOLERANCE, Classification, Joint, SINGULAR_BAND, Status};
+pub use swing_twist::{Parametrization, SwingTwist};

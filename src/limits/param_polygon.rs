@@ -1,0 +1,143 @@
+//! Maurel's planar polygon in the swing-parameter plane, convex or concave.
+
+use super::mapped_curve::{AREA_PIECES, BoundaryPoint, ParamCurve};
+use crate::swing_twist::Parametrization;
+use crate::{Error, Result};
+use glam::{DVec2, DVec3};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// A simple polygon in the swing-parameter plane (radians); its inside is the bounded region.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamPolygon {
+    vertices: Vec<DVec2>,
+}
+
+impl ParamPolygon {
+    /// A polygon from its vertices in order (either orientation), radians. Rejects fewer than
+    /// three vertices, repeated consecutive vertices, self-intersection, and vertices outside
+    /// the parametrization's domain (axis-angle |s| < π; euler-xy |α| ≤ π, |β| ≤ π/2).
+    pub fn new(vertices: &[[f64; 2]], param: Parametrization) -> Result<Self> {
+        let bad = |msg: String| Err(Error::InvalidLimits(msg));
+        if vertices.len() < 3 {
+            return bad(format!("a polygon needs at least 3 vertices, got {}", vertices.len()));
+        }
+        let vertices: Vec<DVec2> = vertices.iter().map(|&v| DVec2::from_array(v)).collect();
+        for (i, v) in vertices.iter().enumerate() {
+            let inside_domain = match param {
+                Parametrization::AxisAngle => v.length() < PI,
+                Parametrization::EulerXy => v.x.abs() <= PI && v.y.abs() <= FRAC_PI_2,
+            };
+            if !v.is_finite() || !inside_domain {
+                let domain = match param {
+                    Parametrization::AxisAngle => "axis-angle swings need |s| < 180°",
+                    Parametrization::EulerXy => "euler-xy swings need |alpha| <= 180° and |beta| <= 90°",
+                };
+                return bad(format!(
+                    "vertex {} ({:.6}°, {:.6}°) is outside the parameter domain: {domain}",
+                    i + 1,
+                    v.x.to_degrees(),
+                    v.y.to_degrees()
+                ));
+            }
+        }
+        let n = vertices.len();
+        for i in 0..n {
+            if vertices[i].distance(vertices[(i + 1) % n]) < 1e-12 {
+                return bad(format!("vertices {} and {} are the same point", i + 1, (i + 1) % n + 1));
+            }
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+                let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+                let (c, d) = (vertices[j], vertices[(j + 1) % n]);
+                let crosses =
+                    if adjacent { segments_overlap_at_shared_end(a, b, c, d) } else { segments_touch(a, b, c, d) };
+                if crosses {
+                    return bad(format!(
+                        "the polygon intersects itself: edge {}–{} meets edge {}–{}",
+                        i + 1,
+                        (i + 1) % n + 1,
+                        j + 1,
+                        (j + 1) % n + 1
+                    ));
+                }
+            }
+        }
+        Ok(ParamPolygon { vertices })
+    }
+
+    /// The vertices, radians.
+    pub fn vertices(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.vertices.iter().map(|v| v.to_array())
+    }
+
+    fn edges(&self) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {
+        let n = self.vertices.len();
+        (0..n).map(move |i| (self.vertices[i], self.vertices[(i + 1) % n]))
+    }
+
+    /// Whether swing parameters lie inside the polygon (even-odd rule).
+    pub fn contains(&self, swing: [f64; 2]) -> bool {
+        let p = DVec2::from_array(swing);
+        let mut inside = false;
+        for (a, b) in self.edges() {
+            if (a.y > p.y) != (b.y > p.y) {
+                let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+                if p.x < x {
+                    inside = !inside;
+                }
+            }
+        }
+        inside
+    }
+
+    fn edge_curve(a: DVec2, b: DVec2) -> ParamCurve<impl Fn(f64) -> [f64; 2]> {
+        ParamCurve { at: move |t: f64| a.lerp(b, t).to_array(), speed: a.distance(b) }
+    }
+
+    /// The boundary point nearest to the unit limb direction `d`.
+    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3) -> BoundaryPoint {
+        self.edges()
+            .map(|(a, b)| Self::edge_curve(a, b).nearest(param, d))
+            .reduce(BoundaryPoint::nearer)
+            .expect("a polygon has edges")
+    }
+
+    /// Area of the allowed region of limb directions, steradians.
+    pub fn area(&self, param: Parametrization) -> f64 {
+        let pieces = AREA_PIECES / self.vertices.len() + 64;
+        self.edges().map(|(a, b)| Self::edge_curve(a, b).area_integral(param, pieces)).sum::<f64>().abs()
+    }
+}
+
+fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    (b - a).perp_dot(c - a)
+}
+
+fn on_segment(a: DVec2, b: DVec2, p: DVec2) -> bool {
+    p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+}
+
+/// Whether closed segments ab and cd share a point.
+fn segments_touch(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)) {
+        return true;
+    }
+    (d1 == 0.0 && on_segment(c, d, a))
+        || (d2 == 0.0 && on_segment(c, d, b))
+        || (d3 == 0.0 && on_segment(a, b, c))
+        || (d4 == 0.0 && on_segment(a, b, d))
+}
+
+/// For adjacent edges (sharing one end), whether they overlap along a line (the polygon folds
+/// back on itself there).
+fn segments_overlap_at_shared_end(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    let (u, v) = (b - a, d - c);
+    let parallel = u.perp_dot(v).abs() <= 1e-12 * u.length() * v.length();
+    // Adjacent edges run a→b then b→c (or the closing pair); folding back means opposite
+    // directions along the same line.
+    parallel && u.dot(v) < 0.0
+}

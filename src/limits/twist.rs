@@ -1,0 +1,148 @@
+//! Twist limits: a constant range, or a range that varies with the swing (Wang et al. 1998).
+
+use crate::swing_twist::great_circle_angle;
+use crate::{Error, Result};
+use glam::DVec3;
+use std::f64::consts::{PI, TAU};
+
+/// A twist range [min, max], radians, −π ≤ min ≤ max ≤ π.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwistRange {
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+impl TwistRange {
+    /// A range, checked: −π ≤ min ≤ max ≤ π.
+    pub fn new(min: f64, max: f64) -> Result<Self> {
+        if !(min >= -PI && max <= PI && min <= max) {
+            return Err(Error::InvalidLimits(format!(
+                "twist range [{}°, {}°] must satisfy -180° <= min <= max <= 180°",
+                min.to_degrees(),
+                max.to_degrees()
+            )));
+        }
+        Ok(TwistRange { min, max })
+    }
+
+    /// Whether the range covers every twist, so that it limits nothing.
+    pub fn is_full(&self) -> bool {
+        self.max - self.min >= TAU - 1e-12
+    }
+
+    /// Signed angle from τ ∈ (−π, π] to the nearer bound: positive inside; outside, minus the
+    /// circular distance to the nearer bound. +∞ for a full range.
+    pub fn margin(&self, tau: f64) -> f64 {
+        if self.is_full() {
+            f64::INFINITY
+        } else if tau >= self.min && tau <= self.max {
+            (tau - self.min).min(self.max - tau)
+        } else {
+            -circular_distance(tau, self.min).min(circular_distance(tau, self.max))
+        }
+    }
+
+    /// τ if inside, else the nearer bound (circularly).
+    pub fn clamp(&self, tau: f64) -> f64 {
+        if self.margin(tau) >= 0.0 {
+            tau
+        } else if circular_distance(tau, self.min) < circular_distance(tau, self.max) {
+            self.min
+        } else {
+            self.max
+        }
+    }
+}
+
+/// Angle between two angles on the circle, in [0, π].
+fn circular_distance(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(TAU);
+    d.min(TAU - d)
+}
+
+/// One measured twist range at one limb direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwistSample {
+    /// Unit limb direction of the sample.
+    pub direction: DVec3,
+    /// The twist range measured there.
+    pub range: TwistRange,
+}
+
+/// Twist limits given at sample directions and interpolated between them by Shepard's
+/// inverse-distance weighting on the sphere: weights 1/angle², so the limits are continuous,
+/// take the sampled values at the samples, and stay between the smallest and largest sampled
+/// bounds everywhere (a weighted mean of ranges keeps min ≤ max).
+#[derive(Clone, Debug, PartialEq)]
+pub struct VaryingTwist {
+    samples: Vec<TwistSample>,
+}
+
+/// Directions closer than this (radians) to a sample take its range exactly.
+const SAMPLE_SNAP: f64 = 1e-12;
+
+impl VaryingTwist {
+    /// Limits from at least one sample; sample directions must be distinct.
+    pub fn new(samples: Vec<TwistSample>) -> Result<Self> {
+        if samples.is_empty() {
+            return Err(Error::InvalidLimits("a varying twist limit needs at least one sample".into()));
+        }
+        for (i, a) in samples.iter().enumerate() {
+            for (j, b) in samples.iter().enumerate().skip(i + 1) {
+                if great_circle_angle(a.direction, b.direction) < 1e-9 {
+                    return Err(Error::InvalidLimits(format!(
+                        "twist samples {} and {} are at the same direction",
+                        i + 1,
+                        j + 1
+                    )));
+                }
+            }
+        }
+        Ok(VaryingTwist { samples })
+    }
+
+    /// The samples.
+    pub fn samples(&self) -> &[TwistSample] {
+        &self.samples
+    }
+
+    /// The interpolated range at the unit limb direction `d`.
+    pub fn range_at(&self, d: DVec3) -> TwistRange {
+        let (mut wsum, mut min, mut max) = (0.0, 0.0, 0.0);
+        for s in &self.samples {
+            let angle = great_circle_angle(d, s.direction);
+            if angle < SAMPLE_SNAP {
+                return s.range;
+            }
+            let w = 1.0 / (angle * angle);
+            wsum += w;
+            min += w * s.range.min;
+            max += w * s.range.max;
+        }
+        TwistRange { min: min / wsum, max: max / wsum }
+    }
+}
+
+/// The twist part of a joint's limits.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TwistLimit {
+    /// Any twist.
+    Unlimited,
+    /// The same range at every swing.
+    Constant(TwistRange),
+    /// A range interpolated from samples over the swing.
+    Varying(VaryingTwist),
+}
+
+impl TwistLimit {
+    /// The range in force at limb direction `d`, or `None` when the twist is unlimited.
+    pub fn range_at(&self, d: DVec3) -> Option<TwistRange> {
+        match self {
+            TwistLimit::Unlimited => None,
+            TwistLimit::Constant(r) => Some(*r),
+            TwistLimit::Varying(v) => Some(v.range_at(d)),
+        }
+    }
+}

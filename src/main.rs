@@ -1,0 +1,209 @@
+//! The `swingtwist` command line.
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use swingtwist::io::{self, SourceFormat, npy::Dtype};
+use swingtwist::limits::{SwingLimit, TwistLimit};
+use swingtwist::{Classification, Joint, Status};
+
+#[derive(Parser)]
+#[command(name = "swingtwist", version, about = "Swing-twist range-of-motion limits for ball-and-socket joints")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate a joint definition and summarize its limits.
+    Check {
+        /// A joint file (TOML) or preset name.
+        joint: String,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the built-in presets.
+    Presets,
+    /// Classify orientations against a joint's limits; writes an .npz of status, margins and
+    /// singular flags, prints a JSON summary.
+    Classify {
+        /// A joint file (TOML) or preset name.
+        #[arg(long)]
+        joint: String,
+        /// Quaternions [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
+        #[arg(long)]
+        input: PathBuf,
+        /// The .npz to write.
+        #[arg(long)]
+        output: PathBuf,
+    },
+    /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
+    Clamp {
+        /// A joint file (TOML) or preset name.
+        #[arg(long)]
+        joint: String,
+        /// Quaternions [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
+        #[arg(long)]
+        input: PathBuf,
+        /// The .npy or .csv to write.
+        #[arg(long)]
+        output: PathBuf,
+    },
+}
+
+fn main() {
+    if let Err(e) = run(Cli::parse()) {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Check { joint, json } => check(&joint, json),
+        Command::Presets => {
+            for name in swingtwist::presets::names() {
+                let joint = Joint::load(name)?;
+                println!("{name:24} {}", joint.name);
+            }
+            Ok(())
+        }
+        Command::Classify { joint, input, output } => classify(&joint, &input, &output),
+        Command::Clamp { joint, input, output } => clamp(&joint, &input, &output),
+    }
+}
+
+fn extension(path: &Path) -> String {
+    path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase()
+}
+
+fn load_joint(name: &str) -> Result<Joint> {
+    Joint::load(name).with_context(|| format!("loading joint `{name}`"))
+}
+
+fn status_counts(results: &[Classification]) -> Value {
+    let mut counts = [0usize; 5];
+    for c in results {
+        counts[c.status as usize] += 1;
+    }
+    let mut summary = serde_json::Map::new();
+    summary.insert("total".into(), json!(results.len()));
+    for status in Status::ALL {
+        summary.insert(status.name().into(), json!(counts[status as usize]));
+    }
+    summary.insert("singular".into(), json!(results.iter().filter(|c| c.singular).count()));
+    Value::Object(summary)
+}
+
+fn print_summary(mut summary: Value, joint: &Joint, device: &str, started: Instant) {
+    summary["joint"] = json!(joint.name);
+    summary["device"] = json!(device);
+    summary["elapsed_s"] = json!(started.elapsed().as_secs_f64());
+    println!("{summary}");
+}
+
+/// The f64 reference evaluator on all CPU threads.
+const REFERENCE_DEVICE: &str = "cpu-reference";
+
+fn classify(joint: &str, input: &Path, output: &Path) -> Result<()> {
+    let started = Instant::now();
+    if extension(output) != "npz" {
+        bail!("--output {}: classify writes an .npz archive; give a path ending in .npz", output.display());
+    }
+    let joint = load_joint(joint)?;
+    let orientations = io::read_orientations(input)?;
+    let results = joint.classify_all(&orientations.quats);
+    io::write_classification_npz(output, &results)?;
+    print_summary(status_counts(&results), &joint, REFERENCE_DEVICE, started);
+    Ok(())
+}
+
+fn clamp(joint: &str, input: &Path, output: &Path) -> Result<()> {
+    let started = Instant::now();
+    let ext = extension(output);
+    if ext != "npy" && ext != "csv" {
+        bail!("--output {}: clamp writes .npy or .csv; give a path ending in one of them", output.display());
+    }
+    let joint = load_joint(joint)?;
+    let orientations = io::read_orientations(input)?;
+    // The summary counts the input's statuses.
+    let results = joint.classify_all(&orientations.quats);
+    let clamped = joint.clamp_all(&orientations.quats);
+    if ext == "csv" {
+        io::write_quats_csv(output, &clamped)?;
+    } else {
+        let dtype = match orientations.format {
+            SourceFormat::Npy(dtype) => dtype,
+            SourceFormat::Csv => Dtype::F64,
+        };
+        io::write_quats_npy(output, &clamped, dtype)?;
+    }
+    print_summary(status_counts(&results), &joint, REFERENCE_DEVICE, started);
+    Ok(())
+}
+
+fn check(name: &str, as_json: bool) -> Result<()> {
+    let joint = load_joint(name)?;
+    let param = joint.parametrization;
+    let area = joint.swing_area();
+    let swing = match &joint.swing {
+        SwingLimit::Unlimited => json!({"shape": "unlimited"}),
+        SwingLimit::Ellipse(e) => json!({"shape": "ellipse", "radii_deg": e.radii().map(f64::to_degrees)}),
+        SwingLimit::Polygon(p) => json!({"shape": "polygon", "vertices": p.vertices().count()}),
+        SwingLimit::SphericalPolygon(p) => json!({"shape": "spherical-polygon", "vertices": p.vertices().len()}),
+    };
+    let twist = match &joint.twist {
+        TwistLimit::Unlimited => json!({"kind": "unlimited"}),
+        TwistLimit::Constant(r) => json!({
+            "kind": "constant", "min_deg": r.min.to_degrees(), "max_deg": r.max.to_degrees(),
+            "range_deg": (r.max - r.min).to_degrees(),
+        }),
+        TwistLimit::Varying(v) => {
+            let widths: Vec<f64> = v.samples().iter().map(|s| (s.range.max - s.range.min).to_degrees()).collect();
+            json!({
+                "kind": "varying", "samples": widths.len(),
+                "range_deg_min": widths.iter().cloned().fold(f64::INFINITY, f64::min),
+                "range_deg_max": widths.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            })
+        }
+    };
+    let mut warnings = Vec::new();
+    for &d in param.singular_directions() {
+        let swing_params = param.swing_from_direction(d);
+        if joint.swing.query(param, swing_params, d).is_none_or(|q| q.margin >= 0.0) {
+            warnings.push(format!(
+                "the allowed swing region contains the {} singular direction {:?}, where the twist is undefined",
+                param.name(),
+                d.to_array()
+            ));
+        }
+    }
+    if matches!(joint.swing, SwingLimit::SphericalPolygon(_)) && area > 2.0 * std::f64::consts::PI {
+        warnings.push(
+            "the inside is larger than a hemisphere: if you meant the smaller region, list the vertices in the \
+             opposite order (the inside lies on the left)"
+                .into(),
+        );
+    }
+    let summary = json!({
+        "name": joint.name, "parametrization": param.name(), "swing": swing,
+        "swing_area_sr": area, "swing_area_fraction": area / (4.0 * std::f64::consts::PI),
+        "twist": twist, "warnings": warnings,
+    });
+    if as_json {
+        println!("{summary}");
+        return Ok(());
+    }
+    println!("{} ({}): valid", joint.name, param.name());
+    println!("  swing: {}", swing);
+    println!("  swing region area: {:.6} sr ({:.4}% of the sphere)", area, 100.0 * area / (4.0 * std::f64::consts::PI));
+    println!("  twist: {}", twist);
+    for w in &warnings {
+        println!("  warning: {w}");
+    }
+    Ok(())
+}
