@@ -77,12 +77,18 @@ impl Source<'_> {
         })
     }
 
-    /// A TOML syntax or schema error: the key is read off the line it points at.
+    /// A TOML syntax or schema error: the key is the one the message names (unknown or
+    /// missing field), else the one on the line it points at.
     fn toml_error(&self, e: toml::de::Error) -> Error {
         let span = e.span().unwrap_or(0..0);
+        let message = e.message().trim();
+        let named = ["unknown field `", "missing field `"]
+            .iter()
+            .find_map(|prefix| message.strip_prefix(prefix).and_then(|rest| rest.split('`').next()));
         let line_text = self.text.lines().nth(self.line(&span) - 1).unwrap_or("");
-        let key = line_text.split('=').next().unwrap_or("").trim().trim_matches(['[', ']']);
-        self.error(&span, if key.is_empty() { "(document)" } else { key }, e.message().trim())
+        let on_line = line_text.split('=').next().unwrap_or("").trim().trim_matches(['[', ']']);
+        let key = named.unwrap_or(if on_line.is_empty() { "(document)" } else { on_line });
+        self.error(&span, key, message)
     }
 
     fn finite(&self, value: &Spanned<f64>, key: &str) -> Result<f64> {
@@ -152,23 +158,16 @@ fn parse_swing(src: &Source, raw: &RawSwing, param: Parametrization) -> Result<S
         ("vertices", raw.vertices.as_ref().map(|v| v.span())),
     ];
     for (key, span) in &given {
-        match span {
-            Some(span) if *key != wanted => {
-                return Err(src.error(
-                    span,
-                    &format!("swing.{key}"),
-                    format!("not used by shape \"{shape}\", which takes `{wanted}`"),
-                ));
-            }
-            None if *key == wanted => {
-                return Err(src.error(
-                    &raw.shape.span(),
-                    &format!("swing.{key}"),
-                    format!("shape \"{shape}\" needs `{wanted}`"),
-                ));
-            }
-            _ => {}
+        if let Some(span) = span.as_ref().filter(|_| *key != wanted) {
+            return Err(src.error(
+                span,
+                &format!("swing.{key}"),
+                format!("not used by shape \"{shape}\", which takes `{wanted}`"),
+            ));
         }
+    }
+    if given.iter().any(|(key, span)| *key == wanted && span.is_none()) {
+        return Err(src.error(&raw.shape.span(), &format!("swing.{wanted}"), format!("shape \"{shape}\" needs `{wanted}`")));
     }
     Ok(match shape {
         "ellipse" => {

@@ -58,5 +58,10 @@ pub mod presets;
 pub mod swing_twist;
 
 pub use error::{Error, Result};
+
+/// The README's code examples, run as doctests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 pub use joint::{BOUNDARY_TOLERANCE, Classification, Joint, SINGULAR_BAND, Status};
 pub use swing_twist::{Parametrization, SwingTwist};

@@ -1,8 +1,9 @@
 //! The `swingtwist` command line.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
 use serde_json::{Value, json};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use swingtwist::io::{self, SourceFormat, npy::Dtype};
@@ -81,10 +82,6 @@ fn extension(path: &Path) -> String {
     path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase()
 }
 
-fn load_joint(name: &str) -> Result<Joint> {
-    Joint::load(name).with_context(|| format!("loading joint `{name}`"))
-}
-
 fn status_counts(results: &[Classification]) -> Value {
     let mut counts = [0usize; 5];
     for c in results {
@@ -109,14 +106,33 @@ fn print_summary(mut summary: Value, joint: &Joint, device: &str, started: Insta
 /// The f64 reference evaluator on all CPU threads.
 const REFERENCE_DEVICE: &str = "cpu-reference";
 
+/// Rows per progress step.
+const PROGRESS_CHUNK: usize = 1 << 18;
+
+/// Applies `f` to `items` chunk by chunk, reporting progress on stderr when it is a terminal.
+fn with_progress<T, U>(what: &str, items: &[T], f: impl Fn(&[T]) -> Vec<U>) -> Vec<U> {
+    let show = std::io::stderr().is_terminal() && items.len() > PROGRESS_CHUNK;
+    let mut out = Vec::with_capacity(items.len());
+    for chunk in items.chunks(PROGRESS_CHUNK) {
+        out.extend(f(chunk));
+        if show {
+            eprint!("\r{what}: {} / {} ({:.0}%)", out.len(), items.len(), 100.0 * out.len() as f64 / items.len() as f64);
+        }
+    }
+    if show {
+        eprintln!();
+    }
+    out
+}
+
 fn classify(joint: &str, input: &Path, output: &Path) -> Result<()> {
     let started = Instant::now();
     if extension(output) != "npz" {
         bail!("--output {}: classify writes an .npz archive; give a path ending in .npz", output.display());
     }
-    let joint = load_joint(joint)?;
+    let joint = Joint::load(joint)?;
     let orientations = io::read_orientations(input)?;
-    let results = joint.classify_all(&orientations.quats);
+    let results = with_progress("classify", &orientations.quats, |c| joint.classify_all(c));
     io::write_classification_npz(output, &results)?;
     print_summary(status_counts(&results), &joint, REFERENCE_DEVICE, started);
     Ok(())
@@ -128,11 +144,11 @@ fn clamp(joint: &str, input: &Path, output: &Path) -> Result<()> {
     if ext != "npy" && ext != "csv" {
         bail!("--output {}: clamp writes .npy or .csv; give a path ending in one of them", output.display());
     }
-    let joint = load_joint(joint)?;
+    let joint = Joint::load(joint)?;
     let orientations = io::read_orientations(input)?;
     // The summary counts the input's statuses.
-    let results = joint.classify_all(&orientations.quats);
-    let clamped = joint.clamp_all(&orientations.quats);
+    let results = with_progress("classify", &orientations.quats, |c| joint.classify_all(c));
+    let clamped = with_progress("clamp", &orientations.quats, |c| joint.clamp_all(c));
     if ext == "csv" {
         io::write_quats_csv(output, &clamped)?;
     } else {
@@ -147,28 +163,43 @@ fn clamp(joint: &str, input: &Path, output: &Path) -> Result<()> {
 }
 
 fn check(name: &str, as_json: bool) -> Result<()> {
-    let joint = load_joint(name)?;
+    let joint = Joint::load(name)?;
     let param = joint.parametrization;
     let area = joint.swing_area();
-    let swing = match &joint.swing {
-        SwingLimit::Unlimited => json!({"shape": "unlimited"}),
-        SwingLimit::Ellipse(e) => json!({"shape": "ellipse", "radii_deg": e.radii().map(f64::to_degrees)}),
-        SwingLimit::Polygon(p) => json!({"shape": "polygon", "vertices": p.vertices().count()}),
-        SwingLimit::SphericalPolygon(p) => json!({"shape": "spherical-polygon", "vertices": p.vertices().len()}),
+    let params = match param {
+        swingtwist::Parametrization::AxisAngle => ["sx", "sy"],
+        swingtwist::Parametrization::EulerXy => ["alpha", "beta"],
     };
-    let twist = match &joint.twist {
-        TwistLimit::Unlimited => json!({"kind": "unlimited"}),
-        TwistLimit::Constant(r) => json!({
-            "kind": "constant", "min_deg": r.min.to_degrees(), "max_deg": r.max.to_degrees(),
-            "range_deg": (r.max - r.min).to_degrees(),
-        }),
+    let (swing, swing_text) = match &joint.swing {
+        SwingLimit::Unlimited => (json!({"shape": "unlimited"}), "unlimited".to_string()),
+        SwingLimit::Ellipse(e) => {
+            let [r1, r2] = e.radii().map(f64::to_degrees);
+            let text = format!("ellipse, radii {r1}° ({}) × {r2}° ({})", params[0], params[1]);
+            (json!({"shape": "ellipse", "radii_deg": [r1, r2]}), text)
+        }
+        SwingLimit::Polygon(p) => {
+            let n = p.vertices().count();
+            let text = format!("polygon of {n} vertices in the ({}, {}) plane", params[0], params[1]);
+            (json!({"shape": "polygon", "vertices": n}), text)
+        }
+        SwingLimit::SphericalPolygon(p) => {
+            let n = p.vertices().len();
+            (json!({"shape": "spherical-polygon", "vertices": n}), format!("spherical polygon of {n} vertices"))
+        }
+    };
+    let (twist, twist_text) = match &joint.twist {
+        TwistLimit::Unlimited => (json!({"kind": "unlimited"}), "unlimited".to_string()),
+        TwistLimit::Constant(r) => {
+            let (lo, hi) = (r.min.to_degrees(), r.max.to_degrees());
+            let text = format!("constant, {lo}° to {hi}° ({:.3}° range)", hi - lo);
+            (json!({"kind": "constant", "min_deg": lo, "max_deg": hi, "range_deg": hi - lo}), text)
+        }
         TwistLimit::Varying(v) => {
             let widths: Vec<f64> = v.samples().iter().map(|s| (s.range.max - s.range.min).to_degrees()).collect();
-            json!({
-                "kind": "varying", "samples": widths.len(),
-                "range_deg_min": widths.iter().cloned().fold(f64::INFINITY, f64::min),
-                "range_deg_max": widths.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-            })
+            let lo = widths.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = widths.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let text = format!("varying with the swing, {} samples, ranges {lo:.3}° to {hi:.3}°", widths.len());
+            (json!({"kind": "varying", "samples": widths.len(), "range_deg_min": lo, "range_deg_max": hi}), text)
         }
     };
     let mut warnings = Vec::new();
@@ -189,19 +220,20 @@ fn check(name: &str, as_json: bool) -> Result<()> {
                 .into(),
         );
     }
-    let summary = json!({
-        "name": joint.name, "parametrization": param.name(), "swing": swing,
-        "swing_area_sr": area, "swing_area_fraction": area / (4.0 * std::f64::consts::PI),
-        "twist": twist, "warnings": warnings,
-    });
+    let fraction = area / (4.0 * std::f64::consts::PI);
     if as_json {
+        let summary = json!({
+            "name": joint.name, "parametrization": param.name(), "swing": swing,
+            "swing_area_sr": area, "swing_area_fraction": fraction, "twist": twist, "warnings": warnings,
+        });
         println!("{summary}");
         return Ok(());
     }
-    println!("{} ({}): valid", joint.name, param.name());
-    println!("  swing: {}", swing);
-    println!("  swing region area: {:.6} sr ({:.4}% of the sphere)", area, 100.0 * area / (4.0 * std::f64::consts::PI));
-    println!("  twist: {}", twist);
+    println!("{}: a valid joint definition", joint.name);
+    println!("  parametrization: {}", param.name());
+    println!("  swing: {swing_text}");
+    println!("  swing region area: {area:.6} sr ({:.3}% of the sphere)", 100.0 * fraction);
+    println!("  twist: {twist_text}");
     for w in &warnings {
         println!("  warning: {w}");
     }

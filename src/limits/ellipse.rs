@@ -18,8 +18,7 @@ impl Ellipse {
         for r in radii {
             if !(r > 0.0 && r < PI) {
                 return Err(Error::InvalidLimits(format!(
-                    "ellipse radius {} rad ({}°) is outside (0°, 180°)",
-                    r,
+                    "ellipse radius {}° ({r} rad) is outside (0°, 180°)",
                     r.to_degrees()
                 )));
             }

@@ -1,0 +1,320 @@
+//! The command line end to end: file formats in and out, summaries, and bad input.
+
+mod common;
+
+use serde_json::Value;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use swingtwist::io::npy::{Dtype, write_header};
+use swingtwist::{Joint, Status};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(args).output().expect("the binary runs")
+}
+
+fn run_ok(args: &[&str]) -> Value {
+    let out = run(args);
+    assert!(out.status.success(), "{args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+}
+
+/// Runs a command expected to fail; returns its stderr.
+fn run_err(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(out.stdout.is_empty(), "a failing command printed a summary");
+    String::from_utf8(out.stderr).unwrap()
+}
+
+fn quats(n: usize, seed: u64) -> Vec<[f64; 4]> {
+    let mut rng = common::Rng::new(seed);
+    let mut qs: Vec<[f64; 4]> = (0..n).map(|_| rng.quat().to_array()).collect();
+    qs.push([0.0; 4]);
+    qs.push([f64::NAN, 0.0, 0.0, 1.0]);
+    qs.push([1e-30, 2e-30, 0.0, 3e-30]);
+    qs
+}
+
+fn write_npy(path: &Path, qs: &[[f64; 4]], dtype: Dtype) {
+    let mut f = std::fs::File::create(path).unwrap();
+    write_header(&mut f, dtype, &[qs.len(), 4]).unwrap();
+    for q in qs {
+        for c in q {
+            match dtype {
+                Dtype::F32 => f.write_all(&(*c as f32).to_le_bytes()).unwrap(),
+                _ => f.write_all(&c.to_le_bytes()).unwrap(),
+            }
+        }
+    }
+}
+
+/// An .npy array as the tests see it: (descr, shape, data bytes).
+type Array = (String, Vec<usize>, Vec<u8>);
+
+/// A minimal .npy reader for the tests.
+fn parse_npy(bytes: &[u8]) -> Array {
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+    let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    assert_eq!((10 + len) % 64, 0, "data not 64-byte aligned");
+    let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
+    let descr = header.split("'descr': '").nth(1).unwrap().split('\'').next().unwrap().to_string();
+    assert!(header.contains("'fortran_order': False"));
+    let shape = header.split("'shape': (").nth(1).unwrap().split(')').next().unwrap();
+    let shape = shape.split(',').map(str::trim).filter(|s| !s.is_empty()).map(|s| s.parse().unwrap()).collect();
+    (descr, shape, bytes[10 + len..].to_vec())
+}
+
+fn read_npz(path: &Path) -> Vec<(String, Array)> {
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+    (0..zip.len())
+        .map(|i| {
+            let mut f = zip.by_index(i).unwrap();
+            let mut bytes = Vec::new();
+            f.read_to_end(&mut bytes).unwrap();
+            (f.name().unwrap().to_string(), parse_npy(&bytes))
+        })
+        .collect()
+}
+
+fn f64s(bytes: &[u8]) -> Vec<f64> {
+    bytes.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect()
+}
+
+fn same(a: f64, b: f64) -> bool {
+    a == b || (a.is_nan() && b.is_nan())
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+fn p(dir: &tempfile::TempDir, name: &str) -> PathBuf {
+    dir.path().join(name)
+}
+
+fn s(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+#[test]
+fn classify_npy_writes_the_four_arrays_and_a_summary() {
+    let dir = tmp();
+    let qs = quats(400, 31);
+    let joint = Joint::load("shoulder").unwrap();
+    let expected: Vec<_> = qs.iter().map(|&q| joint.classify(q)).collect();
+    for dtype in [Dtype::F64, Dtype::F32] {
+        let (input, output) = (p(&dir, "in.npy"), p(&dir, "out.npz"));
+        write_npy(&input, &qs, dtype);
+        let summary = run_ok(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&output)]);
+        let arrays = read_npz(&output);
+        let names: Vec<&str> = arrays.iter().map(|a| a.0.as_str()).collect();
+        assert_eq!(names, ["status.npy", "swing_margin.npy", "twist_margin.npy", "singular.npy"]);
+        let n = qs.len();
+        let (status, swing, twist, singular) = (&arrays[0].1, &arrays[1].1, &arrays[2].1, &arrays[3].1);
+        assert_eq!((status.0.as_str(), status.1.as_slice()), ("|u1", &[n][..]));
+        assert_eq!((swing.0.as_str(), twist.0.as_str(), singular.0.as_str()), ("<f8", "<f8", "|b1"));
+        assert_eq!(swing.1, [n]);
+        let counts = |code: u8| status.2.iter().filter(|&&s| s == code).count() as u64;
+        assert_eq!(summary["total"], n as u64);
+        for (key, st) in [("valid", Status::Valid), ("swing_out", Status::SwingOut), ("twist_out", Status::TwistOut), ("both_out", Status::BothOut), ("invalid", Status::InvalidInput)] {
+            assert_eq!(summary[key].as_u64(), Some(counts(st as u8)), "{key}");
+        }
+        assert_eq!(summary["invalid"], 2);
+        assert!(summary["elapsed_s"].as_f64().unwrap() >= 0.0);
+        if dtype == Dtype::F64 {
+            for (i, e) in expected.iter().enumerate() {
+                assert_eq!(status.2[i], e.status as u8, "row {i}");
+                assert!(same(f64s(&swing.2)[i], e.swing_margin) && same(f64s(&twist.2)[i], e.twist_margin), "row {i}");
+                assert_eq!(singular.2[i], e.singular as u8);
+            }
+        }
+    }
+}
+
+#[test]
+fn classify_csv_with_and_without_header() {
+    let dir = tmp();
+    let (input, output) = (p(&dir, "in.csv"), p(&dir, "out.npz"));
+    let half = 30f64.to_radians();
+    for text in [
+        format!("x,y,z,w\n{},0,0,{}\n0,0,0,1\n\n", half.sin(), half.cos()),
+        format!(" {} , 0 , 0 , {} \n0,0,0,1\n", half.sin(), half.cos()),
+    ] {
+        std::fs::write(&input, text).unwrap();
+        let summary = run_ok(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&output)]);
+        assert_eq!((summary["total"].as_u64(), summary["valid"].as_u64()), (Some(2), Some(2)));
+        let arrays = read_npz(&output);
+        assert_eq!(arrays[1].1.1, [2]);
+        assert!((f64s(&arrays[1].1.2)[0] - 20f64.to_radians()).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn clamp_keeps_the_input_dtype_and_shape() {
+    let dir = tmp();
+    let qs = quats(300, 32);
+    let joint = Joint::load("hip").unwrap();
+    for dtype in [Dtype::F32, Dtype::F64] {
+        let (input, output) = (p(&dir, "in.npy"), p(&dir, "out.npy"));
+        write_npy(&input, &qs, dtype);
+        let summary = run_ok(&["clamp", "--joint", "hip", "--input", s(&input), "--output", s(&output)]);
+        assert_eq!(summary["total"], qs.len() as u64);
+        let (descr, shape, data) = parse_npy(&std::fs::read(&output).unwrap());
+        assert_eq!(shape, [qs.len(), 4]);
+        let values: Vec<f64> = match dtype {
+            Dtype::F32 => {
+                assert_eq!(descr, "<f4");
+                data.chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap()) as f64).collect()
+            }
+            _ => {
+                assert_eq!(descr, "<f8");
+                f64s(&data)
+            }
+        };
+        for (i, q) in qs.iter().enumerate() {
+            let input = if dtype == Dtype::F32 { q.map(|c| c as f32 as f64) } else { *q };
+            let expected = joint.clamp(input);
+            for k in 0..4 {
+                let want = if dtype == Dtype::F32 { expected[k] as f32 as f64 } else { expected[k] };
+                assert!(same(values[4 * i + k], want), "row {i}: {} vs {want}", values[4 * i + k]);
+            }
+            if !expected[0].is_nan() {
+                assert_eq!(joint.classify(expected).status, Status::Valid);
+            }
+        }
+    }
+}
+
+#[test]
+fn clamp_csv_in_csv_out_round_trips_exactly() {
+    let dir = tmp();
+    let qs = quats(50, 33);
+    let (input, output) = (p(&dir, "in.csv"), p(&dir, "out.csv"));
+    std::fs::write(&input, swingtwist::io::csv::format(&qs)).unwrap();
+    run_ok(&["clamp", "--joint", "shoulder-polygon", "--input", s(&input), "--output", s(&output)]);
+    let back = swingtwist::io::read_orientations(&output).unwrap();
+    assert_eq!(back.format, swingtwist::io::SourceFormat::Csv);
+    let joint = Joint::load("shoulder-polygon").unwrap();
+    for (q, got) in qs.iter().zip(&back.quats) {
+        let want = joint.clamp(*q);
+        assert!((0..4).all(|k| same(got[k], want[k])), "{got:?} vs {want:?}");
+    }
+    // CSV in, .npy out: float64.
+    let npy = p(&dir, "out.npy");
+    run_ok(&["clamp", "--joint", "shoulder-polygon", "--input", s(&input), "--output", s(&npy)]);
+    assert_eq!(parse_npy(&std::fs::read(&npy).unwrap()).0, "<f8");
+}
+
+/// Writes `bytes` as the input, runs classify, and checks the error and that no output (or
+/// temporary file) is left.
+fn expect_input_error(name: &str, bytes: &[u8], fragments: &[&str]) {
+    let dir = tmp();
+    let (input, output) = (p(&dir, name), p(&dir, "out.npz"));
+    std::fs::write(&input, bytes).unwrap();
+    let err = run_err(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&output)]);
+    assert!(err.contains(s(&input)), "the error does not name the file: {err}");
+    for f in fragments {
+        assert!(err.contains(f), "error {err:?} lacks {f:?}");
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, [std::ffi::OsString::from(name)], "files left behind");
+}
+
+fn npy_bytes(descr: &str, fortran: &str, shape: &str, data_len: usize) -> Vec<u8> {
+    let dict = format!("{{'descr': '{descr}', 'fortran_order': {fortran}, 'shape': {shape}, }}");
+    let mut header = dict.into_bytes();
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(b' ');
+    }
+    header.push(b'\n');
+    let mut out = b"\x93NUMPY\x01\x00".to_vec();
+    out.extend((header.len() as u16).to_le_bytes());
+    out.extend(header);
+    out.extend(vec![0u8; data_len]);
+    out
+}
+
+#[test]
+fn malformed_npy_files_are_named_and_leave_nothing() {
+    expect_input_error("a.npy", b"\x93NUMPY\x01", &["header", "truncated"]);
+    expect_input_error("b.npy", &npy_bytes("<f8", "False", "(3, 4)", 64), &["claims 3 rows", "holds 64 bytes"]);
+    expect_input_error("c.npy", &npy_bytes("<f8", "False", "(3, 4)", 200), &["claims 3 rows"]);
+    expect_input_error("d.npy", &npy_bytes("<i4", "False", "(3, 4)", 48), &["dtype '<i4'", "float32 or float64"]);
+    expect_input_error("e.npy", &npy_bytes("<f4", "True", "(3, 4)", 48), &["Fortran order"]);
+    expect_input_error("f.npy", &npy_bytes("<f4", "False", "(3, 3)", 36), &["shape [3, 3]", "(N, 4)"]);
+    expect_input_error("g.npy", &npy_bytes("<f4", "False", "(12,)", 48), &["(N, 4)"]);
+    expect_input_error("h.npy", &npy_bytes("<f4", "False", "(18446744073709551615, 4)", 0), &["more than can be addressed"]);
+    expect_input_error("i.npy", &npy_bytes("<f4", "Maybe", "(1, 4)", 16), &["header"]);
+    let mut v9 = npy_bytes("<f4", "False", "(1, 4)", 16);
+    v9[6] = 9;
+    expect_input_error("j.npy", &v9, &["version 9.0"]);
+}
+
+#[test]
+fn malformed_csv_files_are_named_with_their_line() {
+    expect_input_error("a.csv", b"x,y,z,w\n0,0,0,1\n0,0,1\n", &["line 3", "expected 4 fields", "found 3"]);
+    expect_input_error("b.csv", b"0,0,0,1,5\n", &["line 1", "found 5"]);
+    expect_input_error("c.csv", b"0,0,0,1\n0,abc,0,1\n", &["line 2", "field 2 `abc` is not a number"]);
+    expect_input_error("d.csv", b"qx,qy,qz,qw\n0,0,0,1\n", &["line 1", "header line must read x,y,z,w"]);
+    expect_input_error("e.csv", b"0,0,,1\n", &["line 1", "field 3 `` is not a number"]);
+    expect_input_error("f.csv", b"\xff\xfe0,0,0,1\n", &["byte 0", "neither an .npy file nor UTF-8"]);
+}
+
+#[test]
+fn bad_requests_give_clear_errors() {
+    let dir = tmp();
+    let input = p(&dir, "in.csv");
+    std::fs::write(&input, "0,0,0,1\n").unwrap();
+    let err = run_err(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&p(&dir, "out.npy"))]);
+    assert!(err.contains("ending in .npz"), "{err}");
+    let err = run_err(&["clamp", "--joint", "shoulder", "--input", s(&input), "--output", s(&p(&dir, "out.txt"))]);
+    assert!(err.contains(".npy or .csv"), "{err}");
+    let err = run_err(&["classify", "--joint", "elbow", "--input", s(&input), "--output", s(&p(&dir, "o.npz"))]);
+    assert!(err.contains("no joint file or preset named `elbow`") && err.contains("shoulder"), "{err}");
+    let err = run_err(&["classify", "--joint", "shoulder", "--input", s(&p(&dir, "missing.csv")), "--output", s(&p(&dir, "o.npz"))]);
+    assert!(err.contains("missing.csv") && err.contains("No such file"), "{err}");
+    let nowhere = p(&dir, "no/such/dir/out.npz");
+    let err = run_err(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&nowhere)]);
+    assert!(err.contains("no/such/dir/out.npz"), "{err}");
+    let bad_joint = p(&dir, "bad.toml");
+    std::fs::write(&bad_joint, "name = \"x\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [200, 10]\n").unwrap();
+    let err = run_err(&["check", s(&bad_joint)]);
+    assert!(err.contains("line 5") && err.contains("swing.radii_deg") && err.contains("outside (0°, 180°)"), "{err}");
+}
+
+#[test]
+fn an_existing_output_survives_a_failed_run() {
+    let dir = tmp();
+    let (input, output) = (p(&dir, "in.csv"), p(&dir, "out.npz"));
+    std::fs::write(&output, b"previous result").unwrap();
+    std::fs::write(&input, "0,0,0,1\n0,0,x,1\n").unwrap();
+    run_err(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&output)]);
+    assert_eq!(std::fs::read(&output).unwrap(), b"previous result");
+}
+
+#[test]
+fn check_summarizes_every_preset() {
+    for name in swingtwist::presets::names() {
+        let summary = run_ok(&["check", name, "--json"]);
+        let joint = Joint::load(name).unwrap();
+        assert_eq!(summary["name"], joint.name.as_str());
+        assert!((summary["swing_area_sr"].as_f64().unwrap() - joint.swing_area()).abs() < 1e-12);
+        assert!(summary["twist"]["kind"].is_string());
+    }
+    let summary = run_ok(&["check", "shoulder", "--json"]);
+    assert_eq!(summary["twist"]["range_deg"].as_f64().map(f64::round), Some(105.0));
+    assert_eq!(summary["swing"]["radii_deg"][0], 80.0);
+    let out = run(&["check", "shoulder"]);
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("swing region area"));
+}
+
+#[test]
+fn empty_input_gives_empty_outputs() {
+    let dir = tmp();
+    let (input, output) = (p(&dir, "in.npy"), p(&dir, "out.npz"));
+    write_npy(&input, &[], Dtype::F32);
+    let summary = run_ok(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&output)]);
+    assert_eq!(summary["total"], 0);
+    assert!(read_npz(&output).iter().all(|(_, a)| a.1 == [0] && a.2.is_empty()));
+}

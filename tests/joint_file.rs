@@ -1,0 +1,161 @@
+//! Joint files: every kind of bad definition gives its documented error, naming key and line.
+
+use swingtwist::{Error, Joint};
+
+const HEAD: &str = "name = \"t\"\nparametrization = \"axis-angle\"\n";
+
+/// Parses `text` expecting a joint-file error at `key` on `line` whose message contains `fragment`.
+fn expect_error(text: &str, key: &str, line: usize, fragment: &str) {
+    match Joint::from_toml(text, "test.toml") {
+        Err(Error::JointFile { source_name, line: l, key: k, message }) => {
+            assert_eq!(source_name, "test.toml");
+            assert_eq!((k.as_str(), l), (key, line), "wrong key or line for: {message}\n{text}");
+            assert!(message.contains(fragment), "message {message:?} lacks {fragment:?}");
+        }
+        Err(other) => panic!("expected a joint-file error, got {other}"),
+        Ok(j) => panic!("expected an error, parsed {j:?}\n{text}"),
+    }
+}
+
+fn swing(body: &str) -> String {
+    format!("{HEAD}[swing]\n{body}\n")
+}
+
+#[test]
+fn unknown_keys_are_rejected_with_their_line() {
+    expect_error(&format!("{HEAD}colour = 3\n"), "colour", 3, "unknown field");
+    expect_error(&swing("shape = \"ellipse\"\nradii_deg = [80.0, 50.0]\nradius = 3"), "radius", 6, "unknown field");
+    expect_error(&format!("{HEAD}[twist]\nmin_deg = 1\nmax_deg = 2\nmean = 1\n"), "mean", 6, "unknown field");
+    expect_error(
+        &format!("{HEAD}[[twist.samples]]\nswing_deg = [0, 0]\nmin_deg = 1\nmax_deg = 2\nweight = 1\n"),
+        "weight",
+        7,
+        "unknown field",
+    );
+    expect_error(&format!("{HEAD}[limits]\n"), "limits", 3, "unknown field");
+}
+
+#[test]
+fn missing_and_mistyped_values() {
+    expect_error("parametrization = \"axis-angle\"\n", "name", 1, "missing field");
+    expect_error("name = \"t\"\n", "parametrization", 1, "missing field");
+    expect_error("name = \"t\"\nparametrization = \"axis-angel\"\n", "parametrization", 2, "\"axis-angle\" or \"euler-xy\"");
+    expect_error(&swing("radii_deg = [80.0, 50.0]"), "shape", 3, "missing field");
+    expect_error(&swing("shape = \"cone\""), "swing.shape", 4, "unknown swing shape");
+    expect_error(&swing("shape = \"ellipse\"\nradii_deg = [80.0, \"x\"]"), "radii_deg", 5, "invalid type");
+    expect_error(&format!("{HEAD}[swing\n"), "swing", 3, "");
+}
+
+#[test]
+fn shape_keys_must_match_the_shape() {
+    expect_error(&swing("shape = \"ellipse\""), "swing.radii_deg", 4, "needs `radii_deg`");
+    expect_error(&swing("shape = \"ellipse\"\nradii_deg = [1, 1]\nvertices = [[1, 0, 0]]"), "swing.vertices", 6, "not used by shape");
+    expect_error(&swing("shape = \"polygon\"\nvertices = [[1, 0, 0]]"), "swing.vertices", 5, "not used by shape");
+}
+
+#[test]
+fn ellipse_radii_out_of_range() {
+    for bad in ["[0.0, 50.0]", "[80.0, 180.0]", "[-5.0, 50.0]", "[80.0, 190.0]"] {
+        expect_error(&swing(&format!("shape = \"ellipse\"\nradii_deg = {bad}")), "swing.radii_deg", 5, "outside (0°, 180°)");
+    }
+    expect_error(&swing("shape = \"ellipse\"\nradii_deg = [80.0]"), "swing.radii_deg", 5, "expected 2 numbers");
+    expect_error(&swing("shape = \"ellipse\"\nradii_deg = [80.0, inf]"), "swing.radii_deg", 5, "not a finite number");
+}
+
+#[test]
+fn bad_parameter_polygons() {
+    let poly = |v: &str| swing(&format!("shape = \"polygon\"\nvertices_deg = {v}"));
+    expect_error(&poly("[[0, 0], [10, 0]]"), "swing.vertices_deg", 5, "at least 3 vertices");
+    expect_error(&poly("[[0, 0], [10, 0], [10, 0], [0, 10]]"), "swing.vertices_deg", 5, "same point");
+    expect_error(&poly("[[0, 0], [10, 10], [10, 0], [0, 10]]"), "swing.vertices_deg", 5, "intersects itself");
+    expect_error(&poly("[[0, 0], [20, 0], [10, 0], [10, 10]]"), "swing.vertices_deg", 5, "intersects itself");
+    expect_error(&poly("[[0, 0], [190, 0], [0, 10]]"), "swing.vertices_deg", 5, "outside the parameter domain");
+    expect_error(&poly("[[0, 0], [10, 0, 3], [0, 10]]"), "swing.vertices_deg", 5, "expected 2 numbers");
+    let euler = "name = \"t\"\nparametrization = \"euler-xy\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[0, 0], [10, 95], [0, 10]]\n";
+    expect_error(euler, "swing.vertices_deg", 5, "|beta| <= 90°");
+}
+
+#[test]
+fn bad_spherical_polygons() {
+    let poly = |v: &str| swing(&format!("shape = \"spherical-polygon\"\nvertices = {v}"));
+    expect_error(&poly("[[1, 0, 0], [0, 1, 0]]"), "swing.vertices", 5, "at least 3 vertices");
+    expect_error(&poly("[[1, 0, 0], [2, 0, 0], [0, 0, 1]]"), "swing.vertices", 5, "same direction");
+    expect_error(&poly("[[1, 0, 0], [-1, 0, 0], [0, 0, 1]]"), "swing.vertices", 5, "antipodal");
+    expect_error(&poly("[[0, 0, 0], [1, 0, 0], [0, 0, 1]]"), "swing.vertices", 5, "no direction");
+    expect_error(
+        &poly("[[1, 0, 1], [0, 1, 1], [1, 1, 1], [-1, 0, 1], [0, -1, 1], [-1, -1, 1]]"),
+        "swing.vertices",
+        5,
+        "intersects itself",
+    );
+    expect_error(&poly("[[1, 0, 0], [0, 1, 0], [1, 1, 0]]"), "swing.vertices", 5, "folds back");
+    expect_error(&poly("[[1, 0, 0], [0, 1, 0], [0, 0]]"), "swing.vertices", 5, "expected 3 numbers");
+}
+
+#[test]
+fn bad_twist_ranges() {
+    let twist = |body: &str| format!("{HEAD}[twist]\n{body}\n");
+    expect_error(&twist("min_deg = 10\nmax_deg = -10"), "twist.min_deg", 4, "greater than max_deg");
+    expect_error(&twist("min_deg = -200\nmax_deg = 10"), "twist.min_deg", 4, "below -180°");
+    expect_error(&twist("min_deg = -20\nmax_deg = 181"), "twist.max_deg", 5, "above 180°");
+    expect_error(&twist("min_deg = -20"), "twist.max_deg", 4, "needs both");
+    expect_error(&twist("max_deg = 20"), "twist.min_deg", 4, "needs both");
+    expect_error(&twist(""), "twist", 3, "empty");
+    expect_error(&twist("min_deg = nan\nmax_deg = 3"), "twist.min_deg", 4, "not a finite number");
+    expect_error(
+        &format!("{HEAD}[twist]\nmin_deg = 1\nmax_deg = 2\n[[twist.samples]]\nswing_deg = [0, 0]\nmin_deg = 1\nmax_deg = 2\n"),
+        "twist.samples",
+        6,
+        "not both",
+    );
+}
+
+#[test]
+fn bad_twist_samples() {
+    let sample = |body: &str| format!("{HEAD}[[twist.samples]]\n{body}\nmin_deg = -20\nmax_deg = 20\n");
+    expect_error(&sample(""), "twist.samples", 3, "exactly one of");
+    expect_error(&sample("swing_deg = [0, 0]\ndirection = [0, 0, 1]"), "twist.samples", 3, "exactly one of");
+    expect_error(&sample("direction = [0, 0, 0]"), "twist.samples.direction", 4, "no direction");
+    expect_error(&sample("swing_deg = [190, 0]"), "twist.samples.swing_deg", 4, "outside the axis-angle swing domain");
+    expect_error(
+        &format!("{HEAD}[[twist.samples]]\nswing_deg = [0, 0]\nmin_deg = 30\nmax_deg = 20\n"),
+        "twist.samples.min_deg",
+        5,
+        "greater than max_deg",
+    );
+    expect_error(
+        &format!(
+            "{HEAD}[[twist.samples]]\nswing_deg = [0, 0]\nmin_deg = 1\nmax_deg = 2\n\
+             [[twist.samples]]\ndirection = [0, 0, 2]\nmin_deg = 1\nmax_deg = 2\n"
+        ),
+        "twist.samples",
+        3,
+        "same direction",
+    );
+}
+
+#[test]
+fn missing_tables_mean_unlimited_and_presets_load() {
+    let j = Joint::from_toml(HEAD, "t").unwrap();
+    assert_eq!(j.swing, swingtwist::limits::SwingLimit::Unlimited);
+    assert_eq!(j.twist, swingtwist::limits::TwistLimit::Unlimited);
+    for name in swingtwist::presets::names() {
+        let j = Joint::load(name).unwrap();
+        assert!(!j.name.is_empty());
+        assert!(j.swing_area() > 0.0 && j.swing_area() < 2.0 * std::f64::consts::PI, "{name}");
+    }
+    match Joint::load("no-such-joint") {
+        Err(Error::UnknownJoint { name, presets }) => {
+            assert_eq!(name, "no-such-joint");
+            assert!(presets.contains("shoulder"));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn integers_are_accepted_where_degrees_are_expected() {
+    let j = Joint::from_toml(&swing("shape = \"ellipse\"\nradii_deg = [80, 50]"), "t").unwrap();
+    let swingtwist::limits::SwingLimit::Ellipse(e) = j.swing else { panic!() };
+    assert_eq!(e.radii(), [80f64.to_radians(), 50f64.to_radians()]);
+}
