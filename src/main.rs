@@ -32,28 +32,31 @@ enum Command {
     /// Classify orientations against a joint's limits; writes an .npz of status, margins and
     /// singular flags, prints a JSON summary.
     Classify {
-        /// A joint file (TOML) or preset name.
-        #[arg(long)]
-        joint: String,
-        /// Quaternions [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
-        #[arg(long)]
-        input: PathBuf,
+        #[command(flatten)]
+        batch: BatchArgs,
         /// The .npz to write.
         #[arg(long)]
         output: PathBuf,
     },
     /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
     Clamp {
-        /// A joint file (TOML) or preset name.
-        #[arg(long)]
-        joint: String,
-        /// Quaternions [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
-        #[arg(long)]
-        input: PathBuf,
+        #[command(flatten)]
+        batch: BatchArgs,
         /// The .npy or .csv to write.
         #[arg(long)]
         output: PathBuf,
     },
+}
+
+/// What every batch command takes.
+#[derive(clap::Args)]
+struct BatchArgs {
+    /// A joint file (TOML) or preset name.
+    #[arg(long)]
+    joint: String,
+    /// Quaternions [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
+    #[arg(long)]
+    input: PathBuf,
 }
 
 fn main() {
@@ -73,8 +76,8 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Classify { joint, input, output } => classify(&joint, &input, &output),
-        Command::Clamp { joint, input, output } => clamp(&joint, &input, &output),
+        Command::Classify { batch, output } => classify(&batch, &output),
+        Command::Clamp { batch, output } => clamp(&batch, &output),
     }
 }
 
@@ -125,27 +128,27 @@ fn with_progress<T, U>(what: &str, items: &[T], f: impl Fn(&[T]) -> Vec<U>) -> V
     out
 }
 
-fn classify(joint: &str, input: &Path, output: &Path) -> Result<()> {
+fn classify(batch: &BatchArgs, output: &Path) -> Result<()> {
     let started = Instant::now();
     if extension(output) != "npz" {
         bail!("--output {}: classify writes an .npz archive; give a path ending in .npz", output.display());
     }
-    let joint = Joint::load(joint)?;
-    let orientations = io::read_orientations(input)?;
+    let joint = Joint::load(&batch.joint)?;
+    let orientations = io::read_orientations(&batch.input)?;
     let results = with_progress("classify", &orientations.quats, |c| joint.classify_all(c));
     io::write_classification_npz(output, &results)?;
     print_summary(status_counts(&results), &joint, REFERENCE_DEVICE, started);
     Ok(())
 }
 
-fn clamp(joint: &str, input: &Path, output: &Path) -> Result<()> {
+fn clamp(batch: &BatchArgs, output: &Path) -> Result<()> {
     let started = Instant::now();
     let ext = extension(output);
     if ext != "npy" && ext != "csv" {
         bail!("--output {}: clamp writes .npy or .csv; give a path ending in one of them", output.display());
     }
-    let joint = Joint::load(joint)?;
-    let orientations = io::read_orientations(input)?;
+    let joint = Joint::load(&batch.joint)?;
+    let orientations = io::read_orientations(&batch.input)?;
     // The summary counts the input's statuses.
     let results = with_progress("classify", &orientations.quats, |c| joint.classify_all(c));
     let clamped = with_progress("clamp", &orientations.quats, |c| joint.clamp_all(c));
