@@ -4,22 +4,24 @@
 //!
 //! Both swing maps are 1-Lipschitz from the parameter plane (Euclidean) to the sphere
 //! (great-circle angle): axis-angle stretches radially by 1 and tangentially by sin θ/θ ≤ 1;
-//! euler-xy has |∂d/∂α| = cos β ≤ 1 and |∂d/∂β| = 1, orthogonal. So the angle g(t) from d to the
-//! mapped point changes by at most the parameter-plane length between two parameters, which
-//! gives a lower bound of g over each sample interval. The search samples the curve, keeps
-//! every interval whose lower bound does not exceed the best value found (the global minimum
-//! lies in one of them), and refines each kept interval by golden-section search with a fixed
-//! number of steps. Golden-section search converges within its bracket; it finds the minimum of
-//! the interval where g is unimodal there, which fine sampling makes the case except near
-//! centres of curvature, where g is nearly flat and every local minimum is nearly as good.
+//! euler-xy has |∂d/∂α| = cos β ≤ 1 and |∂d/∂β| = 1, orthogonal. The search measures the chord
+//! |d − b(t)| = 2 sin(g/2), which orders points as the angle g does, is cheaper, and is
+//! 1-Lipschitz along the curve too (chord ≤ arc ≤ parameter length). That bounds the chord from
+//! below over each sample interval. The search samples the curve, keeps every interval whose
+//! bound does not exceed the best chord found (the global minimum lies in one of them), and
+//! refines the kept intervals, most promising first, by golden-section search with a fixed
+//! number of steps, dropping a bracket as soon as the bound shows it holds nothing better.
+//! Golden-section search converges within its bracket; it finds the minimum of the interval
+//! where the chord is unimodal there, which fine sampling makes the case except near centres of
+//! curvature, where the chord is nearly flat and every local minimum is nearly as good.
 
 use crate::swing_twist::{Parametrization, great_circle_angle};
 use glam::DVec3;
 
 /// Largest parameter-plane length between two samples of a curve.
-pub const SAMPLE_SPACING: f64 = 3.0 * std::f64::consts::PI / 180.0;
+pub const SAMPLE_SPACING: f64 = 6.0 * std::f64::consts::PI / 180.0;
 
-/// Golden-section steps per kept interval: shrinks a 1/16 interval below 1e-16.
+/// Golden-section steps per kept interval: shrink any interval below 1e-16 of the curve.
 const GOLDEN_STEPS: usize = 80;
 
 /// A point of a swing boundary and its great-circle angle from the query direction.
@@ -38,6 +40,27 @@ impl BoundaryPoint {
     }
 }
 
+/// The nearest point found so far by a search, measured by chord length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChordSearch {
+    chord: f64,
+    point: DVec3,
+}
+
+impl ChordSearch {
+    /// Nothing found yet.
+    pub const START: ChordSearch = ChordSearch { chord: f64::INFINITY, point: DVec3::ZERO };
+
+    fn nearer(self, other: ChordSearch) -> ChordSearch {
+        if other.chord < self.chord { other } else { self }
+    }
+
+    /// The result, with its great-circle angle from `d`.
+    pub fn finish(self, d: DVec3) -> BoundaryPoint {
+        BoundaryPoint { distance: great_circle_angle(d, self.point), point: self.point }
+    }
+}
+
 /// A curve piece t ∈ [0, 1] → swing parameters (radians), with `speed` an upper bound of
 /// |dp/dt| in the parameter plane.
 pub struct ParamCurve<F: Fn(f64) -> [f64; 2]> {
@@ -53,55 +76,68 @@ impl<F: Fn(f64) -> [f64; 2]> ParamCurve<F> {
         ((self.speed / SAMPLE_SPACING).ceil() as usize).max(2)
     }
 
-    fn mapped(&self, param: Parametrization, t: f64) -> DVec3 {
-        param.swing_direction((self.at)(t))
+    fn eval(&self, param: Parametrization, d: DVec3, t: f64) -> ChordSearch {
+        let point = param.swing_direction((self.at)(t));
+        ChordSearch { chord: (d - point).length(), point }
     }
 
-    /// The point of the mapped curve nearest to the unit direction `d`.
-    pub fn nearest(&self, param: Parametrization, d: DVec3) -> BoundaryPoint {
+    /// Continues a search for the point nearest to the unit direction `d` over this curve;
+    /// `best` is what earlier curves of the same boundary gave.
+    pub fn search(&self, param: Parametrization, d: DVec3, best: ChordSearch) -> ChordSearch {
         let n = self.sample_count();
         let step = 1.0 / n as f64;
         let reach = self.speed * step;
-        let samples: Vec<(f64, BoundaryPoint)> = (0..=n)
+        let samples: Vec<(f64, ChordSearch)> = (0..=n)
             .map(|i| {
                 let t = i as f64 * step;
-                let point = self.mapped(param, t);
-                (t, BoundaryPoint { distance: great_circle_angle(d, point), point })
+                (t, self.eval(param, d, t))
             })
             .collect();
-        let mut best = samples.iter().map(|s| s.1).reduce(BoundaryPoint::nearer).expect("n ≥ 2");
-        for pair in samples.windows(2) {
-            let [(t0, a), (t1, b)] = [pair[0], pair[1]];
-            if 0.5 * (a.distance + b.distance - reach) <= best.distance {
-                best = best.nearer(self.golden_section(param, d, t0, t1));
+        let mut best = samples.iter().map(|s| s.1).fold(best, ChordSearch::nearer);
+        let mut kept: Vec<(f64, f64, f64)> = samples
+            .windows(2)
+            .map(|w| (0.5 * (w[0].1.chord + w[1].1.chord - reach), w[0].0, w[1].0))
+            .filter(|&(bound, _, _)| bound <= best.chord)
+            .collect();
+        kept.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (bound, t0, t1) in kept {
+            if bound <= best.chord {
+                best = self.golden_section(param, d, t0, t1, best);
             }
         }
         best
     }
 
-    fn golden_section(&self, param: Parametrization, d: DVec3, mut lo: f64, mut hi: f64) -> BoundaryPoint {
+    /// The point of this curve nearest to the unit direction `d`.
+    pub fn nearest(&self, param: Parametrization, d: DVec3) -> BoundaryPoint {
+        self.search(param, d, ChordSearch::START).finish(d)
+    }
+
+    /// Golden-section search for the minimum over [lo, hi]; returns the better of it and
+    /// `best`, and stops early once the bracket provably holds nothing better than `best`.
+    fn golden_section(&self, param: Parametrization, d: DVec3, mut lo: f64, mut hi: f64, best: ChordSearch) -> ChordSearch {
         const INV_PHI: f64 = 0.618_033_988_749_894_9;
-        let eval = |t: f64| {
-            let point = self.mapped(param, t);
-            BoundaryPoint { distance: great_circle_angle(d, point), point }
-        };
         let mut x1 = hi - INV_PHI * (hi - lo);
         let mut x2 = lo + INV_PHI * (hi - lo);
-        let (mut f1, mut f2) = (eval(x1), eval(x2));
+        let (mut f1, mut f2) = (self.eval(param, d, x1), self.eval(param, d, x2));
         for _ in 0..GOLDEN_STEPS {
-            if f1.distance <= f2.distance {
+            // Every point of the bracket lies within hi − lo of x1 and of x2.
+            if f1.chord.min(f2.chord) - self.speed * (hi - lo) > best.chord {
+                return best;
+            }
+            if f1.chord <= f2.chord {
                 hi = x2;
                 (x2, f2) = (x1, f1);
                 x1 = hi - INV_PHI * (hi - lo);
-                f1 = eval(x1);
+                f1 = self.eval(param, d, x1);
             } else {
                 lo = x1;
                 (x1, f1) = (x2, f2);
                 x2 = lo + INV_PHI * (hi - lo);
-                f2 = eval(x2);
+                f2 = self.eval(param, d, x2);
             }
         }
-        f1.nearer(f2)
+        best.nearer(f1).nearer(f2)
     }
 
     /// ∮ ω along the curve, ω the primitive of the sphere's area element (Green's theorem):

@@ -1,6 +1,6 @@
 //! Maurel's planar polygon in the swing-parameter plane, convex or concave.
 
-use super::mapped_curve::{AREA_PIECES, BoundaryPoint, ParamCurve};
+use super::mapped_curve::{AREA_PIECES, BoundaryPoint, ChordSearch, ParamCurve};
 use crate::swing_twist::Parametrization;
 use crate::{Error, Result};
 use glam::{DVec2, DVec3};
@@ -99,9 +99,8 @@ impl ParamPolygon {
     /// The boundary point nearest to the unit limb direction `d`.
     pub fn nearest_boundary(&self, param: Parametrization, d: DVec3) -> BoundaryPoint {
         self.edges()
-            .map(|(a, b)| Self::edge_curve(a, b).nearest(param, d))
-            .reduce(BoundaryPoint::nearer)
-            .expect("a polygon has edges")
+            .fold(ChordSearch::START, |best, (a, b)| Self::edge_curve(a, b).search(param, d, best))
+            .finish(d)
     }
 
     /// Area of the allowed region of limb directions, steradians.
