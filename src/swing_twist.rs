@@ -43,24 +43,46 @@ impl Parametrization {
 
     /// Splits a unit quaternion into swing parameters and twist.
     ///
+    /// Both parametrizations are read straight off the quaternion's components with atan2 and
+    /// hypot, which are scale-invariant and well-conditioned: every angle keeps full precision
+    /// up to the singularity, where only the combination that is defined keeps it.
+    ///
     /// At a singular direction the twist is not defined. Within [`ROUNDING_SINGULARITY`] of
     /// one, the swing is the conventional one of [`Self::swing_from_direction`] (axis-angle
     /// (π, 0), a half turn about x; euler-xy α = 0) and the twist is what remains of q.
     pub fn decompose(self, q: DQuat) -> SwingTwist {
-        let cos_half_swing = q.z.hypot(q.w);
-        if self == Parametrization::AxisAngle && 2.0 * cos_half_swing >= ROUNDING_SINGULARITY {
-            // With a = qw + i·qz and b = qx + i·qy, q_swing ⊗ q_twist gives
-            // a = cos(θ/2)·e^{iτ/2} and b = sin(θ/2)·e^{i(ψ − τ/2)}, ψ the swing axis angle.
-            let half_twist = q.z.atan2(q.w);
-            let theta = 2.0 * q.x.hypot(q.y).atan2(cos_half_swing);
-            let psi = q.y.atan2(q.x) + half_twist;
-            return SwingTwist { swing: [theta * psi.cos(), theta * psi.sin()], twist: wrap_angle(2.0 * half_twist) };
+        match self {
+            Parametrization::AxisAngle => {
+                let cos_half_swing = q.z.hypot(q.w);
+                let sin_half_swing = q.x.hypot(q.y);
+                if 2.0 * cos_half_swing.atan2(sin_half_swing) < ROUNDING_SINGULARITY {
+                    let rest = self.swing_quat([PI, 0.0]).conjugate() * q;
+                    return SwingTwist { swing: [PI, 0.0], twist: wrap_angle(2.0 * rest.z.atan2(rest.w)) };
+                }
+                // With a = qw + i·qz and b = qx + i·qy, q_swing ⊗ q_twist gives
+                // a = cos(θ/2)·e^{iτ/2} and b = sin(θ/2)·e^{i(ψ − τ/2)}, ψ the swing axis angle.
+                let half_twist = q.z.atan2(q.w);
+                let theta = 2.0 * sin_half_swing.atan2(cos_half_swing);
+                let psi = q.y.atan2(q.x) + half_twist;
+                SwingTwist { swing: [theta * psi.cos(), theta * psi.sin()], twist: wrap_angle(2.0 * half_twist) }
+            }
+            Parametrization::EulerXy => {
+                // Intrinsic XYZ by the direct method of Bernardes & Viollet (2022): with
+                // a = w − y, b = z − x, c = y + w, d = −(x + z), β + π/2 = 2·atan2(|(c, d)|, |(a, b)|),
+                // and θ± = atan2(b, a), atan2(d, c) give τ = θ+ − θ− and α = −(θ+ + θ−).
+                let (a, b, c, d) = (q.w - q.y, q.z - q.x, q.y + q.w, -(q.x + q.z));
+                let (ab, cd) = (a.hypot(b), c.hypot(d));
+                let beta = 2.0 * cd.atan2(ab) - FRAC_PI_2;
+                let (plus, minus) = (b.atan2(a), d.atan2(c));
+                let (alpha, twist) = if 2.0 * ab.min(cd).atan2(ab.max(cd)) < ROUNDING_SINGULARITY {
+                    // Only τ − α (β = −π/2) or τ + α (β = π/2) is defined: α = 0.
+                    (0.0, if cd < ab { 2.0 * plus } else { -2.0 * minus })
+                } else {
+                    (-(plus + minus), plus - minus)
+                };
+                SwingTwist { swing: [wrap_angle(alpha), beta], twist: wrap_angle(twist) }
+            }
         }
-        let swing = self.swing_from_direction(q * DVec3::Z);
-        // The twist is what the swing leaves over, so compose(decompose(q)) = ±q to rounding
-        // even where the swing parameters are ill-conditioned (near a singularity).
-        let rest = self.swing_quat(swing).conjugate() * q;
-        SwingTwist { swing, twist: wrap_angle(2.0 * rest.z.atan2(rest.w)) }
     }
 
     /// The orientation with these swing parameters and twist.
