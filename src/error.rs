@@ -38,6 +38,9 @@ pub enum Error {
         /// The presets that exist, comma-separated.
         presets: String,
     },
+    /// No usable GPU adapter, or the GPU failed.
+    #[error("GPU: {0}")]
+    Gpu(String),
     /// An operating-system I/O failure, with the path it concerned.
     #[error("{path}: {source}", path = path.display())]
     Io {

@@ -50,6 +50,7 @@
 //! ```
 
 pub mod error;
+pub mod gpu;
 pub mod io;
 pub mod joint;
 mod joint_file;

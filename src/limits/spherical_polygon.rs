@@ -127,6 +127,17 @@ impl SphericalPolygon {
         &self.vertices
     }
 
+    /// Unit normal of each edge's great circle (edge i runs from vertex i to i + 1); the inside
+    /// is on its positive side near the edge.
+    pub fn edge_normals(&self) -> &[DVec3] {
+        &self.normals
+    }
+
+    /// Signed turning angle at each vertex, positive at a convex (left) turn.
+    pub fn turning_angles(&self) -> &[f64] {
+        &self.turning
+    }
+
     /// The nearest boundary point to the unit direction `d`, and whether `d` is inside.
     ///
     /// The side is read off the nearest feature: the geodesic from `d` to its nearest boundary

@@ -1,0 +1,57 @@
+// Nearest boundary point of a spherical polygon and the side of it; the twin of
+// src/limits/spherical_polygon.rs.
+#import swing_twist
+#import joint
+
+struct SphericalNearest {
+    distance: f32,
+    point: vec3<f32>,
+    inside: bool,
+}
+
+fn on_arc(a: vec3<f32>, b: vec3<f32>, normal: vec3<f32>, p: vec3<f32>) -> bool {
+    return dot(cross(a, p), normal) >= 0.0 && dot(cross(p, b), normal) >= 0.0;
+}
+
+fn spherical_polygon_nearest(d: vec3<f32>) -> SphericalNearest {
+    let n = limits.kind.w;
+    var best_distance = 1e30;
+    var best_point = d;
+    // Feature: edge i is 2i, vertex i is 2i + 1.
+    var feature = 1u;
+    for (var i = 0u; i < n; i++) {
+        let a = swing_vertices[i].point.xyz;
+        let b = swing_vertices[(i + 1u) % n].point.xyz;
+        let normal = swing_vertices[i].normal.xyz;
+        let foot = d - normal * dot(normal, d);
+        var distance_here = 1e30;
+        var point_here = a;
+        var feature_here = 2u * i + 1u;
+        if (length(foot) > 1e-30 && on_arc(a, b, normal, normalize(foot))) {
+            point_here = normalize(foot);
+            distance_here = great_circle_angle(d, point_here);
+            feature_here = 2u * i;
+        } else {
+            let to_a = great_circle_angle(d, a);
+            let to_b = great_circle_angle(d, b);
+            distance_here = min(to_a, to_b);
+            if (to_b < to_a) {
+                point_here = b;
+                feature_here = 2u * ((i + 1u) % n) + 1u;
+            }
+        }
+        if (distance_here < best_distance) {
+            best_distance = distance_here;
+            best_point = point_here;
+            feature = feature_here;
+        }
+    }
+    let index = feature / 2u;
+    var inside = dot(swing_vertices[index].normal.xyz, d) >= 0.0;
+    if (feature % 2u == 1u) {
+        let before = dot(swing_vertices[(index + n - 1u) % n].normal.xyz, d) >= 0.0;
+        let after = inside;
+        inside = select(before || after, before && after, swing_vertices[index].normal.w >= 0.0);
+    }
+    return SphericalNearest(best_distance, best_point, inside);
+}

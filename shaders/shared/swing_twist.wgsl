@@ -1,0 +1,104 @@
+// The swing-and-twist decomposition q = q_swing ⊗ q_twist; the twin of src/swing_twist.rs.
+#import quat
+#import math
+
+const PI: f32 = 3.14159265358979;
+const TAU: f32 = 6.28318530717959;
+const HALF_PI: f32 = 1.57079632679490;
+const AXIS_ANGLE: u32 = 0u;
+const EULER_XY: u32 = 1u;
+const ROUNDING_SINGULARITY: f32 = 1e-14;
+
+struct SwingTwist {
+    swing: vec2<f32>,
+    twist: f32,
+}
+
+// Into (−π, π].
+fn wrap_angle(a: f32) -> f32 {
+    return a - TAU * ceil((a - PI) / TAU);
+}
+
+fn great_circle_angle(a: vec3<f32>, b: vec3<f32>) -> f32 {
+    return atan2_accurate(length(cross(a, b)), dot(a, b));
+}
+
+fn swing_quat(swing: vec2<f32>, param: u32) -> vec4<f32> {
+    if (param == AXIS_ANGLE) {
+        let theta = length(swing);
+        let k = select(0.5, sin(0.5 * theta) / theta, theta > 0.0);
+        return vec4<f32>(k * swing, 0.0, cos(0.5 * theta));
+    }
+    return quat_mul(quat_rotation_x(swing.x), quat_rotation_y(swing.y));
+}
+
+// β beyond ±π/2 is taken as ±π/2 (a curve crossing those lines maps onto the singular point).
+fn swing_direction(swing: vec2<f32>, param: u32) -> vec3<f32> {
+    if (param == AXIS_ANGLE) {
+        let theta = length(swing);
+        let k = select(1.0, sin(theta) / theta, theta > 0.0);
+        return vec3<f32>(k * swing.y, -k * swing.x, cos(theta));
+    }
+    let beta = clamp(swing.y, -HALF_PI, HALF_PI);
+    return vec3<f32>(sin(beta), -sin(swing.x) * cos(beta), cos(swing.x) * cos(beta));
+}
+
+fn swing_from_direction(d: vec3<f32>, param: u32) -> vec2<f32> {
+    if (param == AXIS_ANGLE) {
+        let sin_theta = length(d.xy);
+        if (sin_theta == 0.0 && d.z > 0.0) {
+            return vec2<f32>(0.0);
+        }
+        if (sin_theta < ROUNDING_SINGULARITY && d.z < 0.0) {
+            return vec2<f32>(PI, 0.0);
+        }
+        let theta = atan2_accurate(sin_theta, d.z);
+        return theta * vec2<f32>(-d.y, d.x) / sin_theta;
+    }
+    let cos_beta = length(d.yz);
+    let alpha = select(wrap_angle(atan2_accurate(-d.y, d.z)), 0.0, cos_beta < ROUNDING_SINGULARITY);
+    return vec2<f32>(alpha, atan2_accurate(d.x, cos_beta));
+}
+
+// q: any finite nonzero scale (the formulas are scale-invariant); see decompose in Rust.
+fn decompose(q: vec4<f32>, param: u32) -> SwingTwist {
+    if (param == AXIS_ANGLE) {
+        let cos_half = length(q.zw);
+        let sin_half = length(q.xy);
+        if (2.0 * atan2_accurate(cos_half, sin_half) < ROUNDING_SINGULARITY) {
+            let rest = quat_mul(quat_conj(swing_quat(vec2<f32>(PI, 0.0), param)), q);
+            return SwingTwist(vec2<f32>(PI, 0.0), wrap_angle(2.0 * atan2_accurate(rest.z, rest.w)));
+        }
+        let half_twist = atan2_accurate(q.z, q.w);
+        let theta = 2.0 * atan2_accurate(sin_half, cos_half);
+        let psi = atan2_accurate(q.y, q.x) + half_twist;
+        return SwingTwist(theta * vec2<f32>(cos(psi), sin(psi)), wrap_angle(2.0 * half_twist));
+    }
+    let a = q.w - q.y;
+    let b = q.z - q.x;
+    let c = q.y + q.w;
+    let d = -(q.x + q.z);
+    let ab = length(vec2<f32>(a, b));
+    let cd = length(vec2<f32>(c, d));
+    let beta = 2.0 * atan2_accurate(cd, ab) - HALF_PI;
+    let plus = atan2_accurate(b, a);
+    let minus = atan2_accurate(d, c);
+    var alpha = -(plus + minus);
+    var twist = plus - minus;
+    if (2.0 * atan2_accurate(min(ab, cd), max(ab, cd)) < ROUNDING_SINGULARITY) {
+        alpha = 0.0;
+        twist = select(-2.0 * minus, 2.0 * plus, cd < ab);
+    }
+    return SwingTwist(vec2<f32>(wrap_angle(alpha), beta), wrap_angle(twist));
+}
+
+fn compose(st: SwingTwist, param: u32) -> vec4<f32> {
+    return quat_mul(swing_quat(st.swing, param), quat_rotation_z(st.twist));
+}
+
+fn singularity_distance(d: vec3<f32>, param: u32) -> f32 {
+    if (param == AXIS_ANGLE) {
+        return atan2_accurate(length(d.xy), -d.z);
+    }
+    return atan2_accurate(length(d.yz), abs(d.x));
+}

@@ -1,0 +1,332 @@
+//! The GPU batch evaluator: WGSL compute stages run through wgpu on any adapter, in chunks
+//! that fit the adapter's limits, with upload, compute and readback of consecutive chunks
+//! overlapped. It computes in f32 the function the f64 reference computes.
+
+pub mod layout;
+pub mod shaders;
+
+use crate::joint::Joint;
+use crate::{Error, Result};
+use bytemuck::Pod;
+use layout::{ClassifyRow, JointData};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+use wgpu::util::DeviceExt;
+
+/// Invocations per workgroup in every stage (`@workgroup_size(64)`).
+pub const WORKGROUP_SIZE: u32 = 64;
+
+/// Rows per chunk unless the adapter allows fewer: 16 MiB of input per chunk, so that the
+/// buffers in flight stay small beside the batch.
+pub const DEFAULT_CHUNK_ROWS: usize = 1 << 20;
+
+/// How long one chunk may take before the device is given up as hung.
+const CHUNK_TIMEOUT: Duration = Duration::from_secs(300);
+
+/// A compute stage.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Status, singular flag and margins per orientation.
+    Classify,
+    /// The clamped orientation.
+    Clamp,
+}
+
+impl Stage {
+    fn name(self) -> &'static str {
+        match self {
+            Stage::Classify => "classify",
+            Stage::Clamp => "clamp",
+        }
+    }
+}
+
+/// Time spent in each phase of a run, seconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Writing inputs to the GPU and submitting work.
+    pub upload_s: f64,
+    /// Waiting for the GPU to finish compute and the copy to the readback buffer.
+    pub compute_s: f64,
+    /// Mapping readback buffers and handing results on.
+    pub readback_s: f64,
+}
+
+/// An adapter, a device and both stages' pipelines, created once per run.
+pub struct Gpu {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    info: wgpu::AdapterInfo,
+    max_binding: u64,
+    max_workgroups: u32,
+    classify: wgpu::ComputePipeline,
+    clamp: wgpu::ComputePipeline,
+}
+
+fn gpu_error(message: impl Into<String>) -> Error {
+    Error::Gpu(message.into())
+}
+
+impl Gpu {
+    /// The best adapter (a real GPU before a software one), or the first whose name contains
+    /// `adapter` (case-insensitive); `WGPU_ADAPTER_NAME` in the environment acts as `adapter`
+    /// when none is given.
+    pub fn new(adapter: Option<&str>) -> Result<Gpu> {
+        let env_filter = std::env::var("WGPU_ADAPTER_NAME").ok();
+        let filter = adapter.or(env_filter.as_deref()).map(str::to_lowercase);
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        if adapters.is_empty() {
+            return Err(gpu_error(
+                "no GPU adapter found (on Debian or Ubuntu, `apt-get install mesa-vulkan-drivers` provides lavapipe, \
+                 a software Vulkan adapter)",
+            ));
+        }
+        let rank = |a: &wgpu::Adapter| match a.get_info().device_type {
+            wgpu::DeviceType::DiscreteGpu => 0,
+            wgpu::DeviceType::IntegratedGpu => 1,
+            wgpu::DeviceType::VirtualGpu => 2,
+            wgpu::DeviceType::Cpu => 3,
+            wgpu::DeviceType::Other => 4,
+        };
+        let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+        let adapter = adapters
+            .into_iter()
+            .filter(|a| filter.as_ref().is_none_or(|f| a.get_info().name.to_lowercase().contains(f)))
+            .min_by_key(rank)
+            .ok_or_else(|| {
+                gpu_error(format!(
+                    "no adapter's name contains `{}`; the adapters are: {}",
+                    filter.as_deref().unwrap_or(""),
+                    names.join(", ")
+                ))
+            })?;
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("swingtwist"),
+            required_limits: limits.clone(),
+            ..Default::default()
+        }))
+        .map_err(|e| gpu_error(format!("adapter {}: no device: {e}", info.name)))?;
+        let pipeline = |stage: Stage| -> Result<wgpu::ComputePipeline> {
+            let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(stage.name()),
+                source: wgpu::ShaderSource::Wgsl(shaders::assemble(stage.name())?.into()),
+            });
+            let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(stage.name()),
+                layout: None,
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+            match pollster::block_on(scope.pop()) {
+                Some(e) => Err(gpu_error(format!("the {} stage failed to build: {e}", stage.name()))),
+                None => Ok(pipeline),
+            }
+        };
+        Ok(Gpu {
+            classify: pipeline(Stage::Classify)?,
+            clamp: pipeline(Stage::Clamp)?,
+            max_binding: limits.max_storage_buffer_binding_size,
+            max_workgroups: limits.max_compute_workgroups_per_dimension,
+            device,
+            queue,
+            info,
+        })
+    }
+
+    /// The adapter's name, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
+    pub fn adapter_name(&self) -> &str {
+        &self.info.name
+    }
+
+    /// The most rows one dispatch takes: bounded by the storage binding size (16 bytes a row
+    /// each way) and by the workgroups a dimension allows.
+    pub fn max_chunk_rows(&self) -> usize {
+        chunk_rows(self.max_binding, self.max_workgroups, 16)
+    }
+
+    /// Classifies chunks of orientations, handing each chunk's rows to `sink` in order.
+    pub fn classify(
+        &self,
+        joint: &Joint,
+        chunks: impl IntoIterator<Item = Result<Vec<[f32; 4]>>>,
+        sink: impl FnMut(&[ClassifyRow]) -> Result<()>,
+        options: RunOptions,
+    ) -> Result<Timings> {
+        self.run(Stage::Classify, joint, chunks, sink, options)
+    }
+
+    /// Clamps chunks of orientations, handing each chunk's results to `sink` in order.
+    pub fn clamp(
+        &self,
+        joint: &Joint,
+        chunks: impl IntoIterator<Item = Result<Vec<[f32; 4]>>>,
+        sink: impl FnMut(&[[f32; 4]]) -> Result<()>,
+        options: RunOptions,
+    ) -> Result<Timings> {
+        self.run(Stage::Clamp, joint, chunks, sink, options)
+    }
+
+    fn run<Out: Pod>(
+        &self,
+        stage: Stage,
+        joint: &Joint,
+        chunks: impl IntoIterator<Item = Result<Vec<[f32; 4]>>>,
+        mut sink: impl FnMut(&[Out]) -> Result<()>,
+        options: RunOptions,
+    ) -> Result<Timings> {
+        let pipeline = match stage {
+            Stage::Classify => &self.classify,
+            Stage::Clamp => &self.clamp,
+        };
+        let max_rows = options.chunk_rows.unwrap_or(DEFAULT_CHUNK_ROWS).min(self.max_chunk_rows()).max(1);
+        let data = JointData::new(joint);
+        let storage = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
+            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
+        let limits = storage("limits", bytemuck::bytes_of(&data.limits), wgpu::BufferUsages::UNIFORM);
+        let vertices = storage("swing vertices", bytemuck::cast_slice(&data.vertices), wgpu::BufferUsages::STORAGE);
+        let samples = storage("twist samples", bytemuck::cast_slice(&data.samples), wgpu::BufferUsages::STORAGE);
+        let out_size = std::mem::size_of::<Out>() as u64;
+        let slots: Vec<Slot> = (0..2).map(|_| Slot::new(&self.device, max_rows as u64, out_size)).collect();
+        let layout = pipeline.get_bind_group_layout(0);
+        let mut timings = Timings::default();
+        let mut pending: Option<(usize, usize, wgpu::SubmissionIndex)> = None;
+        let mut next_slot = 0;
+        for chunk in chunks {
+            let chunk = chunk?;
+            for part in chunk.chunks(max_rows) {
+                let started = Instant::now();
+                let slot = &slots[next_slot];
+                let rows = part.len() as u64;
+                self.queue.write_buffer(&slot.input, 0, bytemuck::cast_slice(part));
+                if options.poison {
+                    self.queue.write_buffer(&slot.output, 0, &vec![0xff; (rows * out_size) as usize]);
+                }
+                let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(stage.name()),
+                    layout: &layout,
+                    entries: &[
+                        entry(0, &limits, None),
+                        entry(1, &vertices, None),
+                        entry(2, &samples, None),
+                        entry(3, &slot.input, Some(rows * 16)),
+                        entry(4, &slot.output, Some(rows * out_size)),
+                    ],
+                });
+                let mut encoder = self.device.create_command_encoder(&Default::default());
+                {
+                    let mut pass = encoder.begin_compute_pass(&Default::default());
+                    pass.set_pipeline(pipeline);
+                    pass.set_bind_group(0, &bind_group, &[]);
+                    pass.dispatch_workgroups((rows as u32).div_ceil(WORKGROUP_SIZE), 1, 1);
+                }
+                encoder.copy_buffer_to_buffer(&slot.output, 0, &slot.readback, 0, rows * out_size);
+                let submission = self.queue.submit([encoder.finish()]);
+                timings.upload_s += started.elapsed().as_secs_f64();
+                if let Some(previous) = pending.take() {
+                    self.read_back(&slots[previous.0], previous.1, previous.2, &mut sink, &mut timings)?;
+                }
+                pending = Some((next_slot, part.len(), submission));
+                next_slot = 1 - next_slot;
+            }
+        }
+        if let Some(previous) = pending.take() {
+            self.read_back(&slots[previous.0], previous.1, previous.2, &mut sink, &mut timings)?;
+        }
+        Ok(timings)
+    }
+
+    fn read_back<Out: Pod>(
+        &self,
+        slot: &Slot,
+        rows: usize,
+        submission: wgpu::SubmissionIndex,
+        sink: &mut impl FnMut(&[Out]) -> Result<()>,
+        timings: &mut Timings,
+    ) -> Result<()> {
+        let started = Instant::now();
+        let bytes = (rows * std::mem::size_of::<Out>()) as u64;
+        let (sender, receiver) = mpsc::channel();
+        slot.readback.slice(..bytes).map_async(wgpu::MapMode::Read, move |r| drop(sender.send(r)));
+        self.device
+            .poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: Some(CHUNK_TIMEOUT) })
+            .map_err(|e| gpu_error(format!("the device did not finish a chunk: {e}")))?;
+        let mapped = receiver
+            .recv_timeout(CHUNK_TIMEOUT)
+            .map_err(|_| gpu_error("the readback buffer was never mapped (device lost?)"))?;
+        mapped.map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
+        timings.compute_s += started.elapsed().as_secs_f64();
+        let started = Instant::now();
+        let result = {
+            let view = slot
+                .readback
+                .slice(..bytes)
+                .get_mapped_range()
+                .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
+            sink(bytemuck::cast_slice(&view))
+        };
+        slot.readback.unmap();
+        timings.readback_s += started.elapsed().as_secs_f64();
+        result
+    }
+}
+
+/// Options of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Rows per dispatch, at most what the adapter allows ([`Gpu::max_chunk_rows`]); default
+    /// [`DEFAULT_CHUNK_ROWS`].
+    pub chunk_rows: Option<usize>,
+    /// Fill output buffers with 0xFF bytes before each dispatch, so that a test can tell that
+    /// every element was written.
+    pub poison: bool,
+}
+
+/// Rows per dispatch allowed by a storage binding size and a workgroup count per dimension,
+/// for elements of `row_bytes`.
+pub fn chunk_rows(max_binding: u64, max_workgroups: u32, row_bytes: u64) -> usize {
+    let by_binding = max_binding / row_bytes;
+    let by_dispatch = max_workgroups as u64 * WORKGROUP_SIZE as u64;
+    by_binding.min(by_dispatch) as usize
+}
+
+fn entry<'a>(binding: u32, buffer: &'a wgpu::Buffer, size: Option<u64>) -> wgpu::BindGroupEntry<'a> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer,
+            offset: 0,
+            size: size.and_then(wgpu::BufferSize::new),
+        }),
+    }
+}
+
+/// Buffers for one chunk in flight.
+struct Slot {
+    input: wgpu::Buffer,
+    output: wgpu::Buffer,
+    readback: wgpu::Buffer,
+}
+
+impl Slot {
+    fn new(device: &wgpu::Device, rows: u64, out_size: u64) -> Slot {
+        let buffer = |label: &str, size: u64, usage: wgpu::BufferUsages| {
+            device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false })
+        };
+        Slot {
+            input: buffer("orientations", rows * 16, wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST),
+            output: buffer(
+                "results",
+                rows * out_size,
+                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            ),
+            readback: buffer("readback", rows * out_size, wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST),
+        }
+    }
+}

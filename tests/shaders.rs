@@ -1,0 +1,66 @@
+//! Shader checks that need no GPU: every stage assembles and validates with naga, and the Rust
+//! layouts of the shared structs match naga's reflection of the WGSL.
+
+use std::mem::{offset_of, size_of};
+use swingtwist::gpu::layout::{ClassifyRow, JointLimits, SwingVertex, TwistSample};
+use swingtwist::gpu::shaders::{STAGES, assemble};
+
+fn module(stage: &str) -> naga::Module {
+    let source = assemble(stage).unwrap();
+    naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{stage}: {}", e.emit_to_string(&source)))
+}
+
+#[test]
+fn every_stage_assembles_and_validates() {
+    for (stage, _) in STAGES {
+        let module = module(stage);
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{stage}: {e:?}"));
+        assert!(module.entry_points.iter().any(|e| e.name == "main" && e.stage == naga::ShaderStage::Compute));
+    }
+}
+
+#[test]
+fn shared_code_is_included_once_per_stage() {
+    for (stage, _) in STAGES {
+        let source = assemble(stage).unwrap();
+        for shared in ["quat", "swing_twist", "joint", "evaluate"] {
+            assert_eq!(source.matches(&format!("// ---- {shared}.wgsl\n")).count(), 1, "{stage} includes {shared}");
+        }
+        assert!(!source.contains("#import"));
+    }
+}
+
+/// (name, offset) of each member and the struct's size, as naga lays the WGSL struct out.
+fn wgsl_layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).unwrap();
+    let (handle, ty) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).unwrap_or_else(|| panic!("no struct {name}"));
+    let naga::TypeInner::Struct { members, .. } = &ty.inner else { panic!("{name} is not a struct") };
+    let members = members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect();
+    (members, layouter[handle].size)
+}
+
+macro_rules! rust_layout {
+    ($t:ty, $($field:ident),+) => {
+        (vec![$((stringify!($field).to_string(), offset_of!($t, $field) as u32)),+], size_of::<$t>() as u32)
+    };
+}
+
+#[test]
+fn rust_and_wgsl_layouts_agree() {
+    let classify = module("classify");
+    let clamp = module("clamp");
+    for m in [&classify, &clamp] {
+        assert_eq!(wgsl_layout(m, "JointLimits"), rust_layout!(JointLimits, kind, counts, swing, twist));
+        assert_eq!(wgsl_layout(m, "SwingVertex"), rust_layout!(SwingVertex, point, normal));
+        assert_eq!(wgsl_layout(m, "TwistSample"), rust_layout!(TwistSample, direction, range));
+    }
+    assert_eq!(wgsl_layout(&classify, "ClassifyRow"), rust_layout!(ClassifyRow, status, singular, swing_margin, twist_margin));
+}
+
+#[test]
+fn an_unknown_stage_is_an_error() {
+    assert!(assemble("no-such-stage").is_err());
+}
