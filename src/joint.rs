@@ -150,9 +150,14 @@ impl Joint {
     /// [`Parametrization::decompose`] reports there. Within [`SINGULAR_BAND`] of one, the
     /// reported twist changes quickly with q, and so does the clamped orientation.
     pub fn clamp(&self, q: [f64; 4]) -> [f64; 4] {
-        let Some(e) = self.evaluate(q) else { return [f64::NAN; 4] };
+        self.classify_and_clamp(q).1
+    }
+
+    /// [`Self::classify`] and [`Self::clamp`] of one quaternion, sharing the work.
+    pub fn classify_and_clamp(&self, q: [f64; 4]) -> (Classification, [f64; 4]) {
+        let Some(e) = self.evaluate(q) else { return (Classification::INVALID, [f64::NAN; 4]) };
         if e.classification.status == Status::Valid {
-            return q;
+            return (e.classification, q);
         }
         let param = self.parametrization;
         let (swing, direction) = match e.swing {
@@ -162,7 +167,7 @@ impl Joint {
         let twist = self.twist.range_at(direction).map_or(e.parts.twist, |r| r.clamp(e.parts.twist));
         let out = param.compose(SwingTwist { swing, twist });
         let out = if out.dot(e.q) < 0.0 { -out } else { out };
-        out.to_array()
+        (e.classification, out.to_array())
     }
 
     /// Classifies a slice of quaternions in parallel.

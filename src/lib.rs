@@ -50,6 +50,7 @@
 //! ```
 
 pub mod error;
+pub mod evaluator;
 pub mod gpu;
 pub mod io;
 pub mod joint;

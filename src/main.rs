@@ -6,7 +6,8 @@ use serde_json::{Value, json};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use swingtwist::io::{self, SourceFormat, npy::Dtype};
+use swingtwist::evaluator::{Device, Evaluator};
+use swingtwist::io::{ClassificationWriter, OrientationReader, QuatWriter, SourceFormat, npy::Dtype};
 use swingtwist::limits::{SwingLimit, TwistLimit};
 use swingtwist::{Classification, Joint, Status};
 
@@ -57,6 +58,20 @@ struct BatchArgs {
     /// Quaternions [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
     #[arg(long)]
     input: PathBuf,
+    /// Where to run: a GPU adapter when one can be created (else the CPU, said on stderr),
+    /// the GPU (an error when there is none), or the CPU's f64 reference.
+    #[arg(long, value_enum, default_value_t = DeviceArg::Auto)]
+    device: DeviceArg,
+    /// Pick the GPU adapter whose name contains this (case-insensitive), e.g. llvmpipe.
+    #[arg(long)]
+    adapter: Option<String>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum DeviceArg {
+    Auto,
+    Gpu,
+    Cpu,
 }
 
 fn main() {
@@ -85,47 +100,95 @@ fn extension(path: &Path) -> String {
     path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase()
 }
 
-fn status_counts(results: &[Classification]) -> Value {
-    let mut counts = [0usize; 5];
-    for c in results {
-        counts[c.status as usize] += 1;
-    }
-    let mut summary = serde_json::Map::new();
-    summary.insert("total".into(), json!(results.len()));
-    for status in Status::ALL {
-        summary.insert(status.name().into(), json!(counts[status as usize]));
-    }
-    summary.insert("singular".into(), json!(results.iter().filter(|c| c.singular).count()));
-    Value::Object(summary)
+/// Status counts of a stream of classifications.
+#[derive(Default)]
+struct Counts {
+    statuses: [usize; 5],
+    singular: usize,
 }
 
-fn print_summary(mut summary: Value, joint: &Joint, device: &str, started: Instant) {
+impl Counts {
+    fn add(&mut self, results: &[Classification]) {
+        for c in results {
+            self.statuses[c.status as usize] += 1;
+            self.singular += c.singular as usize;
+        }
+    }
+
+    fn json(&self) -> Value {
+        let mut summary = serde_json::Map::new();
+        summary.insert("total".into(), json!(self.statuses.iter().sum::<usize>()));
+        for status in Status::ALL {
+            summary.insert(status.name().into(), json!(self.statuses[status as usize]));
+        }
+        summary.insert("singular".into(), json!(self.singular));
+        Value::Object(summary)
+    }
+}
+
+/// Progress on stderr, when it is a terminal and the run is long.
+struct Progress {
+    what: &'static str,
+    total: usize,
+    done: usize,
+    shown: bool,
+}
+
+impl Progress {
+    fn new(what: &'static str, total: usize) -> Self {
+        Progress { what, total, done: 0, shown: std::io::stderr().is_terminal() && total >= 1 << 20 }
+    }
+
+    fn advance(&mut self, rows: usize) {
+        self.done += rows;
+        if self.shown {
+            let percent = 100.0 * self.done as f64 / self.total.max(1) as f64;
+            eprint!("\r{}: {} / {} ({percent:.0}%)", self.what, self.done, self.total);
+            if self.done >= self.total {
+                eprintln!();
+            }
+        }
+    }
+}
+
+fn evaluator(batch: &BatchArgs) -> Result<Evaluator> {
+    let device = match batch.device {
+        DeviceArg::Auto => Device::Auto,
+        DeviceArg::Gpu => Device::Gpu,
+        DeviceArg::Cpu => Device::Cpu,
+    };
+    let evaluator = Evaluator::new(device, batch.adapter.as_deref())?;
+    if let Some(reason) = evaluator.fallback_reason() {
+        eprintln!("swingtwist: no GPU ({reason}); running on the CPU");
+    }
+    Ok(evaluator)
+}
+
+fn print_summary(mut summary: Value, joint: &Joint, evaluator: &Evaluator, started: Instant) {
     summary["joint"] = json!(joint.name);
-    summary["device"] = json!(device);
+    summary["device"] = json!(evaluator.device_name());
+    summary["adapter"] = json!(evaluator.adapter_name());
     summary["elapsed_s"] = json!(started.elapsed().as_secs_f64());
     println!("{summary}");
 }
 
-/// The f64 reference evaluator on all CPU threads.
-const REFERENCE_DEVICE: &str = "cpu-reference";
-
-/// Rows per progress step.
-const PROGRESS_CHUNK: usize = 1 << 18;
-
-/// Applies `f` to `items` chunk by chunk, reporting progress on stderr when it is a terminal.
-fn with_progress<T, U>(what: &str, items: &[T], f: impl Fn(&[T]) -> Vec<U>) -> Vec<U> {
-    let show = std::io::stderr().is_terminal() && items.len() > PROGRESS_CHUNK;
-    let mut out = Vec::with_capacity(items.len());
-    for chunk in items.chunks(PROGRESS_CHUNK) {
-        out.extend(f(chunk));
-        if show {
-            eprint!("\r{what}: {} / {} ({:.0}%)", out.len(), items.len(), 100.0 * out.len() as f64 / items.len() as f64);
-        }
-    }
-    if show {
-        eprintln!();
-    }
-    out
+/// Classifies the whole input, counting statuses, with `also` seeing each chunk.
+fn count_statuses(
+    evaluator: &Evaluator,
+    joint: &Joint,
+    input: &Path,
+    what: &'static str,
+    mut also: impl FnMut(&[Classification]) -> swingtwist::Result<()>,
+) -> Result<Counts> {
+    let mut reader = OrientationReader::open(input)?;
+    let mut progress = Progress::new(what, reader.rows());
+    let mut counts = Counts::default();
+    evaluator.classify(joint, &mut reader, |chunk| {
+        counts.add(chunk);
+        progress.advance(chunk.len());
+        also(chunk)
+    })?;
+    Ok(counts)
 }
 
 fn classify(batch: &BatchArgs, output: &Path) -> Result<()> {
@@ -134,10 +197,12 @@ fn classify(batch: &BatchArgs, output: &Path) -> Result<()> {
         bail!("--output {}: classify writes an .npz archive; give a path ending in .npz", output.display());
     }
     let joint = Joint::load(&batch.joint)?;
-    let orientations = io::read_orientations(&batch.input)?;
-    let results = with_progress("classify", &orientations.quats, |c| joint.classify_all(c));
-    io::write_classification_npz(output, &results)?;
-    print_summary(status_counts(&results), &joint, REFERENCE_DEVICE, started);
+    let rows = OrientationReader::open(&batch.input)?.rows();
+    let evaluator = evaluator(batch)?;
+    let mut writer = ClassificationWriter::create(output, rows)?;
+    let counts = count_statuses(&evaluator, &joint, &batch.input, "classify", |chunk| writer.write(chunk))?;
+    writer.commit()?;
+    print_summary(counts.json(), &joint, &evaluator, started);
     Ok(())
 }
 
@@ -148,20 +213,22 @@ fn clamp(batch: &BatchArgs, output: &Path) -> Result<()> {
         bail!("--output {}: clamp writes .npy or .csv; give a path ending in one of them", output.display());
     }
     let joint = Joint::load(&batch.joint)?;
-    let orientations = io::read_orientations(&batch.input)?;
-    // The summary counts the input's statuses.
-    let results = with_progress("classify", &orientations.quats, |c| joint.classify_all(c));
-    let clamped = with_progress("clamp", &orientations.quats, |c| joint.clamp_all(c));
-    if ext == "csv" {
-        io::write_quats_csv(output, &clamped)?;
-    } else {
-        let dtype = match orientations.format {
-            SourceFormat::Npy(dtype) => dtype,
-            SourceFormat::Csv => Dtype::F64,
-        };
-        io::write_quats_npy(output, &clamped, dtype)?;
-    }
-    print_summary(status_counts(&results), &joint, REFERENCE_DEVICE, started);
+    let mut reader = OrientationReader::open(&batch.input)?;
+    let evaluator = evaluator(batch)?;
+    let mut writer = match (ext.as_str(), reader.format()) {
+        ("csv", _) => QuatWriter::csv(output)?,
+        (_, SourceFormat::Npy(dtype)) => QuatWriter::npy(output, dtype, reader.rows())?,
+        (_, SourceFormat::Csv) => QuatWriter::npy(output, Dtype::F64, reader.rows())?,
+    };
+    // The summary counts the input's statuses: a classify pass, then the clamp pass.
+    let counts = count_statuses(&evaluator, &joint, &batch.input, "classify", |_| Ok(()))?;
+    let mut progress = Progress::new("clamp", reader.rows());
+    evaluator.clamp(&joint, &mut reader, |chunk| {
+        progress.advance(chunk.len());
+        writer.write(chunk)
+    })?;
+    writer.commit()?;
+    print_summary(counts.json(), &joint, &evaluator, started);
     Ok(())
 }
 

@@ -9,8 +9,14 @@ use std::process::{Command, Output};
 use swingtwist::io::npy::{Dtype, write_header};
 use swingtwist::{Joint, Status};
 
+/// Runs the binary; batch commands get `--device cpu`, as these tests compare with the f64
+/// reference bit for bit (tests/gpu.rs covers the GPU).
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(args).output().expect("the binary runs")
+    let mut args: Vec<&str> = args.to_vec();
+    if matches!(args.first(), Some(&"classify" | &"clamp")) && !args.contains(&"--device") {
+        args.extend(["--device", "cpu"]);
+    }
+    Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(&args).output().expect("the binary runs")
 }
 
 fn run_ok(args: &[&str]) -> Value {
@@ -191,12 +197,13 @@ fn clamp_csv_in_csv_out_round_trips_exactly() {
     let dir = tmp();
     let qs = quats(50, 33);
     let (input, output) = (p(&dir, "in.csv"), p(&dir, "out.csv"));
-    std::fs::write(&input, swingtwist::io::csv::format(&qs)).unwrap();
+    let text: String = std::iter::once(swingtwist::io::csv::HEADER.to_string()).chain(qs.iter().map(swingtwist::io::csv::format_row)).collect();
+    std::fs::write(&input, text).unwrap();
     run_ok(&["clamp", "--joint", "shoulder-polygon", "--input", s(&input), "--output", s(&output)]);
-    let back = swingtwist::io::read_orientations(&output).unwrap();
-    assert_eq!(back.format, swingtwist::io::SourceFormat::Csv);
+    let (back, format) = swingtwist::io::read_orientations(&output).unwrap();
+    assert_eq!(format, swingtwist::io::SourceFormat::Csv);
     let joint = Joint::load("shoulder-polygon").unwrap();
-    for (q, got) in qs.iter().zip(&back.quats) {
+    for (q, got) in qs.iter().zip(&back) {
         let want = joint.clamp(*q);
         assert!((0..4).all(|k| same(got[k], want[k])), "{got:?} vs {want:?}");
     }

@@ -1,7 +1,7 @@
 //! The one definition, on the Rust side, of every struct the shaders share with the CPU;
 //! `tests/shaders.rs` checks sizes and offsets against naga's reflection of the WGSL.
 
-use crate::joint::Joint;
+use crate::joint::{Classification, Joint};
 use crate::limits::{SwingLimit, TwistLimit};
 use bytemuck::{Pod, Zeroable};
 
@@ -53,6 +53,22 @@ pub struct ClassifyRow {
     pub swing_margin: f32,
     /// Twist margin, radians.
     pub twist_margin: f32,
+}
+
+impl ClassifyRow {
+    /// The row as a [`Classification`]; an error for a status code no stage writes (a row
+    /// the GPU left unwritten).
+    pub fn to_classification(&self) -> crate::Result<Classification> {
+        let status = *crate::Status::ALL.get(self.status as usize).ok_or_else(|| {
+            crate::Error::Gpu(format!("the GPU returned status code {:#x}, which no stage writes", self.status))
+        })?;
+        Ok(Classification {
+            status,
+            singular: self.singular != 0,
+            swing_margin: self.swing_margin as f64,
+            twist_margin: self.twist_margin as f64,
+        })
+    }
 }
 
 /// A joint's limits as the shaders read them. Storage arrays hold at least one element, as

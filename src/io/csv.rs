@@ -1,20 +1,26 @@
-//! CSV orientations: one `x,y,z,w` quaternion a row, with an optional `x,y,z,w` header line.
+//! CSV orientations: one `x,y,z,w` quaternion a row, with an optional `x,y,z,w` header line;
+//! blank lines are skipped.
 
-/// Parses CSV text; errors are `(location, message)`.
-pub fn parse(text: &str) -> Result<Vec<[f64; 4]>, (String, String)> {
-    let mut out = Vec::new();
-    let mut seen_first = false;
-    for (index, line) in text.lines().enumerate() {
+/// Parses lines one at a time, remembering whether the first non-blank line has been seen.
+#[derive(Clone, Debug, Default)]
+pub struct LineParser {
+    seen_first: bool,
+}
+
+impl LineParser {
+    /// Parses line `index` (0-based): a quaternion, `None` for a blank or header line, or
+    /// `(location, message)`.
+    pub fn line(&mut self, index: usize, line: &str) -> Result<Option<[f64; 4]>, (String, String)> {
         let line = line.trim();
         if line.is_empty() {
-            continue;
+            return Ok(None);
         }
         let location = format!("line {}", index + 1);
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        let first = !seen_first;
-        seen_first = true;
+        let first = !self.seen_first;
+        self.seen_first = true;
         if first && fields.iter().map(|f| f.to_ascii_lowercase()).eq(["x", "y", "z", "w"]) {
-            continue;
+            return Ok(None);
         }
         if fields.len() != 4 {
             return Err((location, format!("expected 4 fields x,y,z,w, found {}", fields.len())));
@@ -26,18 +32,15 @@ pub fn parse(text: &str) -> Result<Vec<[f64; 4]>, (String, String)> {
                 (location.clone(), format!("field {} `{field}` is not a number{hint}", k + 1))
             })?;
         }
-        out.push(q);
+        Ok(Some(q))
     }
-    Ok(out)
 }
 
-/// Formats quaternions as CSV with an `x,y,z,w` header, each number in the shortest form
-/// that reads back to the same f64.
-pub fn format(quats: &[[f64; 4]]) -> String {
-    let mut s = String::with_capacity(16 + quats.len() * 80);
-    s.push_str("x,y,z,w\n");
-    for q in quats {
-        s.push_str(&format!("{},{},{},{}\n", q[0], q[1], q[2], q[3]));
-    }
-    s
+/// Formats one quaternion as a CSV row, each number in the shortest form that reads back to
+/// the same f64.
+pub fn format_row(q: &[f64; 4]) -> String {
+    format!("{},{},{},{}\n", q[0], q[1], q[2], q[3])
 }
+
+/// The header line written before the rows.
+pub const HEADER: &str = "x,y,z,w\n";

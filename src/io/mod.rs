@@ -1,13 +1,17 @@
-//! Reading orientation files (.npy, CSV) and writing results (.npz, .npy, CSV) atomically:
-//! an output appears whole at its path or not at all.
+//! Reading orientation files (.npy, CSV) in chunks and writing results (.npz, .npy, CSV) as
+//! they come, so that memory stays bounded whatever the number of rows. Outputs are written
+//! to a temporary file beside the destination and renamed into place when complete: a failed
+//! run leaves nothing behind, and an existing file at the destination survives it.
 
 pub mod csv;
 pub mod npy;
+pub mod npz;
 
 use crate::joint::Classification;
 use crate::{Error, Result};
-use npy::Dtype;
-use std::io::{BufWriter, Write};
+use npy::{Dtype, OrientationHeader};
+use std::fs::File;
+use std::io::{BufRead, BufReader, BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// The format an orientation file came in.
@@ -19,58 +23,146 @@ pub enum SourceFormat {
     Csv,
 }
 
-/// Orientations read from a file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Orientations {
-    /// `[x, y, z, w]` rows as given (not normalized).
-    pub quats: Vec<[f64; 4]>,
-    /// What the file was.
-    pub format: SourceFormat,
-}
-
 fn input_error(path: &Path, (location, message): (String, String)) -> Error {
     Error::InputFile { path: path.to_path_buf(), location, message }
 }
 
-/// Reads an .npy (float32 or float64, shape (N, 4), C order) or CSV file of quaternions; the
-/// format is told by the file's first bytes.
-pub fn read_orientations(path: &Path) -> Result<Orientations> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    if npy::has_magic(&bytes) {
-        let header = npy::parse_orientation_header(&bytes).map_err(|e| input_error(path, e))?;
-        let data = bytes.len() - header.data_offset;
-        let expected = header.rows.checked_mul(4 * header.dtype.size());
-        if expected != Some(data) {
-            let claimed = expected.map_or("more than can be addressed".to_string(), |b| format!("{b} bytes"));
-            return Err(input_error(
-                path,
-                (
-                    "data".into(),
-                    format!("the header claims {} rows ({claimed}) but the file holds {data} bytes of data", header.rows),
-                ),
-            ));
-        }
-        let quats = npy::read_rows(&mut &bytes[header.data_offset..], &header, header.rows)
-            .map_err(|e| Error::io(path, e))?;
-        return Ok(Orientations { quats, format: SourceFormat::Npy(header.dtype) });
-    }
-    let text = std::str::from_utf8(&bytes).map_err(|e| {
-        input_error(path, (format!("byte {}", e.valid_up_to()), "neither an .npy file nor UTF-8 CSV text".into()))
-    })?;
-    let quats = csv::parse(text).map_err(|e| input_error(path, e))?;
-    Ok(Orientations { quats, format: SourceFormat::Csv })
+enum Source {
+    Npy { file: BufReader<File>, header: OrientationHeader },
+    Csv { lines: std::io::Lines<BufReader<File>>, index: usize, parser: csv::LineParser },
 }
 
-/// An output file written to a temporary file beside its destination and renamed into place
-/// by [`AtomicOutput::commit`]; dropped uncommitted, it leaves nothing behind.
-pub struct AtomicOutput {
-    file: BufWriter<tempfile::NamedTempFile>,
+/// Reads the quaternions of an .npy (float32 or float64, shape (N, 4), C order) or CSV file in
+/// chunks. The format is told by the file's first bytes. The whole file is checked when it is
+/// opened (an .npy's size against its header; every CSV line), so that a bad input fails
+/// before any output is written.
+pub struct OrientationReader {
+    path: PathBuf,
+    source: Source,
+    rows: usize,
+    format: SourceFormat,
+}
+
+impl OrientationReader {
+    /// Opens and checks an orientation file.
+    pub fn open(path: &Path) -> Result<Self> {
+        let io_error = |e| Error::io(path, e);
+        let mut file = File::open(path).map_err(io_error)?;
+        let length = file.metadata().map_err(io_error)?.len();
+        let mut prefix = Vec::new();
+        (&mut file).take(12).read_to_end(&mut prefix).map_err(io_error)?;
+        if npy::has_magic(&prefix) {
+            let header = Self::npy_header(path, &mut file, prefix)?;
+            let data = length.saturating_sub(header.data_offset as u64);
+            let expected = header.rows.checked_mul(4 * header.dtype.size()).map(|b| b as u64);
+            if expected != Some(data) {
+                let claimed = expected.map_or("more than can be addressed".to_string(), |b| format!("{b} bytes"));
+                let message =
+                    format!("the header claims {} rows ({claimed}) but the file holds {data} bytes of data", header.rows);
+                return Err(input_error(path, ("data".into(), message)));
+            }
+            file.seek(SeekFrom::Start(header.data_offset as u64)).map_err(io_error)?;
+            return Ok(OrientationReader {
+                path: path.to_path_buf(),
+                rows: header.rows,
+                format: SourceFormat::Npy(header.dtype),
+                source: Source::Npy { file: BufReader::with_capacity(1 << 20, file), header },
+            });
+        }
+        let rows = Self::check_csv(path)?;
+        let lines = BufReader::new(File::open(path).map_err(io_error)?).lines();
+        Ok(OrientationReader {
+            path: path.to_path_buf(),
+            rows,
+            format: SourceFormat::Csv,
+            source: Source::Csv { lines, index: 0, parser: csv::LineParser::default() },
+        })
+    }
+
+    fn npy_header(path: &Path, file: &mut File, mut bytes: Vec<u8>) -> Result<OrientationHeader> {
+        // The header's length sits in bytes 8..10 (format 1) or 8..12 (formats 2, 3).
+        let header_len = match bytes.get(6) {
+            Some(1) if bytes.len() >= 10 => u16::from_le_bytes([bytes[8], bytes[9]]) as u64 + 10,
+            Some(2 | 3) if bytes.len() >= 12 => u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as u64 + 12,
+            _ => 0,
+        };
+        let missing = header_len.saturating_sub(bytes.len() as u64);
+        file.take(missing).read_to_end(&mut bytes).map_err(|e| Error::io(path, e))?;
+        npy::parse_orientation_header(&bytes).map_err(|e| input_error(path, e))
+    }
+
+    fn check_csv(path: &Path) -> Result<usize> {
+        let reader = BufReader::new(File::open(path).map_err(|e| Error::io(path, e))?);
+        let mut parser = csv::LineParser::default();
+        let mut rows = 0;
+        for (index, line) in reader.split(b'\n').enumerate() {
+            let line = line.map_err(|e| Error::io(path, e))?;
+            let text = std::str::from_utf8(&line).map_err(|e| {
+                let message = "neither an .npy file nor UTF-8 CSV text".to_string();
+                input_error(path, (format!("line {}, byte {}", index + 1, e.valid_up_to()), message))
+            })?;
+            if parser.line(index, text).map_err(|e| input_error(path, e))?.is_some() {
+                rows += 1;
+            }
+        }
+        Ok(rows)
+    }
+
+    /// The number of quaternions in the file.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// What the file is.
+    pub fn format(&self) -> SourceFormat {
+        self.format
+    }
+
+    /// The next at most `max_rows` quaternions (`[x, y, z, w]`, as given), or `None` at the end.
+    pub fn next_chunk(&mut self, max_rows: usize) -> Result<Option<Vec<[f64; 4]>>> {
+        let path = &self.path;
+        let chunk = match &mut self.source {
+            Source::Npy { file, header } => {
+                let rows = header.rows.min(max_rows);
+                let chunk = npy::read_rows(file, header, rows).map_err(|e| Error::io(path, e))?;
+                header.rows -= rows;
+                chunk
+            }
+            Source::Csv { lines, index, parser } => {
+                let mut chunk = Vec::new();
+                while chunk.len() < max_rows {
+                    let Some(line) = lines.next() else { break };
+                    let line = line.map_err(|e| Error::io(path, e))?;
+                    if let Some(q) = parser.line(*index, &line).map_err(|e| input_error(path, e))? {
+                        chunk.push(q);
+                    }
+                    *index += 1;
+                }
+                chunk
+            }
+        };
+        Ok(if chunk.is_empty() { None } else { Some(chunk) })
+    }
+
+    /// Every remaining quaternion.
+    pub fn read_all(mut self) -> Result<Vec<[f64; 4]>> {
+        let mut all = Vec::with_capacity(self.rows);
+        while let Some(chunk) = self.next_chunk(1 << 20)? {
+            all.extend(chunk);
+        }
+        Ok(all)
+    }
+}
+
+/// An output file written beside its destination and renamed into place by `commit`;
+/// dropped uncommitted, it leaves nothing behind.
+struct AtomicOutput {
+    tmp: tempfile::NamedTempFile,
     dest: PathBuf,
 }
 
 impl AtomicOutput {
-    /// Starts writing an output for `dest`.
-    pub fn create(dest: &Path) -> Result<Self> {
+    fn create(dest: &Path) -> Result<Self> {
         let dir = match dest.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
@@ -80,84 +172,110 @@ impl AtomicOutput {
             .suffix(".partial")
             .tempfile_in(dir)
             .map_err(|e| Error::io(dest, e))?;
-        Ok(AtomicOutput { file: BufWriter::new(tmp), dest: dest.to_path_buf() })
+        Ok(AtomicOutput { tmp, dest: dest.to_path_buf() })
     }
 
-    /// The writer.
-    pub fn writer(&mut self) -> &mut BufWriter<tempfile::NamedTempFile> {
-        &mut self.file
+    fn file(&self) -> Result<File> {
+        self.tmp.as_file().try_clone().map_err(|e| self.error(e))
     }
 
-    /// Flushes and renames the file into place.
-    pub fn commit(self) -> Result<()> {
-        let dest = self.dest;
-        let tmp = self.file.into_inner().map_err(|e| Error::io(&dest, e.into_error()))?;
-        tmp.as_file().sync_all().map_err(|e| Error::io(&dest, e))?;
-        tmp.persist(&dest).map_err(|e| Error::io(&dest, e.error))?;
-        Ok(())
-    }
-
-    fn io(&self, e: std::io::Error) -> Error {
+    fn error(&self, e: std::io::Error) -> Error {
         Error::io(&self.dest, e)
     }
-}
 
-fn write_array<W: Write, T>(
-    w: &mut W,
-    dtype: Dtype,
-    shape: &[usize],
-    items: &[T],
-    write_item: impl Fn(&mut W, &T) -> std::io::Result<()>,
-) -> std::io::Result<()> {
-    npy::write_header(w, dtype, shape)?;
-    items.iter().try_for_each(|item| write_item(w, item))
-}
-
-/// Writes classifications as an .npz with `status` (uint8), `swing_margin` and
-/// `twist_margin` (float64, radians) and `singular` (bool), each of shape (N,).
-pub fn write_classification_npz(dest: &Path, results: &[Classification]) -> Result<()> {
-    let mut out = AtomicOutput::create(dest)?;
-    let mut zip = zip::ZipWriter::new(out.writer());
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Stored)
-        .large_file(results.len() as u64 * 8 > u32::MAX as u64 / 2);
-    let n = [results.len()];
-    let zip_err = |e: zip::result::ZipError| std::io::Error::other(e);
-    let result: std::io::Result<()> = (|| {
-        zip.start_file("status.npy", options).map_err(zip_err)?;
-        write_array(&mut zip, Dtype::U8, &n, results, |w, c| w.write_all(&[c.status as u8]))?;
-        zip.start_file("swing_margin.npy", options).map_err(zip_err)?;
-        write_array(&mut zip, Dtype::F64, &n, results, |w, c| w.write_all(&c.swing_margin.to_le_bytes()))?;
-        zip.start_file("twist_margin.npy", options).map_err(zip_err)?;
-        write_array(&mut zip, Dtype::F64, &n, results, |w, c| w.write_all(&c.twist_margin.to_le_bytes()))?;
-        zip.start_file("singular.npy", options).map_err(zip_err)?;
-        write_array(&mut zip, Dtype::Bool, &n, results, |w, c| w.write_all(&[c.singular as u8]))?;
-        zip.finish().map_err(zip_err)?;
+    fn commit(self) -> Result<()> {
+        self.tmp.as_file().sync_all().map_err(|e| self.error(e))?;
+        let dest = self.dest;
+        self.tmp.persist(&dest).map_err(|e| Error::io(&dest, e.error))?;
         Ok(())
-    })();
-    result.map_err(|e| out.io(e))?;
-    out.commit()
+    }
 }
 
-/// Writes quaternions as an (N, 4) .npy of float32 or float64.
-pub fn write_quats_npy(dest: &Path, quats: &[[f64; 4]], dtype: Dtype) -> Result<()> {
-    let mut out = AtomicOutput::create(dest)?;
-    let shape = [quats.len(), 4];
-    let written = match dtype {
-        Dtype::F32 => write_array(out.writer(), dtype, &shape, quats, |w, q| {
-            q.iter().try_for_each(|c| w.write_all(&(*c as f32).to_le_bytes()))
-        }),
-        _ => write_array(out.writer(), Dtype::F64, &shape, quats, |w, q| {
-            q.iter().try_for_each(|c| w.write_all(&c.to_le_bytes()))
-        }),
-    };
-    written.map_err(|e| out.io(e))?;
-    out.commit()
+/// The arrays of a classification archive, in order.
+const CLASSIFICATION_ARRAYS: [(&str, Dtype); 4] =
+    [("status", Dtype::U8), ("swing_margin", Dtype::F64), ("twist_margin", Dtype::F64), ("singular", Dtype::Bool)];
+
+/// Writes classifications, chunk by chunk, as an .npz with `status` (uint8), `swing_margin`
+/// and `twist_margin` (float64, radians) and `singular` (bool), each of shape (N,).
+pub struct ClassificationWriter {
+    out: AtomicOutput,
+    npz: npz::NpzWriter,
 }
 
-/// Writes quaternions as CSV (see [`csv::format`]).
-pub fn write_quats_csv(dest: &Path, quats: &[[f64; 4]]) -> Result<()> {
-    let mut out = AtomicOutput::create(dest)?;
-    out.writer().write_all(csv::format(quats).as_bytes()).map_err(|e| out.io(e))?;
-    out.commit()
+impl ClassificationWriter {
+    /// Starts an archive of `rows` rows at `dest`.
+    pub fn create(dest: &Path, rows: usize) -> Result<Self> {
+        let out = AtomicOutput::create(dest)?;
+        let npz = npz::NpzWriter::new(out.file()?, &CLASSIFICATION_ARRAYS, rows).map_err(|e| out.error(e))?;
+        Ok(ClassificationWriter { out, npz })
+    }
+
+    /// Appends the next rows.
+    pub fn write(&mut self, rows: &[Classification]) -> Result<()> {
+        let status: Vec<u8> = rows.iter().map(|c| c.status as u8).collect();
+        let swing: Vec<u8> = rows.iter().flat_map(|c| c.swing_margin.to_le_bytes()).collect();
+        let twist: Vec<u8> = rows.iter().flat_map(|c| c.twist_margin.to_le_bytes()).collect();
+        let singular: Vec<u8> = rows.iter().map(|c| c.singular as u8).collect();
+        for (index, bytes) in [status, swing, twist, singular].iter().enumerate() {
+            self.npz.append(index, bytes).map_err(|e| self.out.error(e))?;
+        }
+        Ok(())
+    }
+
+    /// Completes the archive and puts it in place; fails if fewer rows were written than
+    /// announced.
+    pub fn commit(self) -> Result<()> {
+        self.npz.finish().map_err(|e| self.out.error(e))?;
+        self.out.commit()
+    }
+}
+
+/// Writes quaternions, chunk by chunk, as an (N, 4) .npy of float32 or float64, or as CSV.
+pub struct QuatWriter {
+    out: AtomicOutput,
+    writer: BufWriter<File>,
+    dtype: Option<Dtype>,
+}
+
+impl QuatWriter {
+    /// An .npy of `rows` rows of `dtype` (float32 or float64).
+    pub fn npy(dest: &Path, dtype: Dtype, rows: usize) -> Result<Self> {
+        let out = AtomicOutput::create(dest)?;
+        let mut writer = BufWriter::with_capacity(1 << 20, out.file()?);
+        npy::write_header(&mut writer, dtype, &[rows, 4]).map_err(|e| out.error(e))?;
+        Ok(QuatWriter { out, writer, dtype: Some(dtype) })
+    }
+
+    /// A CSV file with an `x,y,z,w` header.
+    pub fn csv(dest: &Path) -> Result<Self> {
+        let out = AtomicOutput::create(dest)?;
+        let mut writer = BufWriter::with_capacity(1 << 20, out.file()?);
+        writer.write_all(csv::HEADER.as_bytes()).map_err(|e| out.error(e))?;
+        Ok(QuatWriter { out, writer, dtype: None })
+    }
+
+    /// Appends the next quaternions.
+    pub fn write(&mut self, quats: &[[f64; 4]]) -> Result<()> {
+        let w = &mut self.writer;
+        let result = quats.iter().try_for_each(|q| match self.dtype {
+            Some(Dtype::F32) => q.iter().try_for_each(|c| w.write_all(&(*c as f32).to_le_bytes())),
+            Some(_) => q.iter().try_for_each(|c| w.write_all(&c.to_le_bytes())),
+            None => w.write_all(csv::format_row(q).as_bytes()),
+        });
+        result.map_err(|e| self.out.error(e))
+    }
+
+    /// Flushes and puts the file in place.
+    pub fn commit(mut self) -> Result<()> {
+        self.writer.flush().map_err(|e| self.out.error(e))?;
+        drop(self.writer);
+        self.out.commit()
+    }
+}
+
+/// Reads a whole orientation file (see [`OrientationReader`]).
+pub fn read_orientations(path: &Path) -> Result<(Vec<[f64; 4]>, SourceFormat)> {
+    let reader = OrientationReader::open(path)?;
+    let format = reader.format();
+    Ok((reader.read_all()?, format))
 }
