@@ -8,7 +8,7 @@
 #import joint
 
 const SAMPLE_SPACING: f32 = 0.104719755; // 6°
-const GOLDEN_STEPS: u32 = 12u;           // to the basin; place_exactly does the rest
+const GOLDEN_STEPS: u32 = 8u;            // into the basin; place_exactly does the rest
 const INV_PHI: f32 = 0.618033988749895;
 
 struct Nearest {
@@ -111,7 +111,7 @@ fn place_exactly(found: Nearest, d: vec3<f32>) -> Nearest {
     if (!(approach_rate(found.piece, lo, d) > 0.0 && approach_rate(found.piece, hi, d) < 0.0)) {
         return found;
     }
-    for (var step = 0u; step < 24u; step++) {
+    for (var step = 0u; step < 22u; step++) {
         let mid = 0.5 * (lo + hi);
         if (approach_rate(found.piece, mid, d) > 0.0) {
             lo = mid;
@@ -182,11 +182,12 @@ fn refine_basin(found: Nearest, d: vec3<f32>) -> Nearest {
         lo = max(lo, 0.0);
         hi = min(hi, 1.0);
     }
-    return golden_section(found.piece, d, lo, hi, found, speed);
+    return place_exactly(golden_section(found.piece, d, lo, hi, found, speed), d);
 }
 
 // Every lane does the same work (SIMD-friendly): sample all pieces, refine the nearest
-// sampled basins, place the best point exactly.
+// sampled basins, each placed exactly (a basin at a polygon vertex may hold its minimum on
+// either edge, and each edge's basin looks only along its own edge).
 fn nearest_on_curve(d: vec3<f32>) -> Nearest {
     let none = Nearest(1e30, d, 0u, 0.0);
     var basins = array<Nearest, BASINS>(none, none, none, none);
@@ -215,7 +216,7 @@ fn nearest_on_curve(d: vec3<f32>) -> Nearest {
             best = nearer(best, refine_basin(basins[k], d));
         }
     }
-    return place_exactly(best, d);
+    return best;
 }
 
 fn ellipse_contains(swing: vec2<f32>) -> bool {

@@ -27,9 +27,14 @@ fn spherical_polygon_nearest(d: vec3<f32>) -> SphericalNearest {
         var distance_here = 1e30;
         var point_here = a;
         var feature_here = 2u * i + 1u;
-        if (length(foot) > 1e-30 && on_arc(a, b, normal, normalize(foot))) {
-            point_here = normalize(foot);
-            distance_here = great_circle_angle(d, point_here);
+        // Projected twice: near the pole the first projection leaves, relative to its short
+        // result, a large part along the normal.
+        let unit_foot = normalize(foot);
+        let on_circle = normalize(unit_foot - normal * dot(normal, unit_foot));
+        if (length(foot) > 1e-30 && on_arc(a, b, normal, on_circle)) {
+            point_here = on_circle;
+            // The angle to the great circle, well-conditioned even where d is near its pole.
+            distance_here = atan2_accurate(abs(dot(normal, d)), length(foot));
             feature_here = 2u * i;
         } else {
             let to_a = great_circle_angle(d, a);

@@ -168,9 +168,10 @@ impl SphericalPolygon {
         let (a, b, normal) = self.arc(i);
         let foot = d - normal * normal.dot(d);
         if foot.length() > 1e-300 {
-            let foot = foot.normalize();
-            if on_arc(a, b, normal, foot) {
-                return (BoundaryPoint { distance: great_circle_angle(d, foot), point: foot }, Feature::Edge(i));
+            if on_arc(a, b, normal, foot.normalize()) {
+                // The angle to the great circle, well-conditioned even where d is near its pole.
+                let distance = normal.dot(d).abs().atan2(foot.length());
+                return (BoundaryPoint { distance, point: foot.normalize() }, Feature::Edge(i));
             }
         }
         let to_a = BoundaryPoint { distance: great_circle_angle(d, a), point: a };

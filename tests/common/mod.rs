@@ -73,3 +73,11 @@ pub fn preset(name: &str) -> Joint {
 pub fn joint(toml: &str) -> Joint {
     Joint::from_toml(toml, "test").unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// Haar-random unit quaternion number `i` of stream `seed`: a pure function of (seed, i), so
+/// that large sets can be made in parallel and in chunks.
+pub fn haar(seed: u64, i: u64) -> DQuat {
+    let mut rng = Rng::new(seed ^ i.wrapping_mul(0xd1b5_4a32_d192_ed03));
+    rng.next_u64();
+    rng.quat()
+}
