@@ -1,5 +1,7 @@
 //! The `swingtwist` command line.
 
+mod bench;
+
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
 use serde_json::{Value, json};
@@ -38,6 +40,19 @@ enum Command {
         /// The .npz to write.
         #[arg(long)]
         output: PathBuf,
+    },
+    /// Orientations per second for classify and clamp: the f64 reference on one thread and
+    /// the GPU (upload, compute and readback apart).
+    Bench {
+        /// Fewer rows, for a fast look.
+        #[arg(long)]
+        quick: bool,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Pick the GPU adapter whose name contains this.
+        #[arg(long)]
+        adapter: Option<String>,
     },
     /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
     Clamp {
@@ -93,6 +108,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Classify { batch, output } => classify(&batch, &output),
         Command::Clamp { batch, output } => clamp(&batch, &output),
+        Command::Bench { quick, json, adapter } => bench::run(quick, json, adapter.as_deref()),
     }
 }
 

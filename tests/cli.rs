@@ -325,3 +325,55 @@ fn empty_input_gives_empty_outputs() {
     assert_eq!(summary["total"], 0);
     assert!(read_npz(&output).iter().all(|(_, a)| a.1 == [0] && a.2.is_empty()));
 }
+
+#[test]
+fn device_choice_is_reported_and_a_missing_gpu_is_an_error() {
+    let dir = tmp();
+    let input = p(&dir, "in.csv");
+    std::fs::write(&input, "0,0,0,1\n0.5,0.5,0.5,0.5\n").unwrap();
+    let out = s(&p(&dir, "o.npz")).to_string();
+    let args = |extra: &[&'static str]| {
+        let mut a = vec!["classify", "--joint", "shoulder", "--input", s(&input), "--output", out.as_str()];
+        a.extend_from_slice(extra);
+        a
+    };
+    let cpu = run_ok(&args(&["--device", "cpu"]));
+    assert_eq!((cpu["device"].as_str(), cpu["adapter"].is_null()), (Some("cpu"), true));
+    let err = run_err(&args(&["--device", "gpu", "--adapter", "no-such-adapter"]));
+    assert!(err.contains("no-such-adapter") && err.contains("adapters are"), "{err}");
+    // auto falls back to the CPU, saying so in one line.
+    let fallback = run(&args(&["--device", "auto", "--adapter", "no-such-adapter"]));
+    assert!(fallback.status.success());
+    let stderr = String::from_utf8_lossy(&fallback.stderr);
+    let notes: Vec<&str> = stderr.lines().filter(|l| l.starts_with("swingtwist:")).collect();
+    assert_eq!(notes.len(), 1, "{stderr}");
+    assert!(notes[0].contains("running on the CPU"));
+    let summary: Value = serde_json::from_slice(&fallback.stdout).unwrap();
+    assert_eq!(summary["device"], "cpu");
+    assert_eq!(summary["valid"], cpu["valid"]);
+}
+
+#[test]
+fn gpu_cli_results_agree_with_the_cpu() {
+    let dir = tmp();
+    let qs = quats(3000, 34);
+    let input = p(&dir, "in.npy");
+    write_npy(&input, &qs, Dtype::F32);
+    let (gpu_out, cpu_out) = (p(&dir, "gpu.npz"), p(&dir, "cpu.npz"));
+    let gpu = run_ok(&["classify", "--joint", "hip", "--input", s(&input), "--output", s(&gpu_out), "--device", "gpu"]);
+    assert_eq!(gpu["device"], "gpu");
+    assert!(gpu["adapter"].is_string());
+    run_ok(&["classify", "--joint", "hip", "--input", s(&input), "--output", s(&cpu_out)]);
+    let (g, c) = (read_npz(&gpu_out), read_npz(&cpu_out));
+    let (gm, cm) = (f64s(&g[1].1.2), f64s(&c[1].1.2));
+    for i in 0..qs.len() {
+        if cm[i].abs() > 1e-5 {
+            assert_eq!(g[0].1.2[i], c[0].1.2[i], "row {i}");
+        }
+        assert!(same(gm[i], cm[i]) || (gm[i] - cm[i]).abs() < 1e-5, "row {i}: {} vs {}", gm[i], cm[i]);
+    }
+    let clamped = p(&dir, "clamped.npy");
+    run_ok(&["clamp", "--joint", "hip", "--input", s(&input), "--output", s(&clamped), "--device", "gpu"]);
+    let (descr, shape, _) = parse_npy(&std::fs::read(&clamped).unwrap());
+    assert_eq!((descr.as_str(), shape), ("<f4", vec![qs.len(), 4]));
+}

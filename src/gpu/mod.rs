@@ -44,11 +44,14 @@ impl Stage {
 /// Time spent in each phase of a run, seconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
-    /// Writing inputs to the GPU and submitting work.
+    /// Writing inputs to the GPU and submitting work (with [`RunOptions::serial`]: until the
+    /// inputs are on the device).
     pub upload_s: f64,
-    /// Waiting for the GPU to finish compute and the copy to the readback buffer.
+    /// With [`RunOptions::serial`]: the dispatch and the copy to the readback buffer, waited
+    /// for. Otherwise zero: compute overlaps the other phases.
     pub compute_s: f64,
-    /// Mapping readback buffers and handing results on.
+    /// Waiting for results and mapping them back (with [`RunOptions::serial`]: the mapping
+    /// alone), and handing them on.
     pub readback_s: f64,
 }
 
@@ -208,6 +211,11 @@ impl Gpu {
                 if options.poison {
                     self.queue.write_buffer(&slot.output, 0, &vec![0xff; (rows * out_size) as usize]);
                 }
+                if options.serial {
+                    self.wait(self.queue.submit([]))?;
+                    timings.upload_s += started.elapsed().as_secs_f64();
+                }
+                let started = Instant::now();
                 let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(stage.name()),
                     layout: &layout,
@@ -228,7 +236,12 @@ impl Gpu {
                 }
                 encoder.copy_buffer_to_buffer(&slot.output, 0, &slot.readback, 0, rows * out_size);
                 let submission = self.queue.submit([encoder.finish()]);
-                timings.upload_s += started.elapsed().as_secs_f64();
+                if options.serial {
+                    self.wait(submission.clone())?;
+                    timings.compute_s += started.elapsed().as_secs_f64();
+                } else {
+                    timings.upload_s += started.elapsed().as_secs_f64();
+                }
                 if let Some(previous) = pending.take() {
                     self.read_back(&slots[previous.0], previous.1, previous.2, &mut sink, &mut timings)?;
                 }
@@ -254,15 +267,11 @@ impl Gpu {
         let bytes = (rows * std::mem::size_of::<Out>()) as u64;
         let (sender, receiver) = mpsc::channel();
         slot.readback.slice(..bytes).map_async(wgpu::MapMode::Read, move |r| drop(sender.send(r)));
-        self.device
-            .poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: Some(CHUNK_TIMEOUT) })
-            .map_err(|e| gpu_error(format!("the device did not finish a chunk: {e}")))?;
+        self.wait(submission)?;
         let mapped = receiver
             .recv_timeout(CHUNK_TIMEOUT)
             .map_err(|_| gpu_error("the readback buffer was never mapped (device lost?)"))?;
         mapped.map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
-        timings.compute_s += started.elapsed().as_secs_f64();
-        let started = Instant::now();
         let result = {
             let view = slot
                 .readback
@@ -275,6 +284,13 @@ impl Gpu {
         timings.readback_s += started.elapsed().as_secs_f64();
         result
     }
+
+    fn wait(&self, submission: wgpu::SubmissionIndex) -> Result<()> {
+        self.device
+            .poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: Some(CHUNK_TIMEOUT) })
+            .map(drop)
+            .map_err(|e| gpu_error(format!("the device did not finish a chunk: {e}")))
+    }
 }
 
 /// Options of a run.
@@ -286,6 +302,9 @@ pub struct RunOptions {
     /// Fill output buffers with 0xFF bytes before each dispatch, so that a test can tell that
     /// every element was written.
     pub poison: bool,
+    /// Wait after each phase (upload, compute, readback) instead of overlapping chunks, so that
+    /// [`Timings`] measure each phase alone (for benchmarks).
+    pub serial: bool,
 }
 
 /// Rows per dispatch allowed by a storage binding size and a workgroup count per dimension,
