@@ -341,7 +341,7 @@ fn every_size_comes_back_whole_and_right() {
     // The spherical-polygon model has a fast reference; the largest size needs three
     // dispatches at the adapter's largest chunk (lavapipe: 2^23 rows fill one 128 MiB binding).
     let (_, j) = models().into_iter().find(|(n, _)| *n == "spherical aa").unwrap();
-    let options = RunOptions { chunk_rows: Some(usize::MAX), poison: true };
+    let options = RunOptions { chunk_rows: Some(usize::MAX), poison: true, ..RunOptions::default() };
     for n in [0usize, 1, 255, 256, 257, (1 << 23) + 1] {
         let qs = haar_chunk(99, 0, n);
         let rows = run_classify(&j, &qs, options);
@@ -366,7 +366,7 @@ fn chunks_are_sized_by_the_adapter_limits() {
     let (_, j) = models().into_iter().find(|(n, _)| *n == "ellipse eu").unwrap();
     let qs = haar_chunk(5, 0, 10_000);
     let whole = run_classify(&j, &qs, RunOptions::default());
-    let pieces = run_classify(&j, &qs, RunOptions { chunk_rows: Some(777), poison: true });
+    let pieces = run_classify(&j, &qs, RunOptions { chunk_rows: Some(777), poison: true, ..RunOptions::default() });
     assert_eq!(whole, pieces);
 }
 
