@@ -1,7 +1,8 @@
 //! Where batches run (the GPU, or the f64 reference on all CPU threads) and running them
 //! chunk by chunk from a reader to a sink.
 
-use crate::gpu::{Gpu, RunOptions, Timings};
+use crate::gpu::layout::ClassifyRow;
+use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::io::OrientationReader;
 use crate::joint::{Classification, Joint};
 use crate::Result;
@@ -73,25 +74,9 @@ impl Evaluator {
         &self,
         joint: &Joint,
         reader: &mut OrientationReader,
-        mut sink: impl FnMut(&[Classification]) -> Result<()>,
+        sink: impl FnMut(&[Classification]) -> Result<()>,
     ) -> Result<Timings> {
-        let rows = self.chunk_rows();
-        match &self.gpu {
-            None => {
-                while let Some(chunk) = reader.next_chunk(rows)? {
-                    sink(&joint.classify_all(&chunk))?;
-                }
-                Ok(Timings::default())
-            }
-            Some(gpu) => {
-                let chunks = std::iter::from_fn(|| reader.next_chunk(rows).transpose()).map(|c| c.map(to_f32));
-                let sink = |out: &[crate::gpu::layout::ClassifyRow]| {
-                    let converted = out.iter().map(|r| r.to_classification()).collect::<Result<Vec<_>>>()?;
-                    sink(&converted)
-                };
-                gpu.classify(joint, chunks, sink, self.options)
-            }
-        }
+        self.run::<ClassifyOp>(joint, reader, sink)
     }
 
     /// Clamps every quaternion of `reader`, handing results to `sink` chunk by chunk.
@@ -99,25 +84,64 @@ impl Evaluator {
         &self,
         joint: &Joint,
         reader: &mut OrientationReader,
-        mut sink: impl FnMut(&[[f64; 4]]) -> Result<()>,
+        sink: impl FnMut(&[[f64; 4]]) -> Result<()>,
+    ) -> Result<Timings> {
+        self.run::<ClampOp>(joint, reader, sink)
+    }
+
+    fn run<O: Op>(
+        &self,
+        joint: &Joint,
+        reader: &mut OrientationReader,
+        mut sink: impl FnMut(&[O::Host]) -> Result<()>,
     ) -> Result<Timings> {
         let rows = self.chunk_rows();
-        match &self.gpu {
-            None => {
-                while let Some(chunk) = reader.next_chunk(rows)? {
-                    sink(&joint.clamp_all(&chunk))?;
-                }
-                Ok(Timings::default())
+        let Some(gpu) = &self.gpu else {
+            while let Some(chunk) = reader.next_chunk(rows)? {
+                sink(&O::on_cpu(joint, &chunk))?;
             }
-            Some(gpu) => {
-                let chunks = std::iter::from_fn(|| reader.next_chunk(rows).transpose()).map(|c| c.map(to_f32));
-                let sink = |out: &[[f32; 4]]| {
-                    let converted: Vec<[f64; 4]> = out.iter().map(|q| q.map(f64::from)).collect();
-                    sink(&converted)
-                };
-                gpu.clamp(joint, chunks, sink, self.options)
-            }
-        }
+            return Ok(Timings::default());
+        };
+        let chunks = std::iter::from_fn(|| reader.next_chunk(rows).transpose()).map(|c| c.map(to_f32));
+        let sink = |out: &[O::Gpu]| sink(&out.iter().map(O::to_host).collect::<Result<Vec<_>>>()?);
+        gpu.run(O::STAGE, joint, chunks, sink, self.options)
+    }
+}
+
+/// An operation as both devices do it: the GPU stage and output element, and the CPU twin.
+trait Op {
+    const STAGE: Stage;
+    type Gpu: bytemuck::Pod;
+    type Host;
+    fn on_cpu(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Self::Host>;
+    fn to_host(out: &Self::Gpu) -> Result<Self::Host>;
+}
+
+struct ClassifyOp;
+
+impl Op for ClassifyOp {
+    const STAGE: Stage = Stage::Classify;
+    type Gpu = ClassifyRow;
+    type Host = Classification;
+    fn on_cpu(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Classification> {
+        joint.classify_all(chunk)
+    }
+    fn to_host(out: &ClassifyRow) -> Result<Classification> {
+        out.to_classification()
+    }
+}
+
+struct ClampOp;
+
+impl Op for ClampOp {
+    const STAGE: Stage = Stage::Clamp;
+    type Gpu = [f32; 4];
+    type Host = [f64; 4];
+    fn on_cpu(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<[f64; 4]> {
+        joint.clamp_all(chunk)
+    }
+    fn to_host(out: &[f32; 4]) -> Result<[f64; 4]> {
+        Ok(out.map(f64::from))
     }
 }
 

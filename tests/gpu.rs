@@ -5,9 +5,11 @@
 //! Bands: statuses agree exactly wherever the reference's margins are farther than 1e-5 rad
 //! from zero; inside that band disagreements are counted and must stay under 1e-5 of the
 //! samples. Margins agree within 1e-5 rad. Clamped outputs lie within 1e-5 rad of the
-//! reference's wherever the nearest boundary point is unique; where they do not, the test
-//! requires the GPU's point to be as near (within 1e-5 rad) and valid (within 1e-5 rad), which
-//! shows a second nearest point at the resolution of f32, and counts such rows.
+//! reference's wherever the nearest valid orientation is unique; where they do not, the test
+//! requires the GPU's result to be valid (within 1e-5 rad) and as near (within 1e-5 rad: its
+//! limb as near the input's, or, with the swing inside, its twist as near, the input's twist
+//! lying halfway between its bounds), which shows a second nearest one at the resolution of
+//! f32, and counts such rows.
 
 mod common;
 
@@ -152,13 +154,20 @@ fn compare_clamp(joint: &Joint, q: [f64; 4], c: &swingtwist::Classification, ref
         r.worst_clamp = angle;
         return;
     }
-    // Not within the band: the GPU must have found a second nearest point.
-    let d = limb_direction(normalize_quat(q).unwrap());
+    // Not within the band: the GPU must have found a second nearest valid orientation, at a
+    // second nearest swing boundary point or, with the swing inside, at the other twist bound
+    // when the twist lies halfway between them.
+    let input = normalize_quat(q).unwrap();
+    let d = limb_direction(input);
     let optimum = (-c.swing_margin).max(0.0);
     let reached = great_circle_angle(d, limb_direction(b));
     let after = joint.classify(gpu);
     let valid = after.swing_margin >= -BAND && (after.singular || after.twist_margin >= -BAND);
-    if c.swing_margin < 0.0 && reached <= optimum + BAND && valid {
+    let second_boundary_point = c.swing_margin < 0.0 && reached <= optimum + BAND;
+    let twist_tie = c.swing_margin >= 0.0
+        && reached <= BAND
+        && (orientation_angle(input, a) - orientation_angle(input, b)).abs() <= BAND;
+    if valid && (second_boundary_point || twist_tie) {
         r.non_unique_clamps = 1;
     } else {
         r.fail(format!(
@@ -275,13 +284,15 @@ fn adversarial_orientations_agree_with_the_reference() {
             let range = j.twist.range_at(limb_direction(q));
             let mut taus = vec![std::f64::consts::PI - 1e-7, -std::f64::consts::PI + 1e-7, std::f64::consts::PI];
             if let Some(r) = range {
-                taus.extend([r.min + 1e-7, r.min - 1e-7, r.max + 1e-7, r.max - 1e-7]);
+                // Both sides of both bounds, and halfway round from them (equally near both).
+                let halfway = swingtwist::swing_twist::wrap_angle(0.5 * (r.min + r.max) + std::f64::consts::PI);
+                taus.extend([r.min + 1e-7, r.min - 1e-7, r.max + 1e-7, r.max - 1e-7, halfway]);
             }
             for tau in taus {
                 twists.push((base * DQuat::from_rotation_z(tau)).to_array().map(|c| c as f32));
             }
         }
-        sets.push(("twist bounds and ±180°", twists));
+        sets.push(("twist bounds, halfway between them, ±180°", twists));
         // Near each singular direction, approached along many directions, at many distances.
         let mut singular = Vec::new();
         for &s in j.parametrization.singular_directions() {

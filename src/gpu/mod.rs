@@ -175,7 +175,9 @@ impl Gpu {
         self.run(Stage::Clamp, joint, chunks, sink, options)
     }
 
-    fn run<Out: Pod>(
+    /// Runs a stage over chunks of orientations, handing each chunk's results to `sink` in
+    /// order; `Out` must be the stage's output element ([`ClassifyRow`] or `[f32; 4]`).
+    pub(crate) fn run<Out: Pod>(
         &self,
         stage: Stage,
         joint: &Joint,
