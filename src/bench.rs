@@ -32,7 +32,8 @@ fn haar(n: usize) -> Vec<[f32; 4]> {
 
 fn machine() -> Value {
     let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = cpuinfo.lines().find_map(|l| l.strip_prefix("model name")).map(|l| l.trim_start_matches([' ', '\t', ':']));
+    let model =
+        cpuinfo.lines().find_map(|l| l.strip_prefix("model name")).map(|l| l.trim_start_matches([' ', '\t', ':']));
     json!({
         "cpu": model.unwrap_or("unknown"),
         "threads": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
@@ -41,7 +42,8 @@ fn machine() -> Value {
 
 fn peak_rss_mib() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let kib: f64 = status.lines().find_map(|l| l.strip_prefix("VmHWM:"))?.trim().trim_end_matches("kB").trim().parse().ok()?;
+    let kib: f64 =
+        status.lines().find_map(|l| l.strip_prefix("VmHWM:"))?.trim().trim_end_matches("kB").trim().parse().ok()?;
     Some(kib / 1024.0)
 }
 
@@ -112,7 +114,12 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
     if as_json {
         println!("{summary}");
     } else {
-        println!("machine: {}; adapter: {}; peak RSS {:.0} MiB", summary["machine"], gpu.adapter_name(), peak_rss_mib().unwrap_or(0.0));
+        println!(
+            "machine: {}; adapter: {}; peak RSS {:.0} MiB",
+            summary["machine"],
+            gpu.adapter_name(),
+            peak_rss_mib().unwrap_or(0.0)
+        );
     }
     Ok(())
 }

@@ -1,11 +1,11 @@
 //! Where batches run (the GPU, or the f64 reference on all CPU threads) and running them
 //! chunk by chunk from a reader to a sink.
 
+use crate::Result;
 use crate::gpu::layout::ClassifyRow;
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::io::OrientationReader;
 use crate::joint::{Classification, Joint};
-use crate::Result;
 
 /// Which device to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -45,7 +45,8 @@ pub enum Status {
 
 impl Status {
     /// All statuses, in code order.
-    pub const ALL: [Status; 5] = [Status::Valid, Status::SwingOut, Status::TwistOut, Status::BothOut, Status::InvalidInput];
+    pub const ALL: [Status; 5] =
+        [Status::Valid, Status::SwingOut, Status::TwistOut, Status::BothOut, Status::InvalidInput];
 
     /// The snake-case name used in reports.
     pub fn name(self) -> &'static str {
@@ -75,8 +76,12 @@ pub struct Classification {
 }
 
 impl Classification {
-    const INVALID: Classification =
-        Classification { status: Status::InvalidInput, singular: false, swing_margin: f64::NAN, twist_margin: f64::NAN };
+    const INVALID: Classification = Classification {
+        status: Status::InvalidInput,
+        singular: false,
+        swing_margin: f64::NAN,
+        twist_margin: f64::NAN,
+    };
 }
 
 /// Everything the evaluation of one normalized orientation needs.
@@ -91,7 +96,12 @@ struct Evaluation {
 impl Joint {
     /// A joint from parts. Parameter-plane polygons must have been built for the same
     /// parametrization (their domain depends on it); see [`crate::limits::ParamPolygon::new`].
-    pub fn new(name: impl Into<String>, parametrization: Parametrization, swing: SwingLimit, twist: TwistLimit) -> Self {
+    pub fn new(
+        name: impl Into<String>,
+        parametrization: Parametrization,
+        swing: SwingLimit,
+        twist: TwistLimit,
+    ) -> Self {
         Joint { name: name.into(), parametrization, swing, twist }
     }
 

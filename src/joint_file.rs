@@ -167,7 +167,11 @@ fn parse_swing(src: &Source, raw: &RawSwing, param: Parametrization) -> Result<S
         }
     }
     if given.iter().any(|(key, span)| *key == wanted && span.is_none()) {
-        return Err(src.error(&raw.shape.span(), &format!("swing.{wanted}"), format!("shape \"{shape}\" needs `{wanted}`")));
+        return Err(src.error(
+            &raw.shape.span(),
+            &format!("swing.{wanted}"),
+            format!("shape \"{shape}\" needs `{wanted}`"),
+        ));
     }
     Ok(match shape {
         "ellipse" => {
@@ -197,8 +201,7 @@ fn parse_twist(src: &Source, raw: &Spanned<RawTwist>, param: Parametrization) ->
     match (&t.min_deg, &t.max_deg, &t.samples) {
         (Some(min), Some(max), None) => Ok(TwistLimit::Constant(range(src, min, max, "twist")?)),
         (None, None, Some(samples)) => {
-            let parsed =
-                samples.get_ref().iter().map(|s| twist_sample(src, s, param)).collect::<Result<Vec<_>>>()?;
+            let parsed = samples.get_ref().iter().map(|s| twist_sample(src, s, param)).collect::<Result<Vec<_>>>()?;
             Ok(TwistLimit::Varying(src.at(&samples.span(), "twist.samples", VaryingTwist::new(parsed))?))
         }
         (Some(bound), None, None) | (None, Some(bound), None) => {

@@ -59,9 +59,18 @@ fn joints() -> Vec<(String, Joint)> {
     let mut out: Vec<(String, Joint)> =
         swingtwist::presets::names().into_iter().map(|n| (n.to_string(), preset(n))).collect();
     let extra = [
-        ("euler ellipse past 90°", "parametrization = \"euler-xy\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [60.0, 120.0]\n[twist]\nmin_deg = -30.0\nmax_deg = 10.0"),
-        ("axis-angle L polygon", "parametrization = \"axis-angle\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[-10.0, -10.0], [60.0, -10.0], [60.0, 20.0], [20.0, 20.0], [20.0, 70.0], [-10.0, 70.0]]\n[twist]\nmin_deg = 0.0\nmax_deg = 90.0"),
-        ("large spherical polygon", "parametrization = \"euler-xy\"\n[swing]\nshape = \"spherical-polygon\"\nvertices = [[1, 0, 0.2], [0, 1, -0.5], [-1, 0, 0.1], [0, -1, -0.6], [0.2, -0.2, 0.3]]"),
+        (
+            "euler ellipse past 90°",
+            "parametrization = \"euler-xy\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [60.0, 120.0]\n[twist]\nmin_deg = -30.0\nmax_deg = 10.0",
+        ),
+        (
+            "axis-angle L polygon",
+            "parametrization = \"axis-angle\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[-10.0, -10.0], [60.0, -10.0], [60.0, 20.0], [20.0, 20.0], [20.0, 70.0], [-10.0, 70.0]]\n[twist]\nmin_deg = 0.0\nmax_deg = 90.0",
+        ),
+        (
+            "large spherical polygon",
+            "parametrization = \"euler-xy\"\n[swing]\nshape = \"spherical-polygon\"\nvertices = [[1, 0, 0.2], [0, 1, -0.5], [-1, 0, 0.1], [0, -1, -0.6], [0.2, -0.2, 0.3]]",
+        ),
         ("twist only", "parametrization = \"axis-angle\"\n[twist]\nmin_deg = -10.0\nmax_deg = 170.0"),
     ];
     for (name, body) in extra {
@@ -120,7 +129,12 @@ fn check_one(name: &str, j: &Joint, boundary: &[DVec3], q: [f64; 4]) {
         Some(r) => {
             let to_bound = |b: f64| wrap_angle(tau_in - b).abs();
             let bound = if to_bound(r.min) < to_bound(r.max) { r.min } else { r.max };
-            assert_close!(wrap_angle(tau_out - bound), 0.0, 1e-9, "{name}: twist {tau_in} went to {tau_out}, not {bound}");
+            assert_close!(
+                wrap_angle(tau_out - bound),
+                0.0,
+                1e-9,
+                "{name}: twist {tau_in} went to {tau_out}, not {bound}"
+            );
         }
     }
 }

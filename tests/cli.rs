@@ -123,7 +123,13 @@ fn classify_npy_writes_the_four_arrays_and_a_summary() {
         assert_eq!(swing.1, [n]);
         let counts = |code: u8| status.2.iter().filter(|&&s| s == code).count() as u64;
         assert_eq!(summary["total"], n as u64);
-        for (key, st) in [("valid", Status::Valid), ("swing_out", Status::SwingOut), ("twist_out", Status::TwistOut), ("both_out", Status::BothOut), ("invalid", Status::InvalidInput)] {
+        for (key, st) in [
+            ("valid", Status::Valid),
+            ("swing_out", Status::SwingOut),
+            ("twist_out", Status::TwistOut),
+            ("both_out", Status::BothOut),
+            ("invalid", Status::InvalidInput),
+        ] {
             assert_eq!(summary[key].as_u64(), Some(counts(st as u8)), "{key}");
         }
         assert_eq!(summary["invalid"], 2);
@@ -197,7 +203,9 @@ fn clamp_csv_in_csv_out_round_trips_exactly() {
     let dir = tmp();
     let qs = quats(50, 33);
     let (input, output) = (p(&dir, "in.csv"), p(&dir, "out.csv"));
-    let text: String = std::iter::once(swingtwist::io::csv::HEADER.to_string()).chain(qs.iter().map(swingtwist::io::csv::format_row)).collect();
+    let text: String = std::iter::once(swingtwist::io::csv::HEADER.to_string())
+        .chain(qs.iter().map(swingtwist::io::csv::format_row))
+        .collect();
     std::fs::write(&input, text).unwrap();
     run_ok(&["clamp", "--joint", "shoulder-polygon", "--input", s(&input), "--output", s(&output)]);
     let (back, format) = swingtwist::io::read_orientations(&output).unwrap();
@@ -251,7 +259,11 @@ fn malformed_npy_files_are_named_and_leave_nothing() {
     expect_input_error("e.npy", &npy_bytes("<f4", "True", "(3, 4)", 48), &["Fortran order"]);
     expect_input_error("f.npy", &npy_bytes("<f4", "False", "(3, 3)", 36), &["shape [3, 3]", "(N, 4)"]);
     expect_input_error("g.npy", &npy_bytes("<f4", "False", "(12,)", 48), &["(N, 4)"]);
-    expect_input_error("h.npy", &npy_bytes("<f4", "False", "(18446744073709551615, 4)", 0), &["more than can be addressed"]);
+    expect_input_error(
+        "h.npy",
+        &npy_bytes("<f4", "False", "(18446744073709551615, 4)", 0),
+        &["more than can be addressed"],
+    );
     expect_input_error("i.npy", &npy_bytes("<f4", "Maybe", "(1, 4)", 16), &["header"]);
     let mut v9 = npy_bytes("<f4", "False", "(1, 4)", 16);
     v9[6] = 9;
@@ -279,13 +291,25 @@ fn bad_requests_give_clear_errors() {
     assert!(err.contains(".npy or .csv"), "{err}");
     let err = run_err(&["classify", "--joint", "elbow", "--input", s(&input), "--output", s(&p(&dir, "o.npz"))]);
     assert!(err.contains("no joint file or preset named `elbow`") && err.contains("shoulder"), "{err}");
-    let err = run_err(&["classify", "--joint", "shoulder", "--input", s(&p(&dir, "missing.csv")), "--output", s(&p(&dir, "o.npz"))]);
+    let err = run_err(&[
+        "classify",
+        "--joint",
+        "shoulder",
+        "--input",
+        s(&p(&dir, "missing.csv")),
+        "--output",
+        s(&p(&dir, "o.npz")),
+    ]);
     assert!(err.contains("missing.csv") && err.contains("No such file"), "{err}");
     let nowhere = p(&dir, "no/such/dir/out.npz");
     let err = run_err(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&nowhere)]);
     assert!(err.contains("no/such/dir/out.npz"), "{err}");
     let bad_joint = p(&dir, "bad.toml");
-    std::fs::write(&bad_joint, "name = \"x\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [200, 10]\n").unwrap();
+    std::fs::write(
+        &bad_joint,
+        "name = \"x\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [200, 10]\n",
+    )
+    .unwrap();
     let err = run_err(&["check", s(&bad_joint)]);
     assert!(err.contains("line 5") && err.contains("swing.radii_deg") && err.contains("outside (0°, 180°)"), "{err}");
 }

@@ -35,14 +35,32 @@ fn gpu() -> &'static Gpu {
 fn run_classify(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<ClassifyRow> {
     let mut out = Vec::with_capacity(qs.len());
     gpu()
-        .classify(joint, [Ok(qs.to_vec())], |rows| Ok(out.extend_from_slice(rows)), options)
+        .classify(
+            joint,
+            [Ok(qs.to_vec())],
+            |rows| {
+                out.extend_from_slice(rows);
+                Ok(())
+            },
+            options,
+        )
         .expect("GPU classify");
     out
 }
 
 fn run_clamp(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<[f32; 4]> {
     let mut out = Vec::with_capacity(qs.len());
-    gpu().clamp(joint, [Ok(qs.to_vec())], |rows| Ok(out.extend_from_slice(rows)), options).expect("GPU clamp");
+    gpu()
+        .clamp(
+            joint,
+            [Ok(qs.to_vec())],
+            |rows| {
+                out.extend_from_slice(rows);
+                Ok(())
+            },
+            options,
+        )
+        .expect("GPU clamp");
     out
 }
 
@@ -83,7 +101,12 @@ impl Report {
 
     fn assert_clean(&self, what: &str) {
         println!("{what}: {self:?}");
-        assert!(self.failures.is_empty(), "{what}: {} failures, e.g.\n{}", self.failures.len(), self.failures.join("\n"));
+        assert!(
+            self.failures.is_empty(),
+            "{what}: {} failures, e.g.\n{}",
+            self.failures.len(),
+            self.failures.join("\n")
+        );
     }
 }
 
@@ -123,13 +146,18 @@ fn compare_row(joint: &Joint, q32: [f32; 4], row: &ClassifyRow, clamped: Option<
     }
     match margin_ok(c.swing_margin, g.swing_margin) {
         Some(d) => r.worst_swing = d,
-        None => r.fail(format!("{q:?}: swing margin {} on the GPU, {} in the reference", g.swing_margin, c.swing_margin)),
+        None => {
+            r.fail(format!("{q:?}: swing margin {} on the GPU, {} in the reference", g.swing_margin, c.swing_margin))
+        }
     }
     r.singular = c.singular as usize;
     if !c.singular {
         match margin_ok(c.twist_margin, g.twist_margin) {
             Some(d) => r.worst_twist = d,
-            None => r.fail(format!("{q:?}: twist margin {} on the GPU, {} in the reference", g.twist_margin, c.twist_margin)),
+            None => r.fail(format!(
+                "{q:?}: twist margin {} on the GPU, {} in the reference",
+                g.twist_margin, c.twist_margin
+            )),
         }
     }
     if let Some(out) = clamped {
@@ -138,7 +166,14 @@ fn compare_row(joint: &Joint, q32: [f32; 4], row: &ClassifyRow, clamped: Option<
     r
 }
 
-fn compare_clamp(joint: &Joint, q: [f64; 4], c: &swingtwist::Classification, reference: [f64; 4], gpu: [f64; 4], r: &mut Report) {
+fn compare_clamp(
+    joint: &Joint,
+    q: [f64; 4],
+    c: &swingtwist::Classification,
+    reference: [f64; 4],
+    gpu: [f64; 4],
+    r: &mut Report,
+) {
     if c.status == Status::InvalidInput {
         if !gpu.iter().all(|v| v.is_nan()) {
             r.fail(format!("{q:?}: invalid input clamped to {gpu:?}"));
@@ -199,7 +234,9 @@ fn models() -> Vec<(&'static str, Joint)> {
     let spherical = "[swing]\nshape = \"spherical-polygon\"\nvertices = [[0.9962, 0.0, 0.0872], [0.809, 0.5878, 0.0], [0.3043, 0.9366, 0.1736], [-0.2676, 0.8236, 0.5], [-0.5721, 0.4156, 0.7071], [-0.8192, 0.0, 0.5736], [-0.7602, -0.5523, 0.342], [-0.1986, -0.6113, 0.766], [0.2985, -0.9187, 0.2588], [0.7967, -0.5789, 0.1736]]\n";
     let mut out = Vec::new();
     for (p, param) in [("aa", "axis-angle"), ("eu", "euler-xy")] {
-        for (name, swing, twist) in [("ellipse", ellipse, constant), ("polygon", polygon, varying), ("spherical", spherical, constant)] {
+        for (name, swing, twist) in
+            [("ellipse", ellipse, constant), ("polygon", polygon, varying), ("spherical", spherical, constant)]
+        {
             let label: &'static str = Box::leak(format!("{name} {p}").into_boxed_str());
             out.push((label, joint(&format!("name = \"{label}\"\nparametrization = \"{param}\"\n{swing}{twist}"))));
         }
@@ -280,7 +317,8 @@ fn adversarial_orientations_agree_with_the_reference() {
         let mut twists = Vec::new();
         for _ in 0..20_000 {
             let q = rng.quat();
-            let base = j.parametrization.compose(swingtwist::SwingTwist { twist: 0.0, ..j.parametrization.decompose(q) });
+            let base =
+                j.parametrization.compose(swingtwist::SwingTwist { twist: 0.0, ..j.parametrization.decompose(q) });
             let range = j.twist.range_at(limb_direction(q));
             let mut taus = vec![std::f64::consts::PI - 1e-7, -std::f64::consts::PI + 1e-7, std::f64::consts::PI];
             if let Some(r) = range {
@@ -315,7 +353,13 @@ fn adversarial_orientations_agree_with_the_reference() {
                 scaled.push(q.map(|c| (-c * scale) as f32));
             }
         }
-        for bad in [[0.0; 4], [f32::NAN, 0.0, 0.0, 1.0], [0.0, f32::INFINITY, 0.0, 1.0], [0.0, 0.0, f32::NEG_INFINITY, 0.0], [f32::NAN; 4]] {
+        for bad in [
+            [0.0; 4],
+            [f32::NAN, 0.0, 0.0, 1.0],
+            [0.0, f32::INFINITY, 0.0, 1.0],
+            [0.0, 0.0, f32::NEG_INFINITY, 0.0],
+            [f32::NAN; 4],
+        ] {
             scaled.push(bad);
         }
         sets.push(("scales, ±q, NaN, infinities, zero", scaled));
@@ -340,8 +384,14 @@ fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
             let rows = run_classify(&j, v, RunOptions::default());
             for (a, b) in base.iter().zip(&rows) {
                 assert_eq!(a.status, b.status, "{name}");
-                assert!((a.swing_margin - b.swing_margin).abs() <= BAND as f32 || a.swing_margin == b.swing_margin, "{name}: {a:?} {b:?}");
-                assert!((a.twist_margin - b.twist_margin).abs() <= BAND as f32 || a.twist_margin == b.twist_margin, "{name}: {a:?} {b:?}");
+                assert!(
+                    (a.swing_margin - b.swing_margin).abs() <= BAND as f32 || a.swing_margin == b.swing_margin,
+                    "{name}: {a:?} {b:?}"
+                );
+                assert!(
+                    (a.twist_margin - b.twist_margin).abs() <= BAND as f32 || a.twist_margin == b.twist_margin,
+                    "{name}: {a:?} {b:?}"
+                );
             }
         }
     }

@@ -39,7 +39,12 @@ fn unknown_keys_are_rejected_with_their_line() {
 fn missing_and_mistyped_values() {
     expect_error("parametrization = \"axis-angle\"\n", "name", 1, "missing field");
     expect_error("name = \"t\"\n", "parametrization", 1, "missing field");
-    expect_error("name = \"t\"\nparametrization = \"axis-angel\"\n", "parametrization", 2, "\"axis-angle\" or \"euler-xy\"");
+    expect_error(
+        "name = \"t\"\nparametrization = \"axis-angel\"\n",
+        "parametrization",
+        2,
+        "\"axis-angle\" or \"euler-xy\"",
+    );
     expect_error(&swing("radii_deg = [80.0, 50.0]"), "shape", 3, "missing field");
     expect_error(&swing("shape = \"cone\""), "swing.shape", 4, "unknown swing shape");
     expect_error(&swing("shape = \"ellipse\"\nradii_deg = [80.0, \"x\"]"), "radii_deg", 5, "invalid type");
@@ -49,14 +54,24 @@ fn missing_and_mistyped_values() {
 #[test]
 fn shape_keys_must_match_the_shape() {
     expect_error(&swing("shape = \"ellipse\""), "swing.radii_deg", 4, "needs `radii_deg`");
-    expect_error(&swing("shape = \"ellipse\"\nradii_deg = [1, 1]\nvertices = [[1, 0, 0]]"), "swing.vertices", 6, "not used by shape");
+    expect_error(
+        &swing("shape = \"ellipse\"\nradii_deg = [1, 1]\nvertices = [[1, 0, 0]]"),
+        "swing.vertices",
+        6,
+        "not used by shape",
+    );
     expect_error(&swing("shape = \"polygon\"\nvertices = [[1, 0, 0]]"), "swing.vertices", 5, "not used by shape");
 }
 
 #[test]
 fn ellipse_radii_out_of_range() {
     for bad in ["[0.0, 50.0]", "[80.0, 180.0]", "[-5.0, 50.0]", "[80.0, 190.0]"] {
-        expect_error(&swing(&format!("shape = \"ellipse\"\nradii_deg = {bad}")), "swing.radii_deg", 5, "outside (0°, 180°)");
+        expect_error(
+            &swing(&format!("shape = \"ellipse\"\nradii_deg = {bad}")),
+            "swing.radii_deg",
+            5,
+            "outside (0°, 180°)",
+        );
     }
     expect_error(&swing("shape = \"ellipse\"\nradii_deg = [80.0]"), "swing.radii_deg", 5, "expected 2 numbers");
     expect_error(&swing("shape = \"ellipse\"\nradii_deg = [80.0, inf]"), "swing.radii_deg", 5, "not a finite number");
@@ -103,7 +118,9 @@ fn bad_twist_ranges() {
     expect_error(&twist(""), "twist", 3, "empty");
     expect_error(&twist("min_deg = nan\nmax_deg = 3"), "twist.min_deg", 4, "not a finite number");
     expect_error(
-        &format!("{HEAD}[twist]\nmin_deg = 1\nmax_deg = 2\n[[twist.samples]]\nswing_deg = [0, 0]\nmin_deg = 1\nmax_deg = 2\n"),
+        &format!(
+            "{HEAD}[twist]\nmin_deg = 1\nmax_deg = 2\n[[twist.samples]]\nswing_deg = [0, 0]\nmin_deg = 1\nmax_deg = 2\n"
+        ),
         "twist.samples",
         6,
         "not both",

@@ -118,7 +118,8 @@ fn concave_parameter_polygon_excludes_its_notch() {
 
 #[test]
 fn spherical_triangle_octant_and_its_complement() {
-    let octant = swing_only("axis-angle", "shape = \"spherical-polygon\"\nvertices = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]");
+    let octant =
+        swing_only("axis-angle", "shape = \"spherical-polygon\"\nvertices = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]");
     let d = DVec3::ONE.normalize();
     let q = glam::DQuat::from_rotation_arc(DVec3::Z, d).to_array();
     let to_edge = (1.0 / 3f64.sqrt()).asin();
@@ -127,7 +128,8 @@ fn spherical_triangle_octant_and_its_complement() {
     assert_close!(c.swing_margin, to_edge, 1e-12);
     assert_close!(octant.swing_area(), FRAC_PI_2, 1e-12);
 
-    let complement = swing_only("axis-angle", "shape = \"spherical-polygon\"\nvertices = [[0, 0, 1], [0, 1, 0], [1, 0, 0]]");
+    let complement =
+        swing_only("axis-angle", "shape = \"spherical-polygon\"\nvertices = [[0, 0, 1], [0, 1, 0], [1, 0, 0]]");
     let c = complement.classify(q);
     assert_eq!(c.status, Status::SwingOut);
     assert_close!(c.swing_margin, -to_edge, 1e-12);
@@ -146,7 +148,10 @@ fn spherical_polygon_sides_of_edges_and_vertices() {
     let c = 30f64.to_radians().cos();
     let j = swing_only(
         "axis-angle",
-        &format!("shape = \"spherical-polygon\"\nvertices = [[{s}, {s}, {c}], [{m}, {s}, {c}], [{m}, {m}, {c}], [{s}, {m}, {c}]]", m = -s),
+        &format!(
+            "shape = \"spherical-polygon\"\nvertices = [[{s}, {s}, {c}], [{m}, {s}, {c}], [{m}, {m}, {c}], [{s}, {m}, {c}]]",
+            m = -s
+        ),
     );
     // Polar angle of an edge's midpoint (0, −s, c)/|…|, where the meridian meets the edge
     // at right angles.
@@ -241,7 +246,8 @@ fn both_out_invalid_input_and_scale() {
     let j = common::preset("shoulder");
     let q = (glam::DQuat::from_array(rot(DVec3::X, 100.0)) * glam::DQuat::from_rotation_z(1.5)).to_array();
     assert_eq!(j.classify(q).status, Status::BothOut);
-    for bad in [[0.0; 4], [f64::NAN, 0.0, 0.0, 1.0], [0.0, f64::INFINITY, 0.0, 1.0], [0.0, 0.0, f64::NEG_INFINITY, 0.0]] {
+    for bad in [[0.0; 4], [f64::NAN, 0.0, 0.0, 1.0], [0.0, f64::INFINITY, 0.0, 1.0], [0.0, 0.0, f64::NEG_INFINITY, 0.0]]
+    {
         let c = j.classify(bad);
         assert_eq!(c.status, Status::InvalidInput, "{bad:?}");
         assert!(c.swing_margin.is_nan() && c.twist_margin.is_nan());

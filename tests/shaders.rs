@@ -36,7 +36,11 @@ fn shared_code_is_included_once_per_stage() {
 fn wgsl_layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
     let mut layouter = naga::proc::Layouter::default();
     layouter.update(module.to_ctx()).unwrap();
-    let (handle, ty) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).unwrap_or_else(|| panic!("no struct {name}"));
+    let (handle, ty) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no struct {name}"));
     let naga::TypeInner::Struct { members, .. } = &ty.inner else { panic!("{name} is not a struct") };
     let members = members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect();
     (members, layouter[handle].size)
@@ -57,7 +61,10 @@ fn rust_and_wgsl_layouts_agree() {
         assert_eq!(wgsl_layout(m, "SwingVertex"), rust_layout!(SwingVertex, point, normal));
         assert_eq!(wgsl_layout(m, "TwistSample"), rust_layout!(TwistSample, direction, range));
     }
-    assert_eq!(wgsl_layout(&classify, "ClassifyRow"), rust_layout!(ClassifyRow, status, singular, swing_margin, twist_margin));
+    assert_eq!(
+        wgsl_layout(&classify, "ClassifyRow"),
+        rust_layout!(ClassifyRow, status, singular, swing_margin, twist_margin)
+    );
 }
 
 #[test]

@@ -119,7 +119,11 @@ fn decomposition_is_the_same_for_q_and_minus_q() {
             // they compose to is defined, and that is checked by the round trip.
             if param.singularity_distance(d) > 1e-6 {
                 // α is an angle (±π are one); sx is not.
-                let first = if param == Parametrization::EulerXy { wrap_angle(a.swing[0] - b.swing[0]) } else { a.swing[0] - b.swing[0] };
+                let first = if param == Parametrization::EulerXy {
+                    wrap_angle(a.swing[0] - b.swing[0])
+                } else {
+                    a.swing[0] - b.swing[0]
+                };
                 assert_close!(first, 0.0, 1e-12, "{param:?} {q:?}");
                 assert_close!(a.swing[1], b.swing[1], 1e-12, "{param:?} {q:?}");
                 assert_close!(wrap_angle(a.twist - b.twist), 0.0, 1e-12, "{param:?} {q:?}");

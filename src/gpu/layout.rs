@@ -105,7 +105,10 @@ impl JointData {
             }
             SwingLimit::Polygon(p) => {
                 limits.kind[1] = 2;
-                vertices = p.vertices().map(|v| SwingVertex { point: vec4([v[0], v[1], 0.0], 0.0), normal: [0.0; 4] }).collect();
+                vertices = p
+                    .vertices()
+                    .map(|v| SwingVertex { point: vec4([v[0], v[1], 0.0], 0.0), normal: [0.0; 4] })
+                    .collect();
             }
             SwingLimit::SphericalPolygon(p) => {
                 limits.kind[1] = 3;

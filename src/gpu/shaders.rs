@@ -18,17 +18,13 @@ const SHARED: &[(&str, &str)] = &[
 ];
 
 /// The pipeline stages: one compute entry point `main` each.
-pub const STAGES: &[(&str, &str)] = &[
-    ("classify", include_str!("../../shaders/classify.wgsl")),
-    ("clamp", include_str!("../../shaders/clamp.wgsl")),
-];
+pub const STAGES: &[(&str, &str)] =
+    &[("classify", include_str!("../../shaders/classify.wgsl")), ("clamp", include_str!("../../shaders/clamp.wgsl"))];
 
 /// The assembled WGSL of a stage.
 pub fn assemble(stage: &str) -> Result<String> {
-    let (_, source) = STAGES
-        .iter()
-        .find(|s| s.0 == stage)
-        .ok_or_else(|| Error::Gpu(format!("no shader stage named `{stage}`")))?;
+    let (_, source) =
+        STAGES.iter().find(|s| s.0 == stage).ok_or_else(|| Error::Gpu(format!("no shader stage named `{stage}`")))?;
     let mut out = String::new();
     let mut included = Vec::new();
     include(stage, source, &mut out, &mut included)?;

@@ -57,8 +57,10 @@ impl OrientationReader {
             let expected = header.rows.checked_mul(4 * header.dtype.size()).map(|b| b as u64);
             if expected != Some(data) {
                 let claimed = expected.map_or("more than can be addressed".to_string(), |b| format!("{b} bytes"));
-                let message =
-                    format!("the header claims {} rows ({claimed}) but the file holds {data} bytes of data", header.rows);
+                let message = format!(
+                    "the header claims {} rows ({claimed}) but the file holds {data} bytes of data",
+                    header.rows
+                );
                 return Err(input_error(path, ("data".into(), message)));
             }
             file.seek(SeekFrom::Start(header.data_offset as u64)).map_err(io_error)?;
@@ -83,7 +85,9 @@ impl OrientationReader {
         // The header's length sits in bytes 8..10 (format 1) or 8..12 (formats 2, 3).
         let header_len = match bytes.get(6) {
             Some(1) if bytes.len() >= 10 => u16::from_le_bytes([bytes[8], bytes[9]]) as u64 + 10,
-            Some(2 | 3) if bytes.len() >= 12 => u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as u64 + 12,
+            Some(2 | 3) if bytes.len() >= 12 => {
+                u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as u64 + 12
+            }
             _ => 0,
         };
         let missing = header_len.saturating_sub(bytes.len() as u64);

@@ -88,7 +88,11 @@ pub fn parse_orientation_header(bytes: &[u8]) -> Result<OrientationHeader, (Stri
             format!("truncated: the header claims {header_len} bytes but the file has {}", bytes.len() - start),
         );
     };
-    let text = if utf8 { std::str::from_utf8(raw).ok() } else { raw.is_ascii().then(|| std::str::from_utf8(raw).ok()).flatten() };
+    let text = if utf8 {
+        std::str::from_utf8(raw).ok()
+    } else {
+        raw.is_ascii().then(|| std::str::from_utf8(raw).ok()).flatten()
+    };
     let Some(text) = text else { return err("header", "the header is not valid text".into()) };
     let dict = parse_dict(text).map_err(|m| ("header".to_string(), format!("{m} in {:?}", text.trim_end())))?;
     let get = |key: &str| dict.iter().find(|(k, _)| k == key).map(|(_, v)| v);

@@ -115,7 +115,14 @@ impl<F: Fn(f64) -> [f64; 2]> ParamCurve<F> {
 
     /// Golden-section search for the minimum over [lo, hi]; returns the better of it and
     /// `best`, and stops early once the bracket provably holds nothing better than `best`.
-    fn golden_section(&self, param: Parametrization, d: DVec3, mut lo: f64, mut hi: f64, best: ChordSearch) -> ChordSearch {
+    fn golden_section(
+        &self,
+        param: Parametrization,
+        d: DVec3,
+        mut lo: f64,
+        mut hi: f64,
+        best: ChordSearch,
+    ) -> ChordSearch {
         const INV_PHI: f64 = 0.618_033_988_749_894_9;
         let mut x1 = hi - INV_PHI * (hi - lo);
         let mut x2 = lo + INV_PHI * (hi - lo);

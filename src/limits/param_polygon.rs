@@ -98,9 +98,7 @@ impl ParamPolygon {
 
     /// The boundary point nearest to the unit limb direction `d`.
     pub fn nearest_boundary(&self, param: Parametrization, d: DVec3) -> BoundaryPoint {
-        self.edges()
-            .fold(ChordSearch::START, |best, (a, b)| Self::edge_curve(a, b).search(param, d, best))
-            .finish(d)
+        self.edges().fold(ChordSearch::START, |best, (a, b)| Self::edge_curve(a, b).search(param, d, best)).finish(d)
     }
 
     /// Area of the allowed region of limb directions, steradians.

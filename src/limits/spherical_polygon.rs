@@ -167,12 +167,10 @@ impl SphericalPolygon {
     fn nearest_on_edge(&self, i: usize, d: DVec3) -> (BoundaryPoint, Feature) {
         let (a, b, normal) = self.arc(i);
         let foot = d - normal * normal.dot(d);
-        if foot.length() > 1e-300 {
-            if on_arc(a, b, normal, foot.normalize()) {
-                // The angle to the great circle, well-conditioned even where d is near its pole.
-                let distance = normal.dot(d).abs().atan2(foot.length());
-                return (BoundaryPoint { distance, point: foot.normalize() }, Feature::Edge(i));
-            }
+        if foot.length() > 1e-300 && on_arc(a, b, normal, foot.normalize()) {
+            // The angle to the great circle, well-conditioned even where d is near its pole.
+            let distance = normal.dot(d).abs().atan2(foot.length());
+            return (BoundaryPoint { distance, point: foot.normalize() }, Feature::Edge(i));
         }
         let to_a = BoundaryPoint { distance: great_circle_angle(d, a), point: a };
         let to_b = BoundaryPoint { distance: great_circle_angle(d, b), point: b };
