@@ -108,6 +108,24 @@ impl Evaluator {
     }
 }
 
+impl Evaluator {
+    /// Samples `range` of the stream (`sampler`, `seed`) and tallies statuses against `joint`;
+    /// `progress` hears of sample counts as they are done.
+    pub fn volume(
+        &self,
+        joint: &Joint,
+        sampler: crate::sampling::Sampler,
+        seed: u64,
+        range: std::ops::Range<u64>,
+        progress: impl Fn(u64) + Sync,
+    ) -> Result<crate::gpu::Tallies> {
+        match &self.gpu {
+            Some(gpu) => gpu.volume(joint, sampler, seed, range, progress),
+            None => Ok(crate::volume::tally_cpu(joint, sampler, seed, range, progress)),
+        }
+    }
+}
+
 /// An operation as both devices do it: the GPU stage and output element, and the CPU twin.
 trait Op {
     const STAGE: Stage;

@@ -57,7 +57,9 @@ pub mod joint;
 mod joint_file;
 pub mod limits;
 pub mod presets;
+pub mod sampling;
 pub mod swing_twist;
+pub mod volume;
 
 pub use error::{Error, Result};
 

@@ -11,6 +11,8 @@ use std::time::Instant;
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::io::{ClassificationWriter, OrientationReader, QuatWriter, SourceFormat, npy::Dtype};
 use swingtwist::limits::{SwingLimit, TwistLimit};
+use swingtwist::sampling::Sampler;
+use swingtwist::volume::VolumeCounts;
 use swingtwist::{Classification, Joint, Status};
 
 #[derive(Parser)]
@@ -54,6 +56,33 @@ enum Command {
         #[arg(long)]
         adapter: Option<String>,
     },
+    /// Sample SO(3) in the shader and report the fraction and volume a joint allows (JSON).
+    Volume {
+        /// A joint file (TOML) or preset name.
+        #[arg(long, default_value = "shoulder")]
+        joint: String,
+        /// Samples in the whole stream (all shards together).
+        #[arg(long, default_value_t = 10_000_000)]
+        samples: u64,
+        /// Haar-random samples; randomized quasi-Monte Carlo (Owen-scrambled Sobol, 8
+        /// randomizations); or a deterministic grid (Fibonacci directions × twists).
+        #[arg(long, value_enum, default_value_t = SamplerArg::Random)]
+        sampler: SamplerArg,
+        /// The stream's seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Run only shard K of N (K from 1 to N): a fixed slice of the stream, for `merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
+    /// Combine the JSON results of `volume` shards of one stream, exactly.
+    Merge {
+        /// The shards' JSON outputs.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
     /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
     Clamp {
         #[command(flatten)]
@@ -73,6 +102,13 @@ struct BatchArgs {
     /// Quaternions [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
     #[arg(long)]
     input: PathBuf,
+    #[command(flatten)]
+    device: DeviceArgs,
+}
+
+/// Where a batch runs.
+#[derive(clap::Args)]
+struct DeviceArgs {
     /// Where to run: a GPU adapter when one can be created (else the CPU, said on stderr),
     /// the GPU (an error when there is none), or the CPU's f64 reference.
     #[arg(long, value_enum, default_value_t = DeviceArg::Auto)]
@@ -80,6 +116,13 @@ struct BatchArgs {
     /// Pick the GPU adapter whose name contains this (case-insensitive), e.g. llvmpipe.
     #[arg(long)]
     adapter: Option<String>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SamplerArg {
+    Random,
+    Qmc,
+    Grid,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -109,6 +152,10 @@ fn run(cli: Cli) -> Result<()> {
         Command::Classify { batch, output } => classify(&batch, &output),
         Command::Clamp { batch, output } => clamp(&batch, &output),
         Command::Bench { quick, json, adapter } => bench::run(quick, json, adapter.as_deref()),
+        Command::Volume { joint, samples, sampler, seed, shard, device } => {
+            volume(&joint, samples, sampler, seed, shard.as_deref(), &device)
+        }
+        Command::Merge { files } => merge(&files),
     }
 }
 
@@ -167,13 +214,13 @@ impl Progress {
     }
 }
 
-fn evaluator(batch: &BatchArgs) -> Result<Evaluator> {
-    let device = match batch.device {
+fn evaluator(args: &DeviceArgs) -> Result<Evaluator> {
+    let device = match args.device {
         DeviceArg::Auto => Device::Auto,
         DeviceArg::Gpu => Device::Gpu,
         DeviceArg::Cpu => Device::Cpu,
     };
-    let evaluator = Evaluator::new(device, batch.adapter.as_deref())?;
+    let evaluator = Evaluator::new(device, args.adapter.as_deref())?;
     if let Some(reason) = evaluator.fallback_reason() {
         eprintln!("swingtwist: no GPU ({reason}); running on the CPU");
     }
@@ -214,7 +261,7 @@ fn classify(batch: &BatchArgs, output: &Path) -> Result<()> {
     }
     let joint = Joint::load(&batch.joint)?;
     let rows = OrientationReader::open(&batch.input)?.rows();
-    let evaluator = evaluator(batch)?;
+    let evaluator = evaluator(&batch.device)?;
     let mut writer = ClassificationWriter::create(output, rows)?;
     let counts = count_statuses(&evaluator, &joint, &batch.input, "classify", |chunk| writer.write(chunk))?;
     writer.commit()?;
@@ -230,7 +277,7 @@ fn clamp(batch: &BatchArgs, output: &Path) -> Result<()> {
     }
     let joint = Joint::load(&batch.joint)?;
     let mut reader = OrientationReader::open(&batch.input)?;
-    let evaluator = evaluator(batch)?;
+    let evaluator = evaluator(&batch.device)?;
     let mut writer = match (ext.as_str(), reader.format()) {
         ("csv", _) => QuatWriter::csv(output)?,
         (_, SourceFormat::Npy(dtype)) => QuatWriter::npy(output, dtype, reader.rows())?,
@@ -245,6 +292,84 @@ fn clamp(batch: &BatchArgs, output: &Path) -> Result<()> {
     })?;
     writer.commit()?;
     print_summary(counts.json(), &joint, &evaluator, started);
+    Ok(())
+}
+
+fn parse_shard(shard: &str) -> Result<(u64, u64)> {
+    let parsed = shard.split_once('/').and_then(|(k, n)| Some((k.trim().parse().ok()?, n.trim().parse().ok()?)));
+    match parsed {
+        Some((k, n)) if n >= 1 && (1..=n).contains(&k) => Ok((k, n)),
+        _ => bail!("--shard {shard}: give K/N with 1 <= K <= N, e.g. 3/8"),
+    }
+}
+
+fn volume(joint: &str, samples: u64, sampler: SamplerArg, seed: u64, shard: Option<&str>, device: &DeviceArgs) -> Result<()> {
+    let started = Instant::now();
+    let joint = Joint::load(joint)?;
+    let (k, n) = shard.map(parse_shard).transpose()?.unwrap_or((1, 1));
+    let sampler = match sampler {
+        SamplerArg::Random => Sampler::Random,
+        SamplerArg::Qmc => Sampler::Qmc,
+        SamplerArg::Grid => Sampler::grid(samples)
+            .ok_or_else(|| anyhow::anyhow!("--samples {samples}: a grid has at most 4294967295 points"))?,
+    };
+    // A grid has its own size, near the one asked for.
+    let samples = match sampler {
+        Sampler::Grid { twists, directions } => twists as u64 * directions as u64,
+        _ => samples,
+    };
+    let range = swingtwist::sampling::shard_range(samples, k, n);
+    let evaluator = evaluator(device)?;
+    let total = range.end - range.start;
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let show = std::io::stderr().is_terminal() && total >= 1 << 24;
+    let tallies = evaluator.volume(&joint, sampler, seed, range.clone(), |step| {
+        let before = done.fetch_add(step, std::sync::atomic::Ordering::Relaxed);
+        let percent = |d: u64| d * 100 / total.max(1);
+        if show && percent(before) != percent(before + step) {
+            eprint!("\rvolume: {}%", percent(before + step));
+        }
+    })?;
+    if show {
+        eprintln!();
+    }
+    let counts = VolumeCounts {
+        joint: joint.name.clone(),
+        fingerprint: swingtwist::volume::fingerprint(&joint),
+        sampler,
+        seed,
+        stream_samples: samples,
+        ranges: vec![range],
+        tallies,
+    };
+    let elapsed = started.elapsed().as_secs_f64();
+    let mut summary = counts.summary();
+    summary["shard"] = json!(format!("{k}/{n}"));
+    summary["elapsed_s"] = json!(elapsed);
+    summary["samples_per_s"] = json!(total as f64 / elapsed);
+    summary["device"] = json!(evaluator.device_name());
+    summary["adapter"] = json!(evaluator.adapter_name());
+    println!("{summary}");
+    Ok(())
+}
+
+fn merge(files: &[PathBuf]) -> Result<()> {
+    let mut merged: Option<VolumeCounts> = None;
+    for file in files {
+        let text = std::fs::read_to_string(file).map_err(|e| swingtwist::Error::Io { path: file.clone(), source: e })?;
+        let value: Value = serde_json::from_str(text.trim())
+            .map_err(|e| anyhow::anyhow!("{}: not JSON ({e}); give the output of `swingtwist volume`", file.display()))?;
+        let counts = VolumeCounts::from_summary(&value, &file.display().to_string())?;
+        merged = Some(match merged {
+            None => counts,
+            Some(m) => m.merge(counts).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?,
+        });
+    }
+    let merged = merged.expect("clap requires at least one file");
+    let mut summary = merged.summary();
+    let covered: u64 = merged.ranges.iter().map(|r| r.end - r.start).sum();
+    summary["complete"] = json!(covered == merged.stream_samples);
+    println!("{summary}");
     Ok(())
 }
 

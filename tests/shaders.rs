@@ -2,7 +2,7 @@
 //! layouts of the shared structs match naga's reflection of the WGSL.
 
 use std::mem::{offset_of, size_of};
-use swingtwist::gpu::layout::{ClassifyRow, JointLimits, SwingVertex, TwistSample};
+use swingtwist::gpu::layout::{ClassifyRow, JointLimits, StreamParams, SwingVertex, TwistSample};
 use swingtwist::gpu::shaders::{STAGES, assemble};
 
 fn module(stage: &str) -> naga::Module {
@@ -25,9 +25,11 @@ fn every_stage_assembles_and_validates() {
 fn shared_code_is_included_once_per_stage() {
     for (stage, _) in STAGES {
         let source = assemble(stage).unwrap();
-        for shared in ["quat", "swing_twist", "joint", "evaluate"] {
-            assert_eq!(source.matches(&format!("// ---- {shared}.wgsl\n")).count(), 1, "{stage} includes {shared}");
+        for shared in ["math", "quat", "swing_twist", "joint", "mapped_curve", "spherical_polygon", "twist", "evaluate", "sampling"] {
+            let times = source.matches(&format!("// ---- {shared}.wgsl\n")).count();
+            assert!(times <= 1, "{stage} includes {shared} {times} times");
         }
+        assert_eq!(source.matches("// ---- swing_twist.wgsl\n").count(), 1, "{stage}");
         assert!(!source.contains("#import"));
     }
 }

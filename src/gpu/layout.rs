@@ -71,6 +71,16 @@ impl ClassifyRow {
     }
 }
 
+/// `StreamParams` (uniform): which part of which sample stream a dispatch draws.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct StreamParams {
+    /// First sample index (low, high word), seed (low, high word).
+    pub first: [u32; 4],
+    /// Samples in this dispatch, sampler code, grid twists per direction, grid directions.
+    pub counts: [u32; 4],
+}
+
 /// A joint's limits as the shaders read them. Storage arrays hold at least one element, as
 /// bindings must not be empty.
 #[derive(Clone, Debug, PartialEq)]

@@ -30,16 +30,27 @@ pub enum Stage {
     Classify,
     /// The clamped orientation.
     Clamp,
+    /// Sample, classify and tally in the shader.
+    Volume,
+    /// Write sample quaternions (for checking the streams).
+    Sample,
 }
 
 impl Stage {
+    const ALL: [Stage; 4] = [Stage::Classify, Stage::Clamp, Stage::Volume, Stage::Sample];
+
     fn name(self) -> &'static str {
         match self {
             Stage::Classify => "classify",
             Stage::Clamp => "clamp",
+            Stage::Volume => "volume",
+            Stage::Sample => "sample",
         }
     }
 }
+
+/// Status tallies of a volume run: `[randomization][status]` (random sampling uses row 0).
+pub type Tallies = [[u64; 5]; crate::sampling::QMC_RANDOMIZATIONS as usize];
 
 /// Time spent in each phase of a run, seconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -62,8 +73,8 @@ pub struct Gpu {
     info: wgpu::AdapterInfo,
     max_binding: u64,
     max_workgroups: u32,
-    classify: wgpu::ComputePipeline,
-    clamp: wgpu::ComputePipeline,
+    /// Each stage's pipeline, built on first use and kept for the run.
+    pipelines: [std::sync::OnceLock<wgpu::ComputePipeline>; 4],
 }
 
 fn gpu_error(message: impl Into<String>) -> Error {
@@ -112,34 +123,39 @@ impl Gpu {
             ..Default::default()
         }))
         .map_err(|e| gpu_error(format!("adapter {}: no device: {e}", info.name)))?;
-        let pipeline = |stage: Stage| -> Result<wgpu::ComputePipeline> {
-            let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(stage.name()),
-                source: wgpu::ShaderSource::Wgsl(shaders::assemble(stage.name())?.into()),
-            });
-            let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(stage.name()),
-                layout: None,
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                cache: None,
-            });
-            match pollster::block_on(scope.pop()) {
-                Some(e) => Err(gpu_error(format!("the {} stage failed to build: {e}", stage.name()))),
-                None => Ok(pipeline),
-            }
-        };
         Ok(Gpu {
-            classify: pipeline(Stage::Classify)?,
-            clamp: pipeline(Stage::Clamp)?,
+            pipelines: Default::default(),
             max_binding: limits.max_storage_buffer_binding_size,
             max_workgroups: limits.max_compute_workgroups_per_dimension,
             device,
             queue,
             info,
         })
+    }
+
+    /// A stage's pipeline, compiled the first time it is asked for.
+    fn pipeline(&self, stage: Stage) -> Result<&wgpu::ComputePipeline> {
+        let slot = &self.pipelines[Stage::ALL.iter().position(|s| *s == stage).expect("every stage is listed")];
+        if let Some(pipeline) = slot.get() {
+            return Ok(pipeline);
+        }
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(stage.name()),
+            source: wgpu::ShaderSource::Wgsl(shaders::assemble(stage.name())?.into()),
+        });
+        let pipeline = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(stage.name()),
+            layout: None,
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(gpu_error(format!("the {} stage failed to build: {e}", stage.name())));
+        }
+        Ok(slot.get_or_init(|| pipeline))
     }
 
     /// The adapter's name, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
@@ -185,10 +201,7 @@ impl Gpu {
         mut sink: impl FnMut(&[Out]) -> Result<()>,
         options: RunOptions,
     ) -> Result<Timings> {
-        let pipeline = match stage {
-            Stage::Classify => &self.classify,
-            Stage::Clamp => &self.clamp,
-        };
+        let pipeline = self.pipeline(stage)?;
         let max_rows = options.chunk_rows.unwrap_or(DEFAULT_CHUNK_ROWS).min(self.max_chunk_rows()).max(1);
         let data = JointData::new(joint);
         let storage = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
@@ -285,6 +298,139 @@ impl Gpu {
         slot.readback.unmap();
         timings.readback_s += started.elapsed().as_secs_f64();
         result
+    }
+
+    /// Samples `range` of the stream (`sampler`, `seed`), classifies every sample against
+    /// `joint` and tallies statuses, all in the shader; `progress` hears of each dispatch's
+    /// sample count.
+    pub fn volume(
+        &self,
+        joint: &Joint,
+        sampler: crate::sampling::Sampler,
+        seed: u64,
+        range: std::ops::Range<u64>,
+        mut progress: impl FnMut(u64),
+    ) -> Result<Tallies> {
+        let pipeline = self.pipeline(Stage::Volume)?;
+        let data = JointData::new(joint);
+        let init = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
+            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
+        let limits = init("limits", bytemuck::bytes_of(&data.limits), wgpu::BufferUsages::UNIFORM);
+        let vertices = init("swing vertices", bytemuck::cast_slice(&data.vertices), wgpu::BufferUsages::STORAGE);
+        let samples = init("twist samples", bytemuck::cast_slice(&data.samples), wgpu::BufferUsages::STORAGE);
+        let params = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("stream"),
+            size: std::mem::size_of::<layout::StreamParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let tally_bytes = 64 * 4;
+        let tallies = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("tallies"),
+            size: tally_bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let layout = pipeline.get_bind_group_layout(0);
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("volume"),
+            layout: &layout,
+            entries: &[
+                entry(0, &limits, None),
+                entry(1, &vertices, None),
+                entry(2, &samples, None),
+                entry(3, &params, None),
+                entry(4, &tallies, None),
+            ],
+        });
+        let per_dispatch = self.max_workgroups as u64 * WORKGROUP_SIZE as u64;
+        let mut total: Tallies = Default::default();
+        let mut first = range.start;
+        while first < range.end {
+            let n = (range.end - first).min(per_dispatch);
+            let stream = layout::StreamParams {
+                first: [first as u32, (first >> 32) as u32, seed as u32, (seed >> 32) as u32],
+                counts: [n as u32, sampler.code(), sampler.grid_shape().0, sampler.grid_shape().1],
+            };
+            self.queue.write_buffer(&params, 0, bytemuck::bytes_of(&stream));
+            let words: Vec<u32> =
+                self.dispatch_and_read(pipeline, &bind_group, (n as u32).div_ceil(WORKGROUP_SIZE), &tallies, tally_bytes)?;
+            for (r, row) in total.iter_mut().enumerate() {
+                for (status, count) in row.iter_mut().enumerate() {
+                    *count += words[8 * r + status] as u64;
+                }
+            }
+            progress(n);
+            first += n;
+        }
+        Ok(total)
+    }
+
+    /// The quaternions of samples `first..first + n` of a stream, as the shaders draw them.
+    pub fn samples(&self, sampler: crate::sampling::Sampler, seed: u64, first: u64, n: u32) -> Result<Vec<[f32; 4]>> {
+        let pipeline = self.pipeline(Stage::Sample)?;
+        let stream = layout::StreamParams {
+            first: [first as u32, (first >> 32) as u32, seed as u32, (seed >> 32) as u32],
+            counts: [n, sampler.code(), sampler.grid_shape().0, sampler.grid_shape().1],
+        };
+        let params = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("stream"),
+            contents: bytemuck::bytes_of(&stream),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let bytes = (n.max(1) as u64) * 16;
+        let out = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("samples"),
+            size: bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let layout = pipeline.get_bind_group_layout(0);
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sample"),
+            layout: &layout,
+            entries: &[entry(0, &params, None), entry(1, &out, None)],
+        });
+        let mut q: Vec<[f32; 4]> = self.dispatch_and_read(pipeline, &bind_group, n.div_ceil(WORKGROUP_SIZE), &out, bytes)?;
+        q.truncate(n as usize);
+        Ok(q)
+    }
+
+    /// Clears `output`, dispatches, and reads `bytes` of `output` back.
+    fn dispatch_and_read<T: Pod>(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        bind_group: &wgpu::BindGroup,
+        workgroups: u32,
+        output: &wgpu::Buffer,
+        bytes: u64,
+    ) -> Result<Vec<T>> {
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        encoder.clear_buffer(output, 0, None);
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, bind_group, &[]);
+            pass.dispatch_workgroups(workgroups, 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(output, 0, &readback, 0, bytes);
+        let submission = self.queue.submit([encoder.finish()]);
+        let (sender, receiver) = mpsc::channel();
+        readback.slice(..).map_async(wgpu::MapMode::Read, move |r| drop(sender.send(r)));
+        self.wait(submission)?;
+        receiver
+            .recv_timeout(CHUNK_TIMEOUT)
+            .map_err(|_| gpu_error("the readback buffer was never mapped (device lost?)"))?
+            .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
+        let view = readback.slice(..).get_mapped_range().map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
+        Ok(bytemuck::cast_slice(&view).to_vec())
     }
 
     fn wait(&self, submission: wgpu::SubmissionIndex) -> Result<()> {

@@ -15,11 +15,17 @@ const SHARED: &[(&str, &str)] = &[
     ("spherical_polygon", include_str!("../../shaders/shared/spherical_polygon.wgsl")),
     ("twist", include_str!("../../shaders/shared/twist.wgsl")),
     ("evaluate", include_str!("../../shaders/shared/evaluate.wgsl")),
+    ("sampling", include_str!("../../shaders/shared/sampling.wgsl")),
 ];
 
 /// The pipeline stages: one compute entry point `main` each.
 pub const STAGES: &[(&str, &str)] =
-    &[("classify", include_str!("../../shaders/classify.wgsl")), ("clamp", include_str!("../../shaders/clamp.wgsl"))];
+    &[
+        ("classify", include_str!("../../shaders/classify.wgsl")),
+        ("clamp", include_str!("../../shaders/clamp.wgsl")),
+        ("volume", include_str!("../../shaders/volume.wgsl")),
+        ("sample", include_str!("../../shaders/sample.wgsl")),
+    ];
 
 /// The assembled WGSL of a stage.
 pub fn assemble(stage: &str) -> Result<String> {

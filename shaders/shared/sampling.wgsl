@@ -1,0 +1,133 @@
+// Sample streams of SO(3); the twin of src/sampling.rs. Sample i of seed s is a pure function
+// of (s, i), both 64-bit, given as (low, high) word pairs.
+#import swing_twist
+
+// The stream a dispatch draws from; laid out as StreamParams in src/gpu/layout.rs.
+struct StreamParams {
+    // first sample index (low, high), seed (low, high)
+    first: vec4<u32>,
+    // samples in this dispatch, sampler, grid twists per direction, grid directions
+    counts: vec4<u32>,
+}
+
+const SAMPLER_RANDOM: u32 = 0u;
+const SAMPLER_QMC: u32 = 1u;
+const SAMPLER_GRID: u32 = 2u;
+// 2³²/φ: the golden angle's turn fraction in 32-bit fixed point.
+const GOLDEN_TURN: u32 = 2654435769u;
+const QMC_RANDOMIZATIONS: u32 = 8u;
+
+// A pcg4d-style hash (Jarzynski & Olano 2020): four words in, four well-mixed words out.
+fn hash4(v_in: vec4<u32>) -> vec4<u32> {
+    var v = v_in * 1664525u + 1013904223u;
+    v.x += v.y * v.w;
+    v.y += v.z * v.x;
+    v.z += v.x * v.y;
+    v.w += v.y * v.z;
+    v = v ^ (v >> vec4<u32>(16u));
+    v.x += v.y * v.w;
+    v.y += v.z * v.x;
+    v.z += v.x * v.y;
+    v.w += v.y * v.z;
+    return v;
+}
+
+// A word's top 24 bits as a number in (0, 1), centred in its cell.
+fn unit_interval(w: u32) -> f32 {
+    return (f32(w >> 8u) + 0.5) * (1.0 / 16777216.0);
+}
+
+// Shoemake: uniform (u1, u2, u3) in the unit cube to a Haar-uniform quaternion.
+fn shoemake(u: vec3<f32>) -> vec4<f32> {
+    let a = sqrt(1.0 - u.x);
+    let b = sqrt(u.x);
+    let t2 = TAU * u.y;
+    let t3 = TAU * u.z;
+    return vec4<f32>(a * sin(t2), a * cos(t2), b * sin(t3), b * cos(t3));
+}
+
+// Point j of the Sobol sequence in dimension `dim` (0, 1, 2), 32-bit fixed point. Direction
+// numbers: dimension 0 is van der Corput; 1 is x + 1 (m = 1); 2 is x² + x + 1 (a = 1,
+// m = 1, 3), as Joe & Kuo list them.
+fn sobol(j: u32, dim: u32) -> u32 {
+    if (dim == 0u) {
+        return reverseBits(j);
+    }
+    var x = 0u;
+    var previous = 0u;
+    var before = 0u;
+    for (var b = 0u; b < 32u; b++) {
+        if ((j >> b) == 0u) {
+            break;
+        }
+        var v = 0x80000000u;
+        if (dim == 1u && b > 0u) {
+            v = previous ^ (previous >> 1u);
+        } else if (dim == 2u && b == 1u) {
+            v = 0xc0000000u;
+        } else if (dim == 2u && b > 1u) {
+            v = before ^ (before >> 2u) ^ previous;
+        }
+        if (((j >> b) & 1u) != 0u) {
+            x ^= v;
+        }
+        before = previous;
+        previous = v;
+    }
+    return x;
+}
+
+// Owen scrambling by hashing (Burley 2020, after Laine & Karras).
+fn nested_scramble(x: u32, seed: u32) -> u32 {
+    var v = reverseBits(x);
+    v += seed;
+    v ^= v * 0x6c50b47cu;
+    v ^= v * 0xb82f1e52u;
+    v ^= v * 0xc7afe638u;
+    v ^= v * 0x8d22f6e6u;
+    return reverseBits(v);
+}
+
+// index: (low, high); seed: (low, high). Returns the unit cube point of the sample.
+fn sample_point(sampler: u32, index: vec2<u32>, seed: vec2<u32>) -> vec3<f32> {
+    if (sampler == SAMPLER_QMC) {
+        // Sample i belongs to randomization i mod 8, at position i div 8 of its sequence.
+        let r = index.x & (QMC_RANDOMIZATIONS - 1u);
+        let j = (index.x >> 3u) | (index.y << 29u);
+        let keys = hash4(vec4<u32>(r, 0x9e3779b9u, seed.x, seed.y));
+        let shuffled = nested_scramble(j, keys.w);
+        var u = vec3<f32>();
+        for (var dim = 0u; dim < 3u; dim++) {
+            u[dim] = unit_interval(nested_scramble(sobol(shuffled, dim), keys[dim]));
+        }
+        return u;
+    }
+    let w = hash4(vec4<u32>(index.x, index.y, seed.x, seed.y));
+    return vec3<f32>(unit_interval(w.x), unit_interval(w.y), unit_interval(w.z));
+}
+
+// Grid point `index` (< 2³²): Fibonacci direction index / twists × twist index % twists, each
+// cell of equal Haar measure (uniform directions times uniform twists).
+fn grid_sample(index: u32, twists: u32, directions: u32) -> vec4<f32> {
+    let m = index / twists;
+    let k = index % twists;
+    let z = 1.0 - (2.0 * f32(m) + 1.0) / f32(directions);
+    let phi = TAU * (f32((m * GOLDEN_TURN) >> 8u) * (1.0 / 16777216.0));
+    let r = sqrt(max(0.0, 1.0 - z * z));
+    let d = vec3<f32>(r * cos(phi), r * sin(phi), z);
+    let tau = -PI + (f32(k) + 0.5) * TAU / f32(twists);
+    return quat_mul(swing_quat(swing_from_direction(d, AXIS_ANGLE), AXIS_ANGLE), quat_rotation_z(tau));
+}
+
+fn stream_sample(params: StreamParams, i: u32) -> vec4<f32> {
+    let index = add_index(params.first.xy, i);
+    if (params.counts.y == SAMPLER_GRID) {
+        return grid_sample(index.x, params.counts.z, params.counts.w);
+    }
+    return shoemake(sample_point(params.counts.y, index, params.first.zw));
+}
+
+fn add_index(base: vec2<u32>, i: u32) -> vec2<u32> {
+    let low = base.x + i;
+    return vec2<u32>(low, base.y + select(0u, 1u, low < base.x));
+}

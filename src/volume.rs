@@ -1,0 +1,210 @@
+//! Range-of-motion volumes: the fraction of SO(3)'s Haar measure a joint model allows, from
+//! sample counts, with confidence intervals; shards of one sample stream and their exact merge.
+
+use crate::gpu::Tallies;
+use crate::joint::{Joint, Status};
+use crate::sampling::{QMC_RANDOMIZATIONS, Sampler};
+use crate::{Error, Result};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+use std::f64::consts::PI;
+use std::ops::Range;
+
+/// SO(3)'s volume in the bi-invariant metric of unit quaternions' half angles: 8π² rad³.
+pub const SO3_VOLUME: f64 = 8.0 * PI * PI;
+
+/// Samples per parallel block on the CPU.
+const CPU_BLOCK: u64 = 1 << 16;
+
+/// Tallies `range` of a sample stream on the CPU with the f64 reference, in parallel;
+/// `progress` hears of each block's sample count.
+pub fn tally_cpu(joint: &Joint, sampler: Sampler, seed: u64, range: Range<u64>, progress: impl Fn(u64) + Sync) -> Tallies {
+    let blocks = (range.end - range.start).div_ceil(CPU_BLOCK);
+    (0..blocks)
+        .into_par_iter()
+        .map(|b| {
+            let mut t: Tallies = Default::default();
+            let start = range.start + b * CPU_BLOCK;
+            let end = (start + CPU_BLOCK).min(range.end);
+            for i in start..end {
+                let q = sampler.sample(seed, i);
+                t[sampler.randomization(i)][joint.classify(q.to_array()).status as usize] += 1;
+            }
+            progress(end - start);
+            t
+        })
+        .reduce(Tallies::default, add_tallies)
+}
+
+fn add_tallies(mut a: Tallies, b: Tallies) -> Tallies {
+    for (ra, rb) in a.iter_mut().zip(&b) {
+        for (x, y) in ra.iter_mut().zip(rb) {
+            *x += y;
+        }
+    }
+    a
+}
+
+/// A fingerprint of a joint's limits (CRC-32 of their GPU layout), so that merged shards are
+/// known to come from the same model.
+pub fn fingerprint(joint: &Joint) -> String {
+    let data = crate::gpu::layout::JointData::new(joint);
+    let mut crc = crc32fast::Hasher::new();
+    crc.update(bytemuck::bytes_of(&data.limits));
+    crc.update(bytemuck::cast_slice(&data.vertices));
+    crc.update(bytemuck::cast_slice(&data.samples));
+    crc.update(&[joint.parametrization as u8]);
+    format!("{:08x}", crc.finalize())
+}
+
+/// One run's (or a merge's) counts and what they were counted over.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VolumeCounts {
+    /// The joint's name.
+    pub joint: String,
+    /// See [`fingerprint`].
+    pub fingerprint: String,
+    /// The sampler.
+    pub sampler: Sampler,
+    /// The stream's seed.
+    pub seed: u64,
+    /// Samples in the whole stream (all shards).
+    pub stream_samples: u64,
+    /// The sample ranges counted here, disjoint.
+    pub ranges: Vec<Range<u64>>,
+    /// Status tallies per QMC randomization (row 0 for random sampling).
+    pub tallies: Tallies,
+}
+
+impl VolumeCounts {
+    fn total(&self) -> [u64; 5] {
+        let mut t = [0; 5];
+        for row in &self.tallies {
+            for (x, y) in t.iter_mut().zip(row) {
+                *x += y;
+            }
+        }
+        t
+    }
+
+    /// The report: counts, the valid fraction of SO(3) with a 95% interval, the volume.
+    pub fn summary(&self) -> Value {
+        let t = self.total();
+        let samples: u64 = t.iter().sum();
+        let valid = t[Status::Valid as usize];
+        let n = samples as f64;
+        let fraction = if samples > 0 { valid as f64 / n } else { f64::NAN };
+        let ci95 = match self.sampler {
+            Sampler::Random => wilson(valid as f64, n),
+            Sampler::Qmc => randomization_interval(&self.tallies),
+            Sampler::Grid { .. } => None,
+        };
+        let swing_inside = t[Status::Valid as usize] + t[Status::TwistOut as usize];
+        let counts: serde_json::Map<String, Value> = Status::ALL.iter().map(|s| (s.name().to_string(), json!(t[*s as usize]))).collect();
+        json!({
+            "joint": self.joint, "fingerprint": self.fingerprint, "sampler": self.sampler.name(), "seed": self.seed,
+            "stream_samples": self.stream_samples,
+            "ranges": self.ranges.iter().map(|r| [r.start, r.end]).collect::<Vec<_>>(),
+            "samples": samples, "valid": valid, "fraction": fraction, "ci95": ci95,
+            "volume": fraction * SO3_VOLUME, "volume_ci95": ci95.map(|c| c.map(|x| x * SO3_VOLUME)),
+            "swing_area_fraction": swing_inside as f64 / n,
+            "counts": counts, "tallies": self.tallies.to_vec(),
+            "grid": matches!(self.sampler, Sampler::Grid { .. }).then(|| [self.sampler.grid_shape().0, self.sampler.grid_shape().1]),
+        })
+    }
+
+    /// Reads back what [`Self::summary`] wrote.
+    pub fn from_summary(v: &Value, source: &str) -> Result<VolumeCounts> {
+        let bad = |what: &str| Error::InvalidLimits(format!("{source}: not a swingtwist volume result ({what})"));
+        let sampler = match v["sampler"].as_str() {
+            Some("random") => Sampler::Random,
+            Some("qmc") => Sampler::Qmc,
+            Some("grid") => {
+                let shape = |k: usize| v["grid"][k].as_u64().and_then(|x| u32::try_from(x).ok()).ok_or_else(|| bad("grid"));
+                Sampler::Grid { twists: shape(0)?, directions: shape(1)? }
+            }
+            _ => return Err(bad("sampler")),
+        };
+        let ranges = v["ranges"]
+            .as_array()
+            .ok_or_else(|| bad("ranges"))?
+            .iter()
+            .map(|r| Some(r[0].as_u64()?..r[1].as_u64()?))
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(|| bad("ranges"))?;
+        let rows = v["tallies"].as_array().filter(|rows| rows.len() == QMC_RANDOMIZATIONS as usize).ok_or_else(|| bad("tallies"))?;
+        let mut tallies: Tallies = Default::default();
+        for (row, values) in tallies.iter_mut().zip(rows) {
+            let values = values.as_array().filter(|a| a.len() == 5).ok_or_else(|| bad("tallies"))?;
+            for (x, y) in row.iter_mut().zip(values) {
+                *x = y.as_u64().ok_or_else(|| bad("tallies"))?;
+            }
+        }
+        Ok(VolumeCounts {
+            joint: v["joint"].as_str().ok_or_else(|| bad("joint"))?.to_string(),
+            fingerprint: v["fingerprint"].as_str().ok_or_else(|| bad("fingerprint"))?.to_string(),
+            sampler,
+            seed: v["seed"].as_u64().ok_or_else(|| bad("seed"))?,
+            stream_samples: v["stream_samples"].as_u64().ok_or_else(|| bad("stream_samples"))?,
+            ranges,
+            tallies,
+        })
+    }
+
+    /// Adds another part of the same stream; an error when the parts differ in joint, sampler,
+    /// seed or stream, or overlap.
+    pub fn merge(mut self, other: VolumeCounts) -> Result<VolumeCounts> {
+        let same = self.fingerprint == other.fingerprint
+            && self.sampler == other.sampler
+            && self.seed == other.seed
+            && self.stream_samples == other.stream_samples;
+        if !same {
+            return Err(Error::InvalidLimits(format!(
+                "cannot merge runs of different streams: {} ({}, {}, seed {}, {} samples) and {} ({}, {}, seed {}, {} samples)",
+                self.joint, self.fingerprint, self.sampler.name(), self.seed, self.stream_samples,
+                other.joint, other.fingerprint, other.sampler.name(), other.seed, other.stream_samples
+            )));
+        }
+        for a in &self.ranges {
+            for b in &other.ranges {
+                if a.start < b.end && b.start < a.end {
+                    return Err(Error::InvalidLimits(format!("the runs overlap: samples {a:?} and {b:?}")));
+                }
+            }
+        }
+        self.ranges.extend(other.ranges);
+        self.ranges.sort_by_key(|r| r.start);
+        self.tallies = add_tallies(self.tallies, other.tallies);
+        Ok(self)
+    }
+}
+
+/// Wilson's 95% interval for a binomial proportion.
+fn wilson(k: f64, n: f64) -> Option<[f64; 2]> {
+    if n == 0.0 {
+        return None;
+    }
+    let z = 1.959_963_984_540_054;
+    let p = k / n;
+    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+    let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    Some([centre - half, centre + half])
+}
+
+/// The mean of the randomizations' fractions ± t(7, 0.975) standard errors.
+fn randomization_interval(tallies: &Tallies) -> Option<[f64; 2]> {
+    let fractions: Vec<f64> = tallies
+        .iter()
+        .filter(|row| row.iter().sum::<u64>() > 0)
+        .map(|row| row[Status::Valid as usize] as f64 / row.iter().sum::<u64>() as f64)
+        .collect();
+    let r = fractions.len() as f64;
+    if fractions.len() < 2 {
+        return None;
+    }
+    let mean = fractions.iter().sum::<f64>() / r;
+    let var = fractions.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / (r - 1.0);
+    let t = 2.364_624_251_592_785; // Student's t, 7 degrees of freedom
+    let half = t * (var / r).sqrt();
+    Some([mean - half, mean + half])
+}
