@@ -124,6 +124,38 @@ impl Evaluator {
             None => Ok(crate::volume::tally_cpu(joint, sampler, seed, range, progress)),
         }
     }
+
+    /// Counts the samples of `range` valid in `a`, in `b`, in both.
+    pub fn compare(
+        &self,
+        a: &Joint,
+        b: &Joint,
+        sampler: crate::sampling::Sampler,
+        seed: u64,
+        range: std::ops::Range<u64>,
+    ) -> Result<crate::volume::Comparison> {
+        let Some(gpu) = &self.gpu else {
+            return Ok(crate::volume::compare_cpu(a, b, sampler, seed, range));
+        };
+        // Blocks of 2^28 samples keep the two masks at 32 MiB each.
+        let mut comparison = crate::volume::Comparison::default();
+        let mut start = range.start;
+        while start < range.end {
+            let end = range.end.min(start + (1 << 28));
+            let mask = |joint: &Joint| -> Result<Vec<u32>> {
+                let mut words = Vec::new();
+                gpu.valid_mask(joint, sampler, seed, start..end, |_, w| words.extend_from_slice(w))?;
+                Ok(words)
+            };
+            let (first, second) = (mask(a)?, mask(b)?);
+            for (k, (x, y)) in first.iter().zip(&second).enumerate() {
+                let count = (end - start - 32 * k as u64).min(32) as u32;
+                comparison.add_words(*x, *y, count);
+            }
+            start = end;
+        }
+        Ok(comparison)
+    }
 }
 
 /// An operation as both devices do it: the GPU stage and output element, and the CPU twin.

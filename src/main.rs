@@ -77,6 +77,39 @@ enum Command {
         #[command(flatten)]
         device: DeviceArgs,
     },
+    /// Over a grid of limb directions, the twist a joint allows at each (CSV or JSON).
+    TwistMap {
+        /// A joint file (TOML) or preset name.
+        #[arg(long, default_value = "shoulder")]
+        joint: String,
+        /// Directions on the Fibonacci sphere (equal areas).
+        #[arg(long, default_value_t = 2000)]
+        directions: u32,
+        /// csv (one row a direction) or json (rows and a summary).
+        #[arg(long, value_enum, default_value_t = MapFormat::Csv)]
+        format: MapFormat,
+        /// Write here instead of standard output.
+        #[arg(long, short)]
+        output: Option<PathBuf>,
+    },
+    /// Volumes of A∩B, A∖B, B∖A and their Jaccard index, from one sample stream (JSON).
+    Compare {
+        /// The first joint (file or preset).
+        first: String,
+        /// The second joint (file or preset).
+        second: String,
+        /// Samples.
+        #[arg(long, default_value_t = 10_000_000)]
+        samples: u64,
+        /// Haar-random samples, randomized QMC, or the grid.
+        #[arg(long, value_enum, default_value_t = SamplerArg::Random)]
+        sampler: SamplerArg,
+        /// The stream's seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
     /// Combine the JSON results of `volume` shards of one stream, exactly.
     Merge {
         /// The shards' JSON outputs.
@@ -118,6 +151,12 @@ struct DeviceArgs {
     adapter: Option<String>,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum MapFormat {
+    Csv,
+    Json,
+}
+
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum SamplerArg {
     Random,
@@ -156,6 +195,10 @@ fn run(cli: Cli) -> Result<()> {
             volume(&joint, samples, sampler, seed, shard.as_deref(), &device)
         }
         Command::Merge { files } => merge(&files),
+        Command::TwistMap { joint, directions, format, output } => twist_map(&joint, directions, format, output.as_deref()),
+        Command::Compare { first, second, samples, sampler, seed, device } => {
+            compare(&first, &second, samples, sampler, seed, &device)
+        }
     }
 }
 
@@ -295,6 +338,89 @@ fn clamp(batch: &BatchArgs, output: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The sampler, and the stream's length: a grid has its own size, near the one asked for.
+fn stream(sampler: SamplerArg, samples: u64) -> Result<(Sampler, u64)> {
+    Ok(match sampler {
+        SamplerArg::Random => (Sampler::Random, samples),
+        SamplerArg::Qmc => (Sampler::Qmc, samples),
+        SamplerArg::Grid => {
+            let grid = Sampler::grid(samples)
+                .ok_or_else(|| anyhow::anyhow!("--samples {samples}: a grid has at most 4294967295 points"))?;
+            let (twists, directions) = grid.grid_shape();
+            (grid, twists as u64 * directions as u64)
+        }
+    })
+}
+
+fn compare(first: &str, second: &str, samples: u64, sampler: SamplerArg, seed: u64, device: &DeviceArgs) -> Result<()> {
+    let started = Instant::now();
+    let (a, b) = (Joint::load(first)?, Joint::load(second)?);
+    let (sampler, samples) = stream(sampler, samples)?;
+    let evaluator = evaluator(device)?;
+    let comparison = evaluator.compare(&a, &b, sampler, seed, 0..samples)?;
+    let mut summary = comparison.summary();
+    summary["first"] = json!(a.name);
+    summary["second"] = json!(b.name);
+    summary["sampler"] = json!(sampler.name());
+    summary["seed"] = json!(seed);
+    summary["elapsed_s"] = json!(started.elapsed().as_secs_f64());
+    summary["device"] = json!(evaluator.device_name());
+    summary["adapter"] = json!(evaluator.adapter_name());
+    println!("{summary}");
+    Ok(())
+}
+
+fn twist_map(joint: &str, directions: u32, format: MapFormat, output: Option<&Path>) -> Result<()> {
+    if directions == 0 {
+        bail!("--directions 0: give at least one direction");
+    }
+    let joint = Joint::load(joint)?;
+    let rows = swingtwist::volume::twist_map(&joint, directions);
+    let deg = |r: Option<swingtwist::limits::TwistRange>, f: fn(&swingtwist::limits::TwistRange) -> f64| {
+        r.map(|r| f(&r).to_degrees())
+    };
+    let text = if format == MapFormat::Csv {
+        let mut text = String::from("x,y,z,swing_inside,twist_min_deg,twist_max_deg,allowed_twist_deg\n");
+        for r in &rows {
+            let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+            text.push_str(&format!(
+                "{},{},{},{},{},{},{}\n",
+                r.direction.x,
+                r.direction.y,
+                r.direction.z,
+                r.swing_inside as u8,
+                opt(deg(r.range, |r| r.min)),
+                opt(deg(r.range, |r| r.max)),
+                r.allowed.to_degrees()
+            ));
+        }
+        text
+    } else {
+        // Equal-area directions: the mean allowed twist over 2π is the valid fraction of SO(3).
+        let mean = rows.iter().map(|r| r.allowed).sum::<f64>() / rows.len() as f64;
+        let json_rows: Vec<Value> = rows
+            .iter()
+            .map(|r| {
+                json!({
+                    "direction": r.direction.to_array(), "swing_inside": r.swing_inside,
+                    "twist_min_deg": deg(r.range, |r| r.min), "twist_max_deg": deg(r.range, |r| r.max),
+                    "allowed_twist_deg": r.allowed.to_degrees(),
+                })
+            })
+            .collect();
+        let summary = json!({
+            "joint": joint.name, "directions": directions, "fraction": mean / std::f64::consts::TAU,
+            "rows": json_rows,
+        });
+        format!("{summary}\n")
+    };
+    match output {
+        Some(path) => swingtwist::io::write_text(path, &text)?,
+        None => print!("{text}"),
+    }
+    Ok(())
+}
+
 fn parse_shard(shard: &str) -> Result<(u64, u64)> {
     let parsed = shard.split_once('/').and_then(|(k, n)| Some((k.trim().parse().ok()?, n.trim().parse().ok()?)));
     match parsed {
@@ -307,17 +433,7 @@ fn volume(joint: &str, samples: u64, sampler: SamplerArg, seed: u64, shard: Opti
     let started = Instant::now();
     let joint = Joint::load(joint)?;
     let (k, n) = shard.map(parse_shard).transpose()?.unwrap_or((1, 1));
-    let sampler = match sampler {
-        SamplerArg::Random => Sampler::Random,
-        SamplerArg::Qmc => Sampler::Qmc,
-        SamplerArg::Grid => Sampler::grid(samples)
-            .ok_or_else(|| anyhow::anyhow!("--samples {samples}: a grid has at most 4294967295 points"))?,
-    };
-    // A grid has its own size, near the one asked for.
-    let samples = match sampler {
-        Sampler::Grid { twists, directions } => twists as u64 * directions as u64,
-        _ => samples,
-    };
+    let (sampler, samples) = stream(sampler, samples)?;
     let range = swingtwist::sampling::shard_range(samples, k, n);
     let evaluator = evaluator(device)?;
     let total = range.end - range.start;

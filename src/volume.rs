@@ -208,3 +208,104 @@ fn randomization_interval(tallies: &Tallies) -> Option<[f64; 2]> {
     let half = t * (var / r).sqrt();
     Some([mean - half, mean + half])
 }
+
+/// Counts of a two-model comparison over one sample stream.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Comparison {
+    /// Samples valid in both.
+    pub both: u64,
+    /// Valid in the first only.
+    pub first_only: u64,
+    /// Valid in the second only.
+    pub second_only: u64,
+    /// Samples drawn.
+    pub samples: u64,
+}
+
+impl Comparison {
+    /// Adds one sample's validity in each model.
+    pub fn add(&mut self, a: bool, b: bool) {
+        self.both += (a && b) as u64;
+        self.first_only += (a && !b) as u64;
+        self.second_only += (!a && b) as u64;
+        self.samples += 1;
+    }
+
+    /// Adds 32 samples' validity bits (`count` of them used).
+    pub fn add_words(&mut self, a: u32, b: u32, count: u32) {
+        let used = if count >= 32 { u32::MAX } else { (1u32 << count) - 1 };
+        let (a, b) = (a & used, b & used);
+        self.both += (a & b).count_ones() as u64;
+        self.first_only += (a & !b).count_ones() as u64;
+        self.second_only += (!a & b).count_ones() as u64;
+        self.samples += count as u64;
+    }
+
+    /// Volumes (rad³) of A∩B, A∖B, B∖A and the Jaccard index |A∩B|/|A∪B|.
+    pub fn summary(&self) -> Value {
+        let n = self.samples as f64;
+        let volume = |k: u64| k as f64 / n * SO3_VOLUME;
+        let union = self.both + self.first_only + self.second_only;
+        json!({
+            "samples": self.samples,
+            "counts": {"both": self.both, "first_only": self.first_only, "second_only": self.second_only},
+            "volume_both": volume(self.both), "volume_first_only": volume(self.first_only),
+            "volume_second_only": volume(self.second_only),
+            "volume_first": volume(self.both + self.first_only), "volume_second": volume(self.both + self.second_only),
+            "jaccard": if union > 0 { self.both as f64 / union as f64 } else { f64::NAN },
+        })
+    }
+}
+
+/// Compares two models over `range` of a sample stream on the CPU with the f64 reference.
+pub fn compare_cpu(a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Comparison {
+    let blocks = (range.end - range.start).div_ceil(CPU_BLOCK);
+    (0..blocks)
+        .into_par_iter()
+        .map(|k| {
+            let mut c = Comparison::default();
+            let start = range.start + k * CPU_BLOCK;
+            for i in start..(start + CPU_BLOCK).min(range.end) {
+                let q = sampler.sample(seed, i).to_array();
+                c.add(a.classify(q).status == Status::Valid, b.classify(q).status == Status::Valid);
+            }
+            c
+        })
+        .reduce(Comparison::default, |x, y| Comparison {
+            both: x.both + y.both,
+            first_only: x.first_only + y.first_only,
+            second_only: x.second_only + y.second_only,
+            samples: x.samples + y.samples,
+        })
+}
+
+/// One direction of a twist map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwistMapRow {
+    /// The limb direction.
+    pub direction: glam::DVec3,
+    /// Whether the swing limit allows it.
+    pub swing_inside: bool,
+    /// The twist range in force there (radians), `None` when the twist is unlimited.
+    pub range: Option<crate::limits::TwistRange>,
+    /// The measure of allowed twists there, radians: 0 outside the swing region, 2π where the
+    /// twist is unlimited.
+    pub allowed: f64,
+}
+
+/// The allowed twist over `directions` Fibonacci-sphere directions (equal areas).
+pub fn twist_map(joint: &Joint, directions: u32) -> Vec<TwistMapRow> {
+    let param = joint.parametrization;
+    (0..directions)
+        .map(|m| {
+            let d = crate::sampling::fibonacci_direction(m, directions);
+            let swing_inside = joint
+                .swing
+                .query(param, param.swing_from_direction(d), d)
+                .is_none_or(|q| q.margin >= -crate::BOUNDARY_TOLERANCE);
+            let range = joint.twist.range_at(d);
+            let width = range.map_or(std::f64::consts::TAU, |r| if r.is_full() { std::f64::consts::TAU } else { r.max - r.min });
+            TwistMapRow { direction: d, swing_inside, range, allowed: if swing_inside { width } else { 0.0 } }
+        })
+        .collect()
+}

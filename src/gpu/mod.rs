@@ -34,10 +34,12 @@ pub enum Stage {
     Volume,
     /// Write sample quaternions (for checking the streams).
     Sample,
+    /// Sample, classify, and set a bit per valid sample.
+    Mask,
 }
 
 impl Stage {
-    const ALL: [Stage; 4] = [Stage::Classify, Stage::Clamp, Stage::Volume, Stage::Sample];
+    const ALL: [Stage; 5] = [Stage::Classify, Stage::Clamp, Stage::Volume, Stage::Sample, Stage::Mask];
 
     fn name(self) -> &'static str {
         match self {
@@ -45,6 +47,7 @@ impl Stage {
             Stage::Clamp => "clamp",
             Stage::Volume => "volume",
             Stage::Sample => "sample",
+            Stage::Mask => "mask",
         }
     }
 }
@@ -74,7 +77,7 @@ pub struct Gpu {
     max_binding: u64,
     max_workgroups: u32,
     /// Each stage's pipeline, built on first use and kept for the run.
-    pipelines: [std::sync::OnceLock<wgpu::ComputePipeline>; 4],
+    pipelines: [std::sync::OnceLock<wgpu::ComputePipeline>; 5],
 }
 
 fn gpu_error(message: impl Into<String>) -> Error {
@@ -311,7 +314,53 @@ impl Gpu {
         range: std::ops::Range<u64>,
         mut progress: impl FnMut(u64),
     ) -> Result<Tallies> {
-        let pipeline = self.pipeline(Stage::Volume)?;
+        let mut total: Tallies = Default::default();
+        self.over_stream(Stage::Volume, joint, sampler, seed, range, |_| 64 * 4, |_, n, words: &[u32]| {
+            for (r, row) in total.iter_mut().enumerate() {
+                for (status, count) in row.iter_mut().enumerate() {
+                    *count += words[8 * r + status] as u64;
+                }
+            }
+            progress(n);
+        })?;
+        Ok(total)
+    }
+
+    /// One bit per sample of `range` (bit i of word i / 32, from the range's start, in
+    /// dispatches of at most [`Self::max_dispatch_samples`]), set when the sample is valid
+    /// against `joint`; `sink` receives each dispatch's first index and words.
+    pub fn valid_mask(
+        &self,
+        joint: &Joint,
+        sampler: crate::sampling::Sampler,
+        seed: u64,
+        range: std::ops::Range<u64>,
+        mut sink: impl FnMut(u64, &[u32]),
+    ) -> Result<()> {
+        self.over_stream(Stage::Mask, joint, sampler, seed, range, |n| n.div_ceil(32) * 4, |first, _, words| {
+            sink(first, words)
+        })
+    }
+
+    /// Samples per dispatch of the sampling stages (a multiple of 32).
+    pub fn max_dispatch_samples(&self) -> u64 {
+        self.max_workgroups as u64 * WORKGROUP_SIZE as u64
+    }
+
+    /// Runs a sampling stage over `range` in dispatches; `output_bytes(n)` sizes each
+    /// dispatch's output buffer (cleared first), which `read(first, n, words)` then receives.
+    #[allow(clippy::too_many_arguments)]
+    fn over_stream(
+        &self,
+        stage: Stage,
+        joint: &Joint,
+        sampler: crate::sampling::Sampler,
+        seed: u64,
+        range: std::ops::Range<u64>,
+        output_bytes: impl Fn(u64) -> u64,
+        mut read: impl FnMut(u64, u64, &[u32]),
+    ) -> Result<()> {
+        let pipeline = self.pipeline(stage)?;
         let data = JointData::new(joint);
         let init = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
             self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
@@ -325,46 +374,41 @@ impl Gpu {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let tally_bytes = 64 * 4;
-        let tallies = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("tallies"),
-            size: tally_bytes,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let per_dispatch = self.max_dispatch_samples() / 32 * 32;
         let layout = pipeline.get_bind_group_layout(0);
-        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("volume"),
-            layout: &layout,
-            entries: &[
-                entry(0, &limits, None),
-                entry(1, &vertices, None),
-                entry(2, &samples, None),
-                entry(3, &params, None),
-                entry(4, &tallies, None),
-            ],
-        });
-        let per_dispatch = self.max_workgroups as u64 * WORKGROUP_SIZE as u64;
-        let mut total: Tallies = Default::default();
         let mut first = range.start;
         while first < range.end {
             let n = (range.end - first).min(per_dispatch);
+            let bytes = output_bytes(n).max(4);
+            let output = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(stage.name()),
+                size: bytes,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(stage.name()),
+                layout: &layout,
+                entries: &[
+                    entry(0, &limits, None),
+                    entry(1, &vertices, None),
+                    entry(2, &samples, None),
+                    entry(3, &params, None),
+                    entry(4, &output, None),
+                ],
+            });
+            let (twists, directions) = sampler.grid_shape();
             let stream = layout::StreamParams {
                 first: [first as u32, (first >> 32) as u32, seed as u32, (seed >> 32) as u32],
-                counts: [n as u32, sampler.code(), sampler.grid_shape().0, sampler.grid_shape().1],
+                counts: [n as u32, sampler.code(), twists, directions],
             };
             self.queue.write_buffer(&params, 0, bytemuck::bytes_of(&stream));
             let words: Vec<u32> =
-                self.dispatch_and_read(pipeline, &bind_group, (n as u32).div_ceil(WORKGROUP_SIZE), &tallies, tally_bytes)?;
-            for (r, row) in total.iter_mut().enumerate() {
-                for (status, count) in row.iter_mut().enumerate() {
-                    *count += words[8 * r + status] as u64;
-                }
-            }
-            progress(n);
+                self.dispatch_and_read(pipeline, &bind_group, (n as u32).div_ceil(WORKGROUP_SIZE), &output, bytes)?;
+            read(first, n, &words);
             first += n;
         }
-        Ok(total)
+        Ok(())
     }
 
     /// The quaternions of samples `first..first + n` of a stream, as the shaders draw them.

@@ -25,6 +25,7 @@ pub const STAGES: &[(&str, &str)] =
         ("clamp", include_str!("../../shaders/clamp.wgsl")),
         ("volume", include_str!("../../shaders/volume.wgsl")),
         ("sample", include_str!("../../shaders/sample.wgsl")),
+        ("mask", include_str!("../../shaders/mask.wgsl")),
     ];
 
 /// The assembled WGSL of a stage.

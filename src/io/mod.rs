@@ -283,3 +283,10 @@ pub fn read_orientations(path: &Path) -> Result<(Vec<[f64; 4]>, SourceFormat)> {
     let format = reader.format();
     Ok((reader.read_all()?, format))
 }
+
+/// Writes a text file atomically.
+pub fn write_text(dest: &Path, text: &str) -> Result<()> {
+    let out = AtomicOutput::create(dest)?;
+    out.file()?.write_all(text.as_bytes()).map_err(|e| out.error(e))?;
+    out.commit()
+}
