@@ -195,7 +195,9 @@ fn run(cli: Cli) -> Result<()> {
             volume(&joint, samples, sampler, seed, shard.as_deref(), &device)
         }
         Command::Merge { files } => merge(&files),
-        Command::TwistMap { joint, directions, format, output } => twist_map(&joint, directions, format, output.as_deref()),
+        Command::TwistMap { joint, directions, format, output } => {
+            twist_map(&joint, directions, format, output.as_deref())
+        }
         Command::Compare { first, second, samples, sampler, seed, device } => {
             compare(&first, &second, samples, sampler, seed, &device)
         }
@@ -429,7 +431,14 @@ fn parse_shard(shard: &str) -> Result<(u64, u64)> {
     }
 }
 
-fn volume(joint: &str, samples: u64, sampler: SamplerArg, seed: u64, shard: Option<&str>, device: &DeviceArgs) -> Result<()> {
+fn volume(
+    joint: &str,
+    samples: u64,
+    sampler: SamplerArg,
+    seed: u64,
+    shard: Option<&str>,
+    device: &DeviceArgs,
+) -> Result<()> {
     let started = Instant::now();
     let joint = Joint::load(joint)?;
     let (k, n) = shard.map(parse_shard).transpose()?.unwrap_or((1, 1));
@@ -472,9 +481,11 @@ fn volume(joint: &str, samples: u64, sampler: SamplerArg, seed: u64, shard: Opti
 fn merge(files: &[PathBuf]) -> Result<()> {
     let mut merged: Option<VolumeCounts> = None;
     for file in files {
-        let text = std::fs::read_to_string(file).map_err(|e| swingtwist::Error::Io { path: file.clone(), source: e })?;
-        let value: Value = serde_json::from_str(text.trim())
-            .map_err(|e| anyhow::anyhow!("{}: not JSON ({e}); give the output of `swingtwist volume`", file.display()))?;
+        let text =
+            std::fs::read_to_string(file).map_err(|e| swingtwist::Error::Io { path: file.clone(), source: e })?;
+        let value: Value = serde_json::from_str(text.trim()).map_err(|e| {
+            anyhow::anyhow!("{}: not JSON ({e}); give the output of `swingtwist volume`", file.display())
+        })?;
         let counts = VolumeCounts::from_summary(&value, &file.display().to_string())?;
         merged = Some(match merged {
             None => counts,

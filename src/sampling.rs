@@ -71,20 +71,21 @@ impl Sampler {
         }
     }
 
-    /// The unit-cube point of sample `index` (random and QMC samplers).
-    pub fn point(self, seed: u64, index: u64) -> [f64; 3] {
+    /// The unit-cube point of sample `index` as three 32-bit fixed-point words (random and
+    /// QMC samplers).
+    pub fn point(self, seed: u64, index: u64) -> [u32; 3] {
         let (seed_lo, seed_hi) = (seed as u32, (seed >> 32) as u32);
         match self {
             Sampler::Random | Sampler::Grid { .. } => {
                 let w = hash4([index as u32, (index >> 32) as u32, seed_lo, seed_hi]);
-                [unit_interval(w[0]), unit_interval(w[1]), unit_interval(w[2])]
+                [w[0], w[1], w[2]]
             }
             Sampler::Qmc => {
                 let r = index as u32 & (QMC_RANDOMIZATIONS - 1);
                 let j = (index >> 3) as u32;
                 let keys = hash4([r, 0x9e37_79b9, seed_lo, seed_hi]);
                 let shuffled = nested_scramble(j, keys[3]);
-                [0, 1, 2].map(|dim| unit_interval(nested_scramble(sobol(shuffled, dim), keys[dim as usize])))
+                [0, 1, 2].map(|dim| nested_scramble(sobol(shuffled, dim), keys[dim as usize]))
             }
         }
     }
@@ -151,15 +152,17 @@ pub fn hash4(v: [u32; 4]) -> [u32; 4] {
     v
 }
 
-/// A word's top 24 bits as a number in (0, 1), centred in its cell.
-pub fn unit_interval(w: u32) -> f64 {
-    ((w >> 8) as f64 + 0.5) / 16_777_216.0
+/// Cell k of 2²⁴ as a number in (0, 1), at the cell's centre.
+fn cell_centre(k: u32) -> f64 {
+    (k as f64 + 0.5) / 16_777_216.0
 }
 
-/// Shoemake: uniform (u1, u2, u3) in the unit cube to a Haar-uniform quaternion.
-pub fn shoemake(u: [f64; 3]) -> DQuat {
-    let (a, b) = ((1.0 - u[0]).sqrt(), u[0].sqrt());
-    let (t2, t3) = (TAU * u[1], TAU * u[2]);
+/// Shoemake: a point of the unit cube, as 24-bit cells (the top bits of three words), to a
+/// Haar-uniform quaternion.
+pub fn shoemake(w: [u32; 3]) -> DQuat {
+    let k = w.map(|x| x >> 8);
+    let (a, b) = (cell_centre(0xff_ffff - k[0]).sqrt(), cell_centre(k[0]).sqrt());
+    let (t2, t3) = (TAU * cell_centre(k[1]), TAU * cell_centre(k[2]));
     DQuat::from_xyzw(a * t2.sin(), a * t2.cos(), b * t3.sin(), b * t3.cos())
 }
 
@@ -168,9 +171,13 @@ const GOLDEN_TURN: u32 = 2_654_435_769;
 
 /// Direction `m` of `directions` on the Fibonacci sphere.
 pub fn fibonacci_direction(m: u32, directions: u32) -> DVec3 {
-    let z = 1.0 - (2.0 * m as f64 + 1.0) / directions as f64;
+    // 1 − z and 1 + z, each from its own pole, so that the radius sqrt((1 − z)(1 + z))
+    // keeps its precision near both poles.
+    let below = (2.0 * m as f64 + 1.0) / directions as f64;
+    let above = (2.0 * (directions - 1 - m) as f64 + 1.0) / directions as f64;
+    let z = 0.5 * (above - below);
     let phi = TAU * ((m.wrapping_mul(GOLDEN_TURN) >> 8) as f64 / 16_777_216.0);
-    let r = (1.0 - z * z).max(0.0).sqrt();
+    let r = (below * above).sqrt();
     DVec3::new(r * phi.cos(), r * phi.sin(), z)
 }
 

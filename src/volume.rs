@@ -18,7 +18,13 @@ const CPU_BLOCK: u64 = 1 << 16;
 
 /// Tallies `range` of a sample stream on the CPU with the f64 reference, in parallel;
 /// `progress` hears of each block's sample count.
-pub fn tally_cpu(joint: &Joint, sampler: Sampler, seed: u64, range: Range<u64>, progress: impl Fn(u64) + Sync) -> Tallies {
+pub fn tally_cpu(
+    joint: &Joint,
+    sampler: Sampler,
+    seed: u64,
+    range: Range<u64>,
+    progress: impl Fn(u64) + Sync,
+) -> Tallies {
     let blocks = (range.end - range.start).div_ceil(CPU_BLOCK);
     (0..blocks)
         .into_par_iter()
@@ -100,7 +106,8 @@ impl VolumeCounts {
             Sampler::Grid { .. } => None,
         };
         let swing_inside = t[Status::Valid as usize] + t[Status::TwistOut as usize];
-        let counts: serde_json::Map<String, Value> = Status::ALL.iter().map(|s| (s.name().to_string(), json!(t[*s as usize]))).collect();
+        let counts: serde_json::Map<String, Value> =
+            Status::ALL.iter().map(|s| (s.name().to_string(), json!(t[*s as usize]))).collect();
         json!({
             "joint": self.joint, "fingerprint": self.fingerprint, "sampler": self.sampler.name(), "seed": self.seed,
             "stream_samples": self.stream_samples,
@@ -120,7 +127,8 @@ impl VolumeCounts {
             Some("random") => Sampler::Random,
             Some("qmc") => Sampler::Qmc,
             Some("grid") => {
-                let shape = |k: usize| v["grid"][k].as_u64().and_then(|x| u32::try_from(x).ok()).ok_or_else(|| bad("grid"));
+                let shape =
+                    |k: usize| v["grid"][k].as_u64().and_then(|x| u32::try_from(x).ok()).ok_or_else(|| bad("grid"));
                 Sampler::Grid { twists: shape(0)?, directions: shape(1)? }
             }
             _ => return Err(bad("sampler")),
@@ -132,7 +140,10 @@ impl VolumeCounts {
             .map(|r| Some(r[0].as_u64()?..r[1].as_u64()?))
             .collect::<Option<Vec<_>>>()
             .ok_or_else(|| bad("ranges"))?;
-        let rows = v["tallies"].as_array().filter(|rows| rows.len() == QMC_RANDOMIZATIONS as usize).ok_or_else(|| bad("tallies"))?;
+        let rows = v["tallies"]
+            .as_array()
+            .filter(|rows| rows.len() == QMC_RANDOMIZATIONS as usize)
+            .ok_or_else(|| bad("tallies"))?;
         let mut tallies: Tallies = Default::default();
         for (row, values) in tallies.iter_mut().zip(rows) {
             let values = values.as_array().filter(|a| a.len() == 5).ok_or_else(|| bad("tallies"))?;
@@ -161,8 +172,16 @@ impl VolumeCounts {
         if !same {
             return Err(Error::InvalidLimits(format!(
                 "cannot merge runs of different streams: {} ({}, {}, seed {}, {} samples) and {} ({}, {}, seed {}, {} samples)",
-                self.joint, self.fingerprint, self.sampler.name(), self.seed, self.stream_samples,
-                other.joint, other.fingerprint, other.sampler.name(), other.seed, other.stream_samples
+                self.joint,
+                self.fingerprint,
+                self.sampler.name(),
+                self.seed,
+                self.stream_samples,
+                other.joint,
+                other.fingerprint,
+                other.sampler.name(),
+                other.seed,
+                other.stream_samples
             )));
         }
         for a in &self.ranges {
@@ -304,7 +323,8 @@ pub fn twist_map(joint: &Joint, directions: u32) -> Vec<TwistMapRow> {
                 .query(param, param.swing_from_direction(d), d)
                 .is_none_or(|q| q.margin >= -crate::BOUNDARY_TOLERANCE);
             let range = joint.twist.range_at(d);
-            let width = range.map_or(std::f64::consts::TAU, |r| if r.is_full() { std::f64::consts::TAU } else { r.max - r.min });
+            let width = range
+                .map_or(std::f64::consts::TAU, |r| if r.is_full() { std::f64::consts::TAU } else { r.max - r.min });
             TwistMapRow { direction: d, swing_inside, range, allowed: if swing_inside { width } else { 0.0 } }
         })
         .collect()

@@ -25,7 +25,17 @@ fn every_stage_assembles_and_validates() {
 fn shared_code_is_included_once_per_stage() {
     for (stage, _) in STAGES {
         let source = assemble(stage).unwrap();
-        for shared in ["math", "quat", "swing_twist", "joint", "mapped_curve", "spherical_polygon", "twist", "evaluate", "sampling"] {
+        for shared in [
+            "math",
+            "quat",
+            "swing_twist",
+            "joint",
+            "mapped_curve",
+            "spherical_polygon",
+            "twist",
+            "evaluate",
+            "sampling",
+        ] {
             let times = source.matches(&format!("// ---- {shared}.wgsl\n")).count();
             assert!(times <= 1, "{stage} includes {shared} {times} times");
         }

@@ -32,17 +32,25 @@ fn hash4(v_in: vec4<u32>) -> vec4<u32> {
     return v;
 }
 
-// A word's top 24 bits as a number in (0, 1), centred in its cell.
-fn unit_interval(w: u32) -> f32 {
-    return (f32(w >> 8u) + 0.5) * (1.0 / 16777216.0);
+// Cell k of 2²⁴ as a number in (0, 1), at the cell's centre.
+fn cell_centre(k: u32) -> f32 {
+    return (f32(k) + 0.5) * (1.0 / 16777216.0);
 }
 
-// Shoemake: uniform (u1, u2, u3) in the unit cube to a Haar-uniform quaternion.
-fn shoemake(u: vec3<f32>) -> vec4<f32> {
-    let a = sqrt(1.0 - u.x);
-    let b = sqrt(u.x);
-    let t2 = TAU * u.y;
-    let t3 = TAU * u.z;
+// 2π·t for t in [0, 1), taken into [−π, π] first (t − round(t) is exact), where sin and cos
+// keep f32 accuracy.
+fn turn_angle(t: f32) -> f32 {
+    return TAU * (t - round(t));
+}
+
+// Shoemake: a point of the unit cube, as 24-bit cells (the top bits of three words), to a
+// Haar-uniform quaternion. 1 − u1 comes from the complementary cell, exact where small.
+fn shoemake(w: vec3<u32>) -> vec4<f32> {
+    let k = w >> vec3<u32>(8u);
+    let a = sqrt(cell_centre(0xffffffu - k.x));
+    let b = sqrt(cell_centre(k.x));
+    let t2 = turn_angle(cell_centre(k.y));
+    let t3 = turn_angle(cell_centre(k.z));
     return vec4<f32>(a * sin(t2), a * cos(t2), b * sin(t3), b * cos(t3));
 }
 
@@ -88,22 +96,22 @@ fn nested_scramble(x: u32, seed: u32) -> u32 {
     return reverseBits(v);
 }
 
-// index: (low, high); seed: (low, high). Returns the unit cube point of the sample.
-fn sample_point(sampler: u32, index: vec2<u32>, seed: vec2<u32>) -> vec3<f32> {
+// index: (low, high); seed: (low, high). Returns the sample's point of the unit cube as
+// three 32-bit fixed-point words.
+fn sample_point(sampler: u32, index: vec2<u32>, seed: vec2<u32>) -> vec3<u32> {
     if (sampler == SAMPLER_QMC) {
         // Sample i belongs to randomization i mod 8, at position i div 8 of its sequence.
         let r = index.x & (QMC_RANDOMIZATIONS - 1u);
         let j = (index.x >> 3u) | (index.y << 29u);
         let keys = hash4(vec4<u32>(r, 0x9e3779b9u, seed.x, seed.y));
         let shuffled = nested_scramble(j, keys.w);
-        var u = vec3<f32>();
+        var u = vec3<u32>();
         for (var dim = 0u; dim < 3u; dim++) {
-            u[dim] = unit_interval(nested_scramble(sobol(shuffled, dim), keys[dim]));
+            u[dim] = nested_scramble(sobol(shuffled, dim), keys[dim]);
         }
         return u;
     }
-    let w = hash4(vec4<u32>(index.x, index.y, seed.x, seed.y));
-    return vec3<f32>(unit_interval(w.x), unit_interval(w.y), unit_interval(w.z));
+    return hash4(vec4<u32>(index.x, index.y, seed.x, seed.y)).xyz;
 }
 
 // Grid point `index` (< 2³²): Fibonacci direction index / twists × twist index % twists, each
@@ -111,11 +119,15 @@ fn sample_point(sampler: u32, index: vec2<u32>, seed: vec2<u32>) -> vec3<f32> {
 fn grid_sample(index: u32, twists: u32, directions: u32) -> vec4<f32> {
     let m = index / twists;
     let k = index % twists;
-    let z = 1.0 - (2.0 * f32(m) + 1.0) / f32(directions);
-    let phi = TAU * (f32((m * GOLDEN_TURN) >> 8u) * (1.0 / 16777216.0));
-    let r = sqrt(max(0.0, 1.0 - z * z));
+    // 1 − z and 1 + z, each from its own pole, so that the radius sqrt((1 − z)(1 + z))
+    // keeps its precision near both poles.
+    let below = (2.0 * f32(m) + 1.0) / f32(directions);
+    let above = (2.0 * f32(directions - 1u - m) + 1.0) / f32(directions);
+    let z = 0.5 * (above - below);
+    let phi = turn_angle(f32((m * GOLDEN_TURN) >> 8u) * (1.0 / 16777216.0));
+    let r = sqrt(below * above);
     let d = vec3<f32>(r * cos(phi), r * sin(phi), z);
-    let tau = -PI + (f32(k) + 0.5) * TAU / f32(twists);
+    let tau = turn_angle((f32(k) + 0.5) / f32(twists) - 0.5);
     return quat_mul(swing_quat(swing_from_direction(d, AXIS_ANGLE), AXIS_ANGLE), quat_rotation_z(tau));
 }
 

@@ -315,14 +315,22 @@ impl Gpu {
         mut progress: impl FnMut(u64),
     ) -> Result<Tallies> {
         let mut total: Tallies = Default::default();
-        self.over_stream(Stage::Volume, joint, sampler, seed, range, |_| 64 * 4, |_, n, words: &[u32]| {
-            for (r, row) in total.iter_mut().enumerate() {
-                for (status, count) in row.iter_mut().enumerate() {
-                    *count += words[8 * r + status] as u64;
+        self.over_stream(
+            Stage::Volume,
+            joint,
+            sampler,
+            seed,
+            range,
+            |_| 64 * 4,
+            |_, n, words: &[u32]| {
+                for (r, row) in total.iter_mut().enumerate() {
+                    for (status, count) in row.iter_mut().enumerate() {
+                        *count += words[8 * r + status] as u64;
+                    }
                 }
-            }
-            progress(n);
-        })?;
+                progress(n);
+            },
+        )?;
         Ok(total)
     }
 
@@ -337,9 +345,15 @@ impl Gpu {
         range: std::ops::Range<u64>,
         mut sink: impl FnMut(u64, &[u32]),
     ) -> Result<()> {
-        self.over_stream(Stage::Mask, joint, sampler, seed, range, |n| n.div_ceil(32) * 4, |first, _, words| {
-            sink(first, words)
-        })
+        self.over_stream(
+            Stage::Mask,
+            joint,
+            sampler,
+            seed,
+            range,
+            |n| n.div_ceil(32) * 4,
+            |first, _, words| sink(first, words),
+        )
     }
 
     /// Samples per dispatch of the sampling stages (a multiple of 32).
@@ -436,7 +450,8 @@ impl Gpu {
             layout: &layout,
             entries: &[entry(0, &params, None), entry(1, &out, None)],
         });
-        let mut q: Vec<[f32; 4]> = self.dispatch_and_read(pipeline, &bind_group, n.div_ceil(WORKGROUP_SIZE), &out, bytes)?;
+        let mut q: Vec<[f32; 4]> =
+            self.dispatch_and_read(pipeline, &bind_group, n.div_ceil(WORKGROUP_SIZE), &out, bytes)?;
         q.truncate(n as usize);
         Ok(q)
     }
@@ -473,7 +488,10 @@ impl Gpu {
             .recv_timeout(CHUNK_TIMEOUT)
             .map_err(|_| gpu_error("the readback buffer was never mapped (device lost?)"))?
             .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
-        let view = readback.slice(..).get_mapped_range().map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
+        let view = readback
+            .slice(..)
+            .get_mapped_range()
+            .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
         Ok(bytemuck::cast_slice(&view).to_vec())
     }
 

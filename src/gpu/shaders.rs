@@ -19,14 +19,13 @@ const SHARED: &[(&str, &str)] = &[
 ];
 
 /// The pipeline stages: one compute entry point `main` each.
-pub const STAGES: &[(&str, &str)] =
-    &[
-        ("classify", include_str!("../../shaders/classify.wgsl")),
-        ("clamp", include_str!("../../shaders/clamp.wgsl")),
-        ("volume", include_str!("../../shaders/volume.wgsl")),
-        ("sample", include_str!("../../shaders/sample.wgsl")),
-        ("mask", include_str!("../../shaders/mask.wgsl")),
-    ];
+pub const STAGES: &[(&str, &str)] = &[
+    ("classify", include_str!("../../shaders/classify.wgsl")),
+    ("clamp", include_str!("../../shaders/clamp.wgsl")),
+    ("volume", include_str!("../../shaders/volume.wgsl")),
+    ("sample", include_str!("../../shaders/sample.wgsl")),
+    ("mask", include_str!("../../shaders/mask.wgsl")),
+];
 
 /// The assembled WGSL of a stage.
 pub fn assemble(stage: &str) -> Result<String> {
