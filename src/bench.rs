@@ -108,8 +108,10 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
             results.push(json!({"model": name, "op": op, "reference_1_thread_per_s": reference, "reference_rows": reference_rows, "gpu": on_gpu}));
         }
     }
+    let sampling = sampling_rows(&gpu, quick, as_json)?;
     let summary = json!({
         "machine": machine(), "adapter": gpu.adapter_name(), "peak_rss_mib": peak_rss_mib(), "results": results,
+        "sampling": sampling,
     });
     if as_json {
         println!("{summary}");
@@ -122,4 +124,47 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Volume sampling speed per sampler (CPU reference on all threads, GPU in-shader), and the
+/// absolute error against the closed form of a cone against N for `random` and `qmc`.
+fn sampling_rows(gpu: &Gpu, quick: bool, as_json: bool) -> Result<Value> {
+    use swingtwist::sampling::Sampler;
+    use swingtwist::volume::tally_cpu;
+    let joint = Joint::load("shoulder")?;
+    let (gpu_n, cpu_n) = if quick { (1_000_000, 100_000) } else { (10_000_000, 1_000_000) };
+    let mut speed = Vec::new();
+    for sampler in [Sampler::Random, Sampler::Qmc, Sampler::grid(gpu_n).expect("small grid")] {
+        gpu.volume(&joint, sampler, 0, 0..4096, |_| {})?;
+        let started = Instant::now();
+        gpu.volume(&joint, sampler, 0, 0..gpu_n, |_| {})?;
+        let gpu_rate = gpu_n as f64 / started.elapsed().as_secs_f64();
+        let started = Instant::now();
+        tally_cpu(&joint, sampler, 0, 0..cpu_n, |_| {});
+        let cpu_rate = cpu_n as f64 / started.elapsed().as_secs_f64();
+        if !as_json {
+            println!("volume {:6} (shoulder)  CPU reference, all threads {cpu_rate:>10.0}/s   GPU {gpu_rate:>10.0}/s", sampler.name());
+        }
+        speed.push(json!({"sampler": sampler.name(), "cpu_all_threads_per_s": cpu_rate, "gpu_per_s": gpu_rate}));
+    }
+    let cone = Joint::from_toml(
+        "name = \"cone 40°, twist 120°\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [40.0, 40.0]\n[twist]\nmin_deg = -60.0\nmax_deg = 60.0\n",
+        "bench cone",
+    )?;
+    let exact = (1.0 - 40f64.to_radians().cos()) / 2.0 / 3.0;
+    let sizes: &[u64] = if quick { &[10_000, 100_000, 1_000_000] } else { &[10_000, 100_000, 1_000_000, 10_000_000] };
+    let mut errors = Vec::new();
+    for &n in sizes {
+        let mut row = json!({"samples": n});
+        for sampler in [Sampler::Random, Sampler::Qmc] {
+            let t = gpu.volume(&cone, sampler, 1, 0..n, |_| {})?;
+            let valid: u64 = t.iter().map(|r| r[0]).sum();
+            row[sampler.name()] = json!((valid as f64 / n as f64 - exact).abs());
+        }
+        if !as_json {
+            println!("cone volume |error| at N = {n:>9}: random {:.2e}, qmc {:.2e}", row["random"].as_f64().unwrap_or(0.0), row["qmc"].as_f64().unwrap_or(0.0));
+        }
+        errors.push(row);
+    }
+    Ok(json!({"speed": speed, "cone_error_vs_n": errors, "exact": exact}))
 }

@@ -34,7 +34,7 @@ impl Sampler {
         let directions = ((samples as f64 / PI.sqrt()).powf(2.0 / 3.0).round() as u64).max(1);
         let twists = ((samples as f64 / directions as f64).round() as u64).max(1);
         (directions * twists <= u32::MAX as u64)
-            .then(|| Sampler::Grid { twists: twists as u32, directions: directions as u32 })
+            .then_some(Sampler::Grid { twists: twists as u32, directions: directions as u32 })
     }
 
     /// The code the shaders use.

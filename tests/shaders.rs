@@ -77,6 +77,9 @@ fn rust_and_wgsl_layouts_agree() {
         wgsl_layout(&classify, "ClassifyRow"),
         rust_layout!(ClassifyRow, status, singular, swing_margin, twist_margin)
     );
+    for stage in ["volume", "sample", "mask"] {
+        assert_eq!(wgsl_layout(&module(stage), "StreamParams"), rust_layout!(StreamParams, first, counts));
+    }
 }
 
 #[test]
