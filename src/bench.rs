@@ -143,7 +143,10 @@ fn sampling_rows(gpu: &Gpu, quick: bool, as_json: bool) -> Result<Value> {
         tally_cpu(&joint, sampler, 0, 0..cpu_n, |_| {});
         let cpu_rate = cpu_n as f64 / started.elapsed().as_secs_f64();
         if !as_json {
-            println!("volume {:6} (shoulder)  CPU reference, all threads {cpu_rate:>10.0}/s   GPU {gpu_rate:>10.0}/s", sampler.name());
+            println!(
+                "volume {:6} (shoulder)  CPU reference, all threads {cpu_rate:>10.0}/s   GPU {gpu_rate:>10.0}/s",
+                sampler.name()
+            );
         }
         speed.push(json!({"sampler": sampler.name(), "cpu_all_threads_per_s": cpu_rate, "gpu_per_s": gpu_rate}));
     }
@@ -162,7 +165,11 @@ fn sampling_rows(gpu: &Gpu, quick: bool, as_json: bool) -> Result<Value> {
             row[sampler.name()] = json!((valid as f64 / n as f64 - exact).abs());
         }
         if !as_json {
-            println!("cone volume |error| at N = {n:>9}: random {:.2e}, qmc {:.2e}", row["random"].as_f64().unwrap_or(0.0), row["qmc"].as_f64().unwrap_or(0.0));
+            println!(
+                "cone volume |error| at N = {n:>9}: random {:.2e}, qmc {:.2e}",
+                row["random"].as_f64().unwrap_or(0.0),
+                row["qmc"].as_f64().unwrap_or(0.0)
+            );
         }
         errors.push(row);
     }

@@ -1,9 +1,8 @@
 // Nearest point of an ellipse or parameter-plane polygon boundary, mapped onto the sphere, by
-// chord length. The f64 reference (src/limits/mapped_curve.rs) refines every sample interval
-// that its Lipschitz bound cannot rule out; here every lane does the same work, as SIMD wants:
-// the nearest few sampled basins are refined. In f32 the chord is too flat at its minimum to
-// place the point closer than about 1e-4, so the point found is then placed by bisection on
-// the sign of the chord's derivative, which is well-conditioned there.
+// chord length, as the f64 reference (src/limits/mapped_curve.rs) does: every sample interval
+// that the Lipschitz bound cannot rule out is refined. In f32 the chord is too flat at its
+// minimum to place the point closer than about 1e-4, so each point found is then placed by
+// bisection on the sign of the chord's derivative, which is well-conditioned there.
 #import swing_twist
 #import joint
 
@@ -159,61 +158,38 @@ fn golden_section(piece: u32, d: vec3<f32>, lo_in: f32, hi_in: f32, best_in: Nea
     return nearer(nearer(best, f1), f2);
 }
 
-// The nearest local minima of the samples, nearest first.
-const BASINS: u32 = 4u;
-
-fn add_basin(basins: ptr<function, array<Nearest, BASINS>>, n: Nearest) {
-    var carry = n;
-    for (var k = 0u; k < BASINS; k++) {
-        if (carry.chord < (*basins)[k].chord) {
-            let displaced = (*basins)[k];
-            (*basins)[k] = carry;
-            carry = displaced;
-        }
+fn refine_interval(piece: u32, d: vec3<f32>, lo: f32, hi: f32, best: Nearest, speed: f32) -> Nearest {
+    let found = golden_section(piece, d, lo, hi, best, speed);
+    if (found.chord < best.chord || found.piece != best.piece || found.t != best.t) {
+        return nearer(best, place_exactly(found, d));
     }
+    return best;
 }
 
-fn refine_basin(found: Nearest, d: vec3<f32>) -> Nearest {
-    let speed = piece_speed(found.piece);
-    let h = 1.0 / f32(piece_samples(speed));
-    var lo = found.t - h;
-    var hi = found.t + h;
-    if (limits.kind.y != SWING_ELLIPSE) {
-        lo = max(lo, 0.0);
-        hi = min(hi, 1.0);
-    }
-    return place_exactly(golden_section(found.piece, d, lo, hi, found, speed), d);
-}
-
-// Every lane does the same work (SIMD-friendly): sample all pieces, refine the nearest
-// sampled basins, each placed exactly (a basin at a polygon vertex may hold its minimum on
-// either edge, and each edge's basin looks only along its own edge).
+// As the reference: sample every piece for the best sample, then refine every sample interval
+// whose Lipschitz lower bound does not exceed the best chord so far (the global minimum lies
+// in one of them).
 fn nearest_on_curve(d: vec3<f32>) -> Nearest {
-    let none = Nearest(1e30, d, 0u, 0.0);
-    var basins = array<Nearest, BASINS>(none, none, none, none);
-    for (var p = 0u; p < piece_count(); p++) {
+    var best = Nearest(1e30, d, 0u, 0.0);
+    let pieces = piece_count();
+    for (var p = 0u; p < pieces; p++) {
         let n = piece_samples(piece_speed(p));
-        var before = piece_eval(p, 0.0, d);
-        var here = piece_eval(p, 1.0 / f32(n), d);
-        if (before.chord <= here.chord) {
-            add_basin(&basins, before);
-        }
-        for (var i = 2u; i <= n; i++) {
-            let after = piece_eval(p, f32(i) / f32(n), d);
-            if (here.chord <= before.chord && here.chord <= after.chord) {
-                add_basin(&basins, here);
-            }
-            before = here;
-            here = after;
-        }
-        if (here.chord <= before.chord) {
-            add_basin(&basins, here);
+        for (var i = 0u; i <= n; i++) {
+            best = nearer(best, piece_eval(p, f32(i) / f32(n), d));
         }
     }
-    var best = refine_basin(basins[0], d);
-    for (var k = 1u; k < BASINS; k++) {
-        if (basins[k].chord < 1e30) {
-            best = nearer(best, refine_basin(basins[k], d));
+    best = place_exactly(best, d);
+    for (var p = 0u; p < pieces; p++) {
+        let speed = piece_speed(p);
+        let n = piece_samples(speed);
+        let reach = speed / f32(n);
+        var previous = piece_eval(p, 0.0, d);
+        for (var i = 1u; i <= n; i++) {
+            let current = piece_eval(p, f32(i) / f32(n), d);
+            if (0.5 * (previous.chord + current.chord - reach) <= best.chord) {
+                best = refine_interval(p, d, f32(i - 1u) / f32(n), f32(i) / f32(n), best, speed);
+            }
+            previous = current;
         }
     }
     return best;
