@@ -61,16 +61,8 @@ enum Command {
         /// A joint file (TOML) or preset name.
         #[arg(long, default_value = "shoulder")]
         joint: String,
-        /// Samples in the whole stream (all shards together).
-        #[arg(long, default_value_t = 10_000_000)]
-        samples: u64,
-        /// Haar-random samples; randomized quasi-Monte Carlo (Owen-scrambled Sobol, 8
-        /// randomizations); or a deterministic grid (Fibonacci directions × twists).
-        #[arg(long, value_enum, default_value_t = SamplerArg::Random)]
-        sampler: SamplerArg,
-        /// The stream's seed.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
+        #[command(flatten)]
+        stream: StreamArgs,
         /// Run only shard K of N (K from 1 to N): a fixed slice of the stream, for `merge`.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
@@ -98,15 +90,8 @@ enum Command {
         first: String,
         /// The second joint (file or preset).
         second: String,
-        /// Samples.
-        #[arg(long, default_value_t = 10_000_000)]
-        samples: u64,
-        /// Haar-random samples, randomized QMC, or the grid.
-        #[arg(long, value_enum, default_value_t = SamplerArg::Random)]
-        sampler: SamplerArg,
-        /// The stream's seed.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
+        #[command(flatten)]
+        stream: StreamArgs,
         #[command(flatten)]
         device: DeviceArgs,
     },
@@ -151,6 +136,21 @@ struct DeviceArgs {
     adapter: Option<String>,
 }
 
+/// Which sample stream a sampling command draws.
+#[derive(clap::Args)]
+struct StreamArgs {
+    /// Samples in the whole stream (all shards together).
+    #[arg(long, default_value_t = 10_000_000)]
+    samples: u64,
+    /// Haar-random samples; randomized quasi-Monte Carlo (Owen-scrambled Sobol, 8
+    /// randomizations); or a deterministic grid (Fibonacci directions × twists).
+    #[arg(long, value_enum, default_value_t = SamplerArg::Random)]
+    sampler: SamplerArg,
+    /// The stream's seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum MapFormat {
     Csv,
@@ -191,16 +191,12 @@ fn run(cli: Cli) -> Result<()> {
         Command::Classify { batch, output } => classify(&batch, &output),
         Command::Clamp { batch, output } => clamp(&batch, &output),
         Command::Bench { quick, json, adapter } => bench::run(quick, json, adapter.as_deref()),
-        Command::Volume { joint, samples, sampler, seed, shard, device } => {
-            volume(&joint, samples, sampler, seed, shard.as_deref(), &device)
-        }
+        Command::Volume { joint, stream, shard, device } => volume(&joint, &stream, shard.as_deref(), &device),
         Command::Merge { files } => merge(&files),
         Command::TwistMap { joint, directions, format, output } => {
             twist_map(&joint, directions, format, output.as_deref())
         }
-        Command::Compare { first, second, samples, sampler, seed, device } => {
-            compare(&first, &second, samples, sampler, seed, &device)
-        }
+        Command::Compare { first, second, stream, device } => compare(&first, &second, &stream, &device),
     }
 }
 
@@ -341,8 +337,9 @@ fn clamp(batch: &BatchArgs, output: &Path) -> Result<()> {
 }
 
 /// The sampler, and the stream's length: a grid has its own size, near the one asked for.
-fn stream(sampler: SamplerArg, samples: u64) -> Result<(Sampler, u64)> {
-    Ok(match sampler {
+fn stream(args: &StreamArgs) -> Result<(Sampler, u64)> {
+    let samples = args.samples;
+    Ok(match args.sampler {
         SamplerArg::Random => (Sampler::Random, samples),
         SamplerArg::Qmc => (Sampler::Qmc, samples),
         SamplerArg::Grid => {
@@ -354,10 +351,11 @@ fn stream(sampler: SamplerArg, samples: u64) -> Result<(Sampler, u64)> {
     })
 }
 
-fn compare(first: &str, second: &str, samples: u64, sampler: SamplerArg, seed: u64, device: &DeviceArgs) -> Result<()> {
+fn compare(first: &str, second: &str, stream_args: &StreamArgs, device: &DeviceArgs) -> Result<()> {
     let started = Instant::now();
     let (a, b) = (Joint::load(first)?, Joint::load(second)?);
-    let (sampler, samples) = stream(sampler, samples)?;
+    let (sampler, samples) = stream(stream_args)?;
+    let seed = stream_args.seed;
     let evaluator = evaluator(device)?;
     let comparison = evaluator.compare(&a, &b, sampler, seed, 0..samples)?;
     let mut summary = comparison.summary();
@@ -431,18 +429,12 @@ fn parse_shard(shard: &str) -> Result<(u64, u64)> {
     }
 }
 
-fn volume(
-    joint: &str,
-    samples: u64,
-    sampler: SamplerArg,
-    seed: u64,
-    shard: Option<&str>,
-    device: &DeviceArgs,
-) -> Result<()> {
+fn volume(joint: &str, stream_args: &StreamArgs, shard: Option<&str>, device: &DeviceArgs) -> Result<()> {
     let started = Instant::now();
     let joint = Joint::load(joint)?;
     let (k, n) = shard.map(parse_shard).transpose()?.unwrap_or((1, 1));
-    let (sampler, samples) = stream(sampler, samples)?;
+    let (sampler, samples) = stream(stream_args)?;
+    let seed = stream_args.seed;
     let range = swingtwist::sampling::shard_range(samples, k, n);
     let evaluator = evaluator(device)?;
     let total = range.end - range.start;

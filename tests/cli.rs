@@ -401,3 +401,92 @@ fn gpu_cli_results_agree_with_the_cpu() {
     let (descr, shape, _) = parse_npy(&std::fs::read(&clamped).unwrap());
     assert_eq!((descr.as_str(), shape), ("<f4", vec![qs.len(), 4]));
 }
+
+#[test]
+fn volume_reports_its_keys_and_shards_merge_to_the_whole() {
+    let dir = tmp();
+    let base = ["volume", "--joint", "shoulder-polygon", "--samples", "300001", "--seed", "9", "--device", "cpu"];
+    let whole = run_ok(&base);
+    for key in [
+        "samples",
+        "valid",
+        "fraction",
+        "ci95",
+        "volume",
+        "swing_area_fraction",
+        "counts",
+        "elapsed_s",
+        "samples_per_s",
+        "device",
+        "adapter",
+    ] {
+        assert!(!whole[key].is_null() || key == "adapter", "volume lacks {key}: {whole}");
+    }
+    assert_eq!(whole["samples"], 300_001);
+    let fraction = whole["fraction"].as_f64().unwrap();
+    let ci = whole["ci95"].as_array().unwrap();
+    assert!(ci[0].as_f64().unwrap() < fraction && fraction < ci[1].as_f64().unwrap());
+    let mut files = Vec::new();
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let mut args = base.to_vec();
+        args.extend(["--shard", shard.as_str()]);
+        let part = run_ok(&args);
+        let file = p(&dir, &format!("part{k}.json"));
+        std::fs::write(&file, part.to_string()).unwrap();
+        files.push(file);
+    }
+    let mut args = vec!["merge"];
+    args.extend(files.iter().map(|f| s(f)));
+    let merged = run_ok(&args);
+    assert_eq!(merged["counts"], whole["counts"]);
+    assert_eq!(merged["complete"], true);
+    // A shard of another seed does not merge.
+    let other = run_ok(&[
+        "volume",
+        "--joint",
+        "shoulder-polygon",
+        "--samples",
+        "300001",
+        "--seed",
+        "8",
+        "--shard",
+        "1/3",
+        "--device",
+        "cpu",
+    ]);
+    let other_file = p(&dir, "other.json");
+    std::fs::write(&other_file, other.to_string()).unwrap();
+    let err = run_err(&["merge", s(&files[1]), s(&other_file)]);
+    assert!(err.contains("cannot merge"), "{err}");
+    let err = run_err(&["volume", "--shard", "4/3", "--device", "cpu"]);
+    assert!(err.contains("1 <= K <= N"), "{err}");
+}
+
+#[test]
+fn twist_map_and_compare_write_what_they_say() {
+    let dir = tmp();
+    let out = p(&dir, "map.csv");
+    let status = run(&["twist-map", "--joint", "shoulder-varying-twist", "--directions", "500", "-o", s(&out)]);
+    assert!(status.status.success());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("x,y,z,swing_inside,twist_min_deg,twist_max_deg,allowed_twist_deg"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|f| f.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 500);
+    for r in &rows {
+        let width = r[5] - r[4];
+        assert!((104.0 - 1e-9..=160.0 + 1e-9).contains(&width), "{r:?}");
+        assert!((r[6] - if r[3] == 1.0 { width } else { 0.0 }).abs() < 1e-9, "{r:?}");
+    }
+    let json_out = run(&["twist-map", "--joint", "shoulder", "--directions", "1000", "--format", "json"]);
+    let map: Value = serde_json::from_slice(&json_out.stdout).unwrap();
+    assert_eq!(map["rows"].as_array().unwrap().len(), 1000);
+    let compared =
+        run_ok(&["compare", "shoulder-polygon", "shoulder-polygon", "--samples", "50000", "--device", "cpu"]);
+    assert_eq!(compared["jaccard"], 1.0);
+    assert_eq!(compared["counts"]["first_only"], 0);
+    for key in ["volume_both", "volume_first_only", "volume_second_only"] {
+        assert!(compared[key].is_f64(), "{key}");
+    }
+}

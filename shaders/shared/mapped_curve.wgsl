@@ -158,12 +158,13 @@ fn golden_section(piece: u32, d: vec3<f32>, lo_in: f32, hi_in: f32, best_in: Nea
     return nearer(nearer(best, f1), f2);
 }
 
+// The nearest point of this piece over [lo, hi], placed exactly, or `best` if nearer. The
+// search starts from the interval's own ends, so that a minimum on this piece next to a
+// vertex is placed even when the vertex itself, reached along the other piece, is the best so
+// far.
 fn refine_interval(piece: u32, d: vec3<f32>, lo: f32, hi: f32, best: Nearest, speed: f32) -> Nearest {
-    let found = golden_section(piece, d, lo, hi, best, speed);
-    if (found.chord < best.chord || found.piece != best.piece || found.t != best.t) {
-        return nearer(best, place_exactly(found, d));
-    }
-    return best;
+    let ends = nearer(piece_eval(piece, lo, d), piece_eval(piece, hi, d));
+    return nearer(best, place_exactly(golden_section(piece, d, lo, hi, ends, speed), d));
 }
 
 // As the reference: sample every piece for the best sample, then refine every sample interval

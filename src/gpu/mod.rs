@@ -206,13 +206,7 @@ impl Gpu {
     ) -> Result<Timings> {
         let pipeline = self.pipeline(stage)?;
         let max_rows = options.chunk_rows.unwrap_or(DEFAULT_CHUNK_ROWS).min(self.max_chunk_rows()).max(1);
-        let data = JointData::new(joint);
-        let storage = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
-            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-        };
-        let limits = storage("limits", bytemuck::bytes_of(&data.limits), wgpu::BufferUsages::UNIFORM);
-        let vertices = storage("swing vertices", bytemuck::cast_slice(&data.vertices), wgpu::BufferUsages::STORAGE);
-        let samples = storage("twist samples", bytemuck::cast_slice(&data.samples), wgpu::BufferUsages::STORAGE);
+        let [limits, vertices, samples] = self.joint_buffers(joint);
         let out_size = std::mem::size_of::<Out>() as u64;
         let slots: Vec<Slot> = (0..2).map(|_| Slot::new(&self.device, max_rows as u64, out_size)).collect();
         let layout = pipeline.get_bind_group_layout(0);
@@ -375,13 +369,7 @@ impl Gpu {
         mut read: impl FnMut(u64, u64, &[u32]),
     ) -> Result<()> {
         let pipeline = self.pipeline(stage)?;
-        let data = JointData::new(joint);
-        let init = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
-            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-        };
-        let limits = init("limits", bytemuck::bytes_of(&data.limits), wgpu::BufferUsages::UNIFORM);
-        let vertices = init("swing vertices", bytemuck::cast_slice(&data.vertices), wgpu::BufferUsages::STORAGE);
-        let samples = init("twist samples", bytemuck::cast_slice(&data.samples), wgpu::BufferUsages::STORAGE);
+        let [limits, vertices, samples] = self.joint_buffers(joint);
         let params = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("stream"),
             size: std::mem::size_of::<layout::StreamParams>() as u64,
@@ -493,6 +481,19 @@ impl Gpu {
             .get_mapped_range()
             .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
         Ok(bytemuck::cast_slice(&view).to_vec())
+    }
+
+    /// The joint's limits, vertices and twist samples on the device (bindings 0, 1, 2).
+    fn joint_buffers(&self, joint: &Joint) -> [wgpu::Buffer; 3] {
+        let data = JointData::new(joint);
+        let init = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
+            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
+        [
+            init("limits", bytemuck::bytes_of(&data.limits), wgpu::BufferUsages::UNIFORM),
+            init("swing vertices", bytemuck::cast_slice(&data.vertices), wgpu::BufferUsages::STORAGE),
+            init("twist samples", bytemuck::cast_slice(&data.samples), wgpu::BufferUsages::STORAGE),
+        ]
     }
 
     fn wait(&self, submission: wgpu::SubmissionIndex) -> Result<()> {
