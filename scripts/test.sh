@@ -6,11 +6,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if ! ls /usr/share/vulkan/icd.d/*.json >/dev/null 2>&1; then
-    echo "scripts/test.sh: no Vulkan driver found; installing mesa-vulkan-drivers (lavapipe)" >&2
+# What the tests need from Debian: lavapipe when no Vulkan driver is present, and DejaVu Sans
+# for the labels of the pictures that tests/plot.rs renders.
+packages=()
+if ! ls /usr/share/vulkan/icd.d/*.json >/dev/null 2>&1; then packages+=(mesa-vulkan-drivers); fi
+if [ ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ]; then packages+=(fonts-dejavu-core); fi
+if [ ${#packages[@]} -gt 0 ]; then
+    echo "scripts/test.sh: installing ${packages[*]}" >&2
     if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
     $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq mesa-vulkan-drivers >/dev/null
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${packages[@]}" >/dev/null
 fi
 
 cargo test --release --locked "$@"

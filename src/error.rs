@@ -41,6 +41,9 @@ pub enum Error {
     /// No usable GPU adapter, or the GPU failed.
     #[error("GPU: {0}")]
     Gpu(String),
+    /// A picture cannot be drawn as asked.
+    #[error("plot: {0}")]
+    Plot(String),
     /// An operating-system I/O failure, with the path it concerned.
     #[error("{path}: {source}", path = path.display())]
     Io {

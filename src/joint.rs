@@ -148,6 +148,25 @@ impl Joint {
         self.evaluate(q).map_or(Classification::INVALID, |e| e.classification)
     }
 
+    /// The status alone, without margins: the swing by its shape's direct inside test (no
+    /// nearest-point search), the twist by its range. It equals `classify(q).status` except
+    /// within [`BOUNDARY_TOLERANCE`] outside a swing boundary, where classify counts a point as
+    /// on the boundary.
+    pub fn status_only(&self, q: [f64; 4]) -> Status {
+        let Some(q) = normalize_quat(q) else { return Status::InvalidInput };
+        let param = self.parametrization;
+        let parts = param.decompose(q);
+        let direction = limb_direction(q);
+        let swing_in = self.swing.contains(parts.swing, direction);
+        let twist_in = self.twist.range_at(direction).is_none_or(|r| r.margin(parts.twist) >= -BOUNDARY_TOLERANCE);
+        match (swing_in, twist_in) {
+            (true, true) => Status::Valid,
+            (false, true) => Status::SwingOut,
+            (true, false) => Status::TwistOut,
+            (false, false) => Status::BothOut,
+        }
+    }
+
     /// The nearest valid orientation in swing-twist space.
     ///
     /// A valid input comes back bit for bit. Otherwise the limb direction moves to the nearest

@@ -56,6 +56,7 @@ pub mod io;
 pub mod joint;
 mod joint_file;
 pub mod limits;
+pub mod plot;
 pub mod presets;
 pub mod sampling;
 pub mod swing_twist;

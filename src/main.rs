@@ -101,6 +101,35 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Draw a joint's limits on the sphere (SVG or PNG): swing boundary, zero-twist arrows,
+    /// singular points, twist ranges, and optionally a colour layer.
+    Plot {
+        /// A joint file (TOML) or preset name.
+        #[arg(long, default_value = "shoulder", conflicts_with = "compare")]
+        joint: String,
+        /// Draw two joints' boundaries in one picture, in two colours.
+        #[arg(long, num_args = 2, value_names = ["A", "B"])]
+        compare: Option<Vec<String>>,
+        /// The picture to write: .svg or .png.
+        #[arg(long, short)]
+        output: PathBuf,
+        /// Views side by side, comma-separated: front (x/y), side (z/y), rear (−x/y).
+        #[arg(long, value_delimiter = ',', default_value = "front,side,rear", value_parser = parse_view)]
+        views: Vec<swingtwist::plot::View>,
+        /// Layers, comma-separated: boundary, zero-twist, singularities, twist-range, and at
+        /// most one colour layer, density (sampled valid fraction) or twist-map.
+        #[arg(long, value_delimiter = ',', default_value = "boundary,zero-twist,singularities,twist-range", value_parser = parse_layer)]
+        layers: Vec<swingtwist::plot::Layer>,
+        /// Orientations sampled for the density layer.
+        #[arg(long, default_value_t = 4_000_000)]
+        samples: u64,
+        /// Seed of the density layer's samples.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// A TrueType font for the labels (default: the system's DejaVu Sans).
+        #[arg(long)]
+        font: Option<PathBuf>,
+    },
     /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
     Clamp {
         #[command(flatten)]
@@ -197,7 +226,32 @@ fn run(cli: Cli) -> Result<()> {
             twist_map(&joint, directions, format, output.as_deref())
         }
         Command::Compare { first, second, stream, device } => compare(&first, &second, &stream, &device),
+        Command::Plot { joint, compare, output, views, layers, samples, seed, font } => {
+            let names = compare.unwrap_or_else(|| vec![joint]);
+            let joints = names.iter().map(|n| Joint::load(n)).collect::<Result<Vec<_>, _>>()?;
+            let spec = swingtwist::plot::PlotSpec { views, layers, samples, seed, font, ..Default::default() };
+            let refs: Vec<&Joint> = joints.iter().collect();
+            let figure = swingtwist::plot::plot_to_file(&refs, &spec, &output)?;
+            eprintln!("wrote {} ({} × {} px)", output.display(), figure.width, figure.height);
+            Ok(())
+        }
     }
+}
+
+fn parse_view(name: &str) -> Result<swingtwist::plot::View, String> {
+    use swingtwist::plot::View;
+    View::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
+        format!("unknown view `{name}`; the views are {}", names.join(", "))
+    })
+}
+
+fn parse_layer(name: &str) -> Result<swingtwist::plot::Layer, String> {
+    use swingtwist::plot::Layer;
+    Layer::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Layer::ALL.iter().map(|l| l.name()).collect();
+        format!("unknown layer `{name}`; the layers are {}", names.join(", "))
+    })
 }
 
 fn extension(path: &Path) -> String {

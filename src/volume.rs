@@ -314,18 +314,14 @@ pub struct TwistMapRow {
 
 /// The allowed twist over `directions` Fibonacci-sphere directions (equal areas).
 pub fn twist_map(joint: &Joint, directions: u32) -> Vec<TwistMapRow> {
-    let param = joint.parametrization;
-    (0..directions)
-        .map(|m| {
-            let d = crate::sampling::fibonacci_direction(m, directions);
-            let swing_inside = joint
-                .swing
-                .query(param, param.swing_from_direction(d), d)
-                .is_none_or(|q| q.margin >= -crate::BOUNDARY_TOLERANCE);
-            let range = joint.twist.range_at(d);
-            let width = range
-                .map_or(std::f64::consts::TAU, |r| if r.is_full() { std::f64::consts::TAU } else { r.max - r.min });
-            TwistMapRow { direction: d, swing_inside, range, allowed: if swing_inside { width } else { 0.0 } }
-        })
-        .collect()
+    (0..directions).map(|m| twist_map_row(joint, crate::sampling::fibonacci_direction(m, directions))).collect()
+}
+
+/// The allowed twist at the unit limb direction `d`.
+pub fn twist_map_row(joint: &Joint, d: glam::DVec3) -> TwistMapRow {
+    let swing_inside = joint.swing.contains(joint.parametrization.swing_from_direction(d), d);
+    let range = joint.twist.range_at(d);
+    let width =
+        range.map_or(std::f64::consts::TAU, |r| if r.is_full() { std::f64::consts::TAU } else { r.max - r.min });
+    TwistMapRow { direction: d, swing_inside, range, allowed: if swing_inside { width } else { 0.0 } }
 }

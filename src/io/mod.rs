@@ -171,11 +171,13 @@ impl AtomicOutput {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         };
-        let tmp = tempfile::Builder::new()
-            .prefix(".swingtwist-")
-            .suffix(".partial")
-            .tempfile_in(dir)
-            .map_err(|e| Error::io(dest, e))?;
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(".swingtwist-").suffix(".partial");
+        // A temporary file is private (0600); the output should get the usual mode (0666 less
+        // the umask), as any file the user creates.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let tmp = builder.tempfile_in(dir).map_err(|e| Error::io(dest, e))?;
         Ok(AtomicOutput { tmp, dest: dest.to_path_buf() })
     }
 
@@ -286,7 +288,12 @@ pub fn read_orientations(path: &Path) -> Result<(Vec<[f64; 4]>, SourceFormat)> {
 
 /// Writes a text file atomically.
 pub fn write_text(dest: &Path, text: &str) -> Result<()> {
+    write_bytes(dest, text.as_bytes())
+}
+
+/// Writes a file atomically: whole or not at all.
+pub fn write_bytes(dest: &Path, bytes: &[u8]) -> Result<()> {
     let out = AtomicOutput::create(dest)?;
-    out.file()?.write_all(text.as_bytes()).map_err(|e| out.error(e))?;
+    out.file()?.write_all(bytes).map_err(|e| out.error(e))?;
     out.commit()
 }

@@ -52,6 +52,18 @@ impl SwingLimit {
         Some(SwingQuery { margin, nearest })
     }
 
+    /// Whether the unit limb direction `d`, with swing parameters `swing`, is allowed (on the
+    /// boundary counts as inside), without the nearest-point search of [`Self::query`] where
+    /// the shape has a direct test.
+    pub fn contains(&self, swing: [f64; 2], d: DVec3) -> bool {
+        match self {
+            SwingLimit::Unlimited => true,
+            SwingLimit::Ellipse(e) => e.contains(swing),
+            SwingLimit::Polygon(p) => p.contains(swing),
+            SwingLimit::SphericalPolygon(p) => p.nearest_boundary(d).1,
+        }
+    }
+
     /// Area of the allowed region of limb directions, steradians (4π when unlimited).
     pub fn area(&self, param: Parametrization) -> f64 {
         match self {

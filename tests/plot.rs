@@ -1,0 +1,362 @@
+//! Pictures: the rendered PNG and SVG are read back and checked against the geometry they
+//! show, and bad requests fail clearly.
+
+mod common;
+
+use glam::{DVec2, DVec3};
+use plotters::style::RGBColor;
+use std::process::Command;
+use swingtwist::Joint;
+use swingtwist::plot::{Figure, Format, Layer, Panel, PlotSpec, View, marks, palette, render};
+use swingtwist::sampling::fibonacci_direction;
+
+fn spec(views: &[View], layers: &[Layer]) -> PlotSpec {
+    PlotSpec { views: views.to_vec(), layers: layers.to_vec(), ..Default::default() }
+}
+
+fn png(joints: &[&Joint], spec: &PlotSpec) -> (image::RgbImage, Figure) {
+    let (bytes, figure) = render(joints, spec, Format::Png).expect("renders");
+    let image = image::load_from_memory(&bytes).expect("a PNG").to_rgb8();
+    assert_eq!((image.width(), image.height()), (figure.width, figure.height));
+    (image, figure)
+}
+
+fn svg(joints: &[&Joint], spec: &PlotSpec) -> (String, Figure) {
+    let (bytes, figure) = render(joints, spec, Format::Svg).expect("renders");
+    (String::from_utf8(bytes).expect("SVG is text"), figure)
+}
+
+fn colour_at(image: &image::RgbImage, p: (f64, f64)) -> RGBColor {
+    let px = image.get_pixel(p.0.round() as u32, p.1.round() as u32).0;
+    RGBColor(px[0], px[1], px[2])
+}
+
+/// Signed great-circle margin of a limb direction against the joint's swing limit.
+fn swing_margin(joint: &Joint, d: DVec3) -> f64 {
+    let param = joint.parametrization;
+    joint.swing.query(param, param.swing_from_direction(d), d).map_or(f64::INFINITY, |q| q.margin)
+}
+
+/// Directions a few pixels clear of the rim and of every boundary line: the pixel there shows
+/// the region's shading and nothing else.
+fn clear_directions(panel: &Panel, margin_of: impl Fn(DVec3) -> f64) -> Vec<(DVec3, f64)> {
+    (0..4000)
+        .map(|m| fibonacci_direction(m, 4000))
+        .filter(|&d| d.dot(panel.view.toward_viewer()) > 0.35)
+        .map(|d| (d, margin_of(d)))
+        .filter(|(_, m)| m.abs() > 0.06)
+        .collect()
+}
+
+fn euler_ellipse() -> Joint {
+    common::joint(
+        "name = \"euler ellipse\"\nparametrization = \"euler-xy\"\n[swing]\nshape = \"ellipse\"\n\
+         radii_deg = [70.0, 40.0]\n[twist]\nmin_deg = -30.0\nmax_deg = 30.0\n",
+    )
+}
+
+fn square_cap() -> Joint {
+    let s = 40f64.to_radians().sin() / 2f64.sqrt();
+    let c = 40f64.to_radians().cos();
+    common::joint(&format!(
+        "name = \"square cap\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"spherical-polygon\"\n\
+         vertices = [[{s}, {s}, {c}], [-{s}, {s}, {c}], [-{s}, -{s}, {c}], [{s}, -{s}, {c}]]\n"
+    ))
+}
+
+#[test]
+fn png_shades_inside_and_outside_directions_in_every_view() {
+    let joints =
+        [common::preset("shoulder"), common::preset("shoulder-polygon"), common::preset("hip"), euler_ellipse()];
+    for joint in &joints {
+        let (image, figure) = png(&[joint], &spec(&View::ALL, &[Layer::Boundary]));
+        assert_eq!(figure.panels.len(), 3);
+        let (mut inside, mut outside) = (0, 0);
+        for panel in &figure.panels {
+            for (d, margin) in clear_directions(panel, |d| swing_margin(joint, d)) {
+                let expected = if margin > 0.0 { palette::INSIDE } else { palette::OUTSIDE };
+                let at = panel.pixel(d).unwrap();
+                assert_eq!(
+                    colour_at(&image, at),
+                    expected,
+                    "{}: {:?} view, d = {d}, margin {margin}",
+                    joint.name,
+                    panel.view
+                );
+                if margin > 0.0 { inside += 1 } else { outside += 1 }
+            }
+        }
+        assert!(inside > 100 && outside > 100, "{}: {inside} inside, {outside} outside checked", joint.name);
+    }
+}
+
+#[test]
+fn png_marks_singular_points_where_they_project_and_not_behind() {
+    let white = RGBColor(255, 255, 255);
+    let views = [View::Front, View::Side, View::Rear];
+    // Axis-angle: −z is behind the front view (whose centre it would hit), on the side view's
+    // rim, at the rear view's centre.
+    let (image, figure) = png(&[&common::preset("shoulder")], &spec(&views, &[Layer::Singularities]));
+    let [front, side, rear] = [0, 1, 2].map(|i| figure.panels[i]);
+    assert_eq!(front.pixel(DVec3::NEG_Z), None);
+    assert_eq!(colour_at(&image, front.at(DVec2::ZERO)), white);
+    assert_eq!(colour_at(&image, side.pixel(DVec3::NEG_Z).unwrap()), palette::SINGULAR);
+    assert_eq!(colour_at(&image, rear.pixel(DVec3::NEG_Z).unwrap()), palette::SINGULAR);
+    assert_eq!(colour_at(&image, rear.at(DVec2::new(0.5, 0.5))), white);
+    // Euler-xy: ±x on the front and rear rims; −x at the side view's centre, +x behind it.
+    let (image, figure) = png(&[&common::preset("hip")], &spec(&views, &[Layer::Singularities]));
+    let [front, side, rear] = [0, 1, 2].map(|i| figure.panels[i]);
+    for panel in [front, rear] {
+        for d in [DVec3::X, DVec3::NEG_X] {
+            assert_eq!(colour_at(&image, panel.pixel(d).unwrap()), palette::SINGULAR, "{:?} {d}", panel.view);
+        }
+        assert_eq!(colour_at(&image, panel.at(DVec2::ZERO)), white);
+    }
+    assert_eq!(side.pixel(DVec3::X), None);
+    assert_eq!(colour_at(&image, side.pixel(DVec3::NEG_X).unwrap()), palette::SINGULAR);
+}
+
+/// The point lists of the SVG polylines stroked in `colour`.
+fn polylines(svg: &str, colour: RGBColor) -> Vec<Vec<(i32, i32)>> {
+    let stroke = format!("stroke=\"#{:02X}{:02X}{:02X}\"", colour.0, colour.1, colour.2);
+    svg.lines()
+        .filter(|l| l.starts_with("<polyline") && l.contains(&stroke))
+        .map(|l| {
+            let points = l.split("points=\"").nth(1).unwrap().split('"').next().unwrap();
+            points
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn svg_boundary_path_has_its_points_on_the_sphere() {
+    let polygon = common::joint(
+        "name = \"p\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"polygon\"\n\
+         vertices_deg = [[-30.0, -20.0], [40.0, -20.0], [10.0, 0.0], [40.0, 35.0], [-30.0, 35.0]]\n",
+    );
+    let cap = square_cap();
+    let cap_points: usize = {
+        let v = match &cap.swing {
+            swingtwist::limits::SwingLimit::SphericalPolygon(p) => p.vertices().to_vec(),
+            _ => unreachable!(),
+        };
+        (0..4).map(|i| marks::edge_steps(swingtwist::swing_twist::great_circle_angle(v[i], v[(i + 1) % 4]))).sum()
+    };
+    let polygon_points: usize = [(70.0, 0.0), (30.0, 20.0), (30.0, 35.0), (70.0, 0.0), (0.0, 55.0)]
+        .map(|(a, b): (f64, f64)| marks::edge_steps(a.hypot(b).to_radians()))
+        .iter()
+        .sum();
+    for (joint, expected) in [
+        (common::preset("shoulder"), marks::ELLIPSE_SEGMENTS + 1),
+        (cap, cap_points + 1),
+        (polygon, polygon_points + 1),
+    ] {
+        let (svg, figure) = svg(&[&joint], &spec(&[View::Front], &[Layer::Boundary]));
+        let panel = figure.panels[0];
+        let lines = polylines(&svg, palette::BOUNDARY);
+        assert_eq!(lines.len(), 1, "{}: one closed boundary in the front view", joint.name);
+        assert_eq!(lines[0].len(), expected, "{}: boundary points", joint.name);
+        let boundary = marks::boundary_loop(&joint.swing, joint.parametrization).unwrap();
+        assert_eq!(boundary.len(), expected);
+        for (&(x, y), &d) in lines[0].iter().zip(&boundary) {
+            assert!(swing_margin(&joint, d).abs() < 1e-9, "{}: {d} is not on the boundary", joint.name);
+            let (px, py) = panel.pixel(d).unwrap();
+            assert!(
+                (x as f64 - px).abs() <= 0.5 + 1e-9 && (y as f64 - py).abs() <= 0.5 + 1e-9,
+                "{}: ({x}, {y}) vs ({px}, {py})",
+                joint.name
+            );
+            let r = (x as f64 - panel.centre.0).hypot(y as f64 - panel.centre.1);
+            assert!(r <= panel.radius + 1.0, "{}: ({x}, {y}) off the disc", joint.name);
+        }
+    }
+}
+
+#[test]
+fn hidden_parts_of_the_boundary_are_not_drawn() {
+    let joint = common::preset("shoulder");
+    let (svg, figure) = svg(&[&joint], &spec(&[View::Side, View::Rear], &[Layer::Boundary]));
+    let lines = polylines(&svg, palette::BOUNDARY);
+    let boundary = marks::boundary_loop(&joint.swing, joint.parametrization).unwrap();
+    // The shoulder's ellipse reaches 80° from +z: all of it in front of the rear view's rim.
+    assert!(View::Rear.visible_pieces(&boundary).is_empty());
+    let side = figure.panels[0];
+    assert!(side.pixel(DVec3::NEG_X).is_some() && side.pixel(DVec3::X).is_none());
+    let expected = View::Side.visible_pieces(&boundary);
+    assert!(!expected.is_empty());
+    assert_eq!(lines.len(), expected.len(), "only the side view draws the boundary");
+    for line in &lines {
+        for &(x, y) in line {
+            assert!(x < figure.panels[1].centre.0 as i32 - figure.panels[1].radius as i32, "drawn in the rear panel");
+            let r = (x as f64 - side.centre.0).hypot(y as f64 - side.centre.1);
+            assert!(r <= side.radius + 1.0);
+        }
+    }
+    let hidden = boundary.iter().filter(|d| d.x > 1e-9).count();
+    assert!(hidden > 0, "the side view hides part of the boundary");
+    let drawn: usize = lines.iter().map(Vec::len).sum();
+    assert!(drawn <= boundary.len() - hidden + 2 * lines.len());
+    for piece in &expected {
+        for p in &piece[1..piece.len() - 1] {
+            let d = View::Side.unproject(*p).unwrap();
+            assert!(d.x <= 1e-9, "a hidden point was drawn");
+        }
+    }
+}
+
+#[test]
+fn compare_shows_both_regions_their_overlap_and_a_legend() {
+    let (a, b) = (common::preset("shoulder"), common::preset("shoulder-polygon"));
+    let s = spec(&[View::Front], &[Layer::Boundary, Layer::Singularities]);
+    let (text, _) = svg(&[&a, &b], &s);
+    assert!(!polylines(&text, palette::BOUNDARY).is_empty() && !polylines(&text, palette::BOUNDARY_B).is_empty());
+    for label in [format!("{} only", a.name), format!("{} only", b.name), "both".into()] {
+        let label = label.replace('&', "&amp;");
+        assert!(text.contains(&label), "legend lacks `{label}`");
+    }
+    let (image, figure) = png(&[&a, &b], &s);
+    let panel = figure.panels[0];
+    let mut seen = [0; 4];
+    for (d, _) in clear_directions(&panel, |d| swing_margin(&a, d).abs().min(swing_margin(&b, d).abs())) {
+        let (ina, inb) = (swing_margin(&a, d) > 0.0, swing_margin(&b, d) > 0.0);
+        let (expected, k) = match (ina, inb) {
+            (true, true) => (palette::INSIDE_BOTH, 0),
+            (true, false) => (palette::INSIDE, 1),
+            (false, true) => (palette::INSIDE_B, 2),
+            (false, false) => (palette::OUTSIDE, 3),
+        };
+        assert_eq!(colour_at(&image, panel.pixel(d).unwrap()), expected, "d = {d}");
+        seen[k] += 1;
+    }
+    assert!(seen.iter().all(|&n| n > 5), "every kind of region checked: {seen:?}");
+}
+
+#[test]
+fn colour_layers_follow_the_twist_map_and_the_sampled_density() {
+    // Constant twist: the allowed twist is the same wherever the swing is: the top colour.
+    let joint = common::preset("shoulder");
+    let (image, figure) = png(&[&joint], &spec(&[View::Front], &[Layer::TwistMap]));
+    let panel = figure.panels[0];
+    for (d, margin) in clear_directions(&panel, |d| swing_margin(&joint, d)) {
+        let expected = palette::colour_map(if margin > 0.0 { 1.0 } else { 0.0 });
+        assert_eq!(colour_at(&image, panel.pixel(d).unwrap()), expected, "d = {d}");
+    }
+    // Sampled density: nothing valid outside the swing region; something inside it.
+    let joint = common::preset("shoulder-varying-twist");
+    let s =
+        PlotSpec { samples: 300_000, density_bands: 24, ..spec(&[View::Front], &[Layer::Boundary, Layer::Density]) };
+    let (image, figure) = png(&[&joint], &s);
+    let panel = figure.panels[0];
+    let zero = palette::colour_map(0.0);
+    let (mut inside, mut outside) = (0, 0);
+    for (d, margin) in clear_directions(&panel, |d| swing_margin(&joint, d)) {
+        if margin.abs() < 0.2 {
+            continue; // a density cell may straddle the boundary
+        }
+        let colour = colour_at(&image, panel.pixel(d).unwrap());
+        if margin > 0.0 {
+            assert_ne!(colour, zero, "no valid samples drawn inside at {d}");
+            inside += 1;
+        } else {
+            assert_eq!(colour, zero, "valid samples drawn outside at {d}");
+            outside += 1;
+        }
+    }
+    assert!(inside > 50 && outside > 50, "{inside} inside, {outside} outside");
+}
+
+#[test]
+fn zero_twist_and_twist_arcs_follow_the_parametrization() {
+    for joint in [common::preset("shoulder"), common::preset("hip"), common::preset("shoulder-varying-twist")] {
+        let param = joint.parametrization;
+        for m in 0..500 {
+            let d = fibonacci_direction(m, 500);
+            if param.singularity_distance(d) < 0.1 {
+                continue;
+            }
+            let [x, y] = marks::zero_twist_frame(param, d);
+            let rest = param.compose(swingtwist::SwingTwist { swing: param.swing_from_direction(d), twist: 0.0 });
+            assert_close!((rest * DVec3::X - x).length(), 0.0, 1e-12);
+            assert_close!(x.dot(d), 0.0, 1e-12);
+            assert_close!((d.cross(x) - y).length(), 0.0, 1e-12);
+        }
+        let arcs = marks::twist_arcs(&joint, 0.16);
+        assert!(arcs.len() >= 5, "{}: {} arcs", joint.name, arcs.len());
+        for arc in arcs {
+            let range = joint.twist.range_at(arc.at).unwrap();
+            let [x, y] = marks::zero_twist_frame(param, arc.at);
+            assert_eq!(arc.arc.len(), marks::ARC_POINTS);
+            for (k, p) in arc.arc.iter().enumerate() {
+                assert_close!(swingtwist::swing_twist::great_circle_angle(arc.at, *p), 0.16, 1e-9);
+                let tau = p.dot(y).atan2(p.dot(x));
+                assert!(tau >= range.min - 1e-9 && tau <= range.max + 1e-9, "{}: arc point at {tau}", joint.name);
+                if k == 0 {
+                    assert_close!(tau, range.min, 1e-9);
+                }
+            }
+            let last = arc.arc[marks::ARC_POINTS - 1];
+            assert_close!(last.dot(y).atan2(last.dot(x)), range.max, 1e-9);
+        }
+    }
+}
+
+fn cli(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(args).output().expect("the binary runs")
+}
+
+#[test]
+fn cli_writes_pictures_and_refuses_bad_requests() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("shoulder.png");
+    let ok = cli(&["plot", "--joint", "shoulder", "-o", out.to_str().unwrap()]);
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    let image = image::open(&out).unwrap();
+    let (_, figure) = render(&[&common::preset("shoulder")], &PlotSpec::default(), Format::Png).unwrap();
+    assert_eq!((image.width(), image.height()), (figure.width, figure.height));
+    let svg_out = dir.path().join("cmp.svg");
+    let ok = cli(&[
+        "plot",
+        "--compare",
+        "shoulder",
+        "shoulder-polygon",
+        "--layers",
+        "boundary",
+        "-o",
+        svg_out.to_str().unwrap(),
+    ]);
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(std::fs::read_to_string(&svg_out).unwrap().starts_with("<svg"));
+
+    let target = dir.path().join("bad.png");
+    let t = target.to_str().unwrap();
+    let jpg = dir.path().join("picture.jpg").to_string_lossy().into_owned();
+    let missing = dir.path().join("missing/dir/p.png").to_string_lossy().into_owned();
+    let cases: [(&[&str], &str); 7] = [
+        (&["plot", "--views", "front,top", "-o", t], "unknown view `top`; the views are front, side, rear"),
+        (&["plot", "--layers", "boundary,shadow", "-o", t], "unknown layer `shadow`; the layers are boundary"),
+        (&["plot", "--layers", "density,twist-map", "-o", t], "choose one"),
+        (
+            &["plot", "--compare", "shoulder", "hip", "--layers", "zero-twist", "-o", t],
+            "layer `zero-twist` belongs to one joint",
+        ),
+        (&["plot", "--joint", "elbow", "-o", t], "no joint file or preset named `elbow`"),
+        (&["plot", "-o", &jpg], "must end in .svg or .png"),
+        (&["plot", "-o", &missing], "missing/dir/p.png"),
+    ];
+    for (args, message) in cases {
+        let out = cli(args);
+        assert!(!out.status.success(), "{args:?} should fail");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(message), "{args:?}: `{stderr}` lacks `{message}`");
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 2, "failed runs left files: {left:?}");
+    let font = cli(&["plot", "--font", dir.path().join("cmp.svg").to_str().unwrap(), "-o", t]);
+    assert!(String::from_utf8_lossy(&font.stderr).contains("not a TrueType or OpenType font"));
+}
