@@ -74,9 +74,9 @@ impl Evaluator {
         &self,
         joint: &Joint,
         reader: &mut OrientationReader,
-        sink: impl FnMut(&[Classification]) -> Result<()>,
+        mut sink: impl FnMut(&[Classification]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run::<ClassifyOp>(joint, reader, sink)
+        self.run::<ClassifyOp>(joint, reader, |rows| sink(&rows))
     }
 
     /// Clamps every quaternion of `reader`, handing results to `sink` chunk by chunk.
@@ -84,27 +84,55 @@ impl Evaluator {
         &self,
         joint: &Joint,
         reader: &mut OrientationReader,
-        sink: impl FnMut(&[[f64; 4]]) -> Result<()>,
+        mut sink: impl FnMut(&[[f64; 4]]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run::<ClampOp>(joint, reader, sink)
+        self.run::<ClampOp>(joint, reader, |rows| sink(&rows))
+    }
+
+    /// Classifies the quaternions of a slice.
+    pub fn classify_slice(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<Classification>> {
+        self.run_slice::<ClassifyOp>(joint, qs)
+    }
+
+    /// Clamps the quaternions of a slice.
+    pub fn clamp_slice(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<[f64; 4]>> {
+        self.run_slice::<ClampOp>(joint, qs)
+    }
+
+    fn run_slice<O: Op>(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<O::Host>> {
+        let mut out = Vec::with_capacity(qs.len());
+        let chunks = qs.chunks(self.chunk_rows()).map(|c| Ok(c.to_vec()));
+        self.run_chunks::<O>(joint, chunks, |rows| {
+            out.extend(rows);
+            Ok(())
+        })?;
+        Ok(out)
     }
 
     fn run<O: Op>(
         &self,
         joint: &Joint,
         reader: &mut OrientationReader,
-        mut sink: impl FnMut(&[O::Host]) -> Result<()>,
+        sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
         let rows = self.chunk_rows();
+        self.run_chunks::<O>(joint, std::iter::from_fn(|| reader.next_chunk(rows).transpose()), sink)
+    }
+
+    fn run_chunks<O: Op>(
+        &self,
+        joint: &Joint,
+        chunks: impl Iterator<Item = Result<Vec<[f64; 4]>>>,
+        mut sink: impl FnMut(Vec<O::Host>) -> Result<()>,
+    ) -> Result<Timings> {
         let Some(gpu) = &self.gpu else {
-            while let Some(chunk) = reader.next_chunk(rows)? {
-                sink(&O::on_cpu(joint, &chunk))?;
+            for chunk in chunks {
+                sink(O::on_cpu(joint, &chunk?))?;
             }
             return Ok(Timings::default());
         };
-        let chunks = std::iter::from_fn(|| reader.next_chunk(rows).transpose()).map(|c| c.map(to_f32));
-        let sink = |out: &[O::Gpu]| sink(&out.iter().map(O::to_host).collect::<Result<Vec<_>>>()?);
-        gpu.run(O::STAGE, joint, chunks, sink, self.options)
+        let sink = |out: &[O::Gpu]| sink(out.iter().map(O::to_host).collect::<Result<Vec<_>>>()?);
+        gpu.run(O::STAGE, joint, chunks.map(|c| c.map(to_f32)), sink, self.options)
     }
 }
 
@@ -195,7 +223,23 @@ impl Op for ClampOp {
     }
 }
 
-/// The f32 quaternions the GPU evaluates.
+/// The f32 quaternions the GPU evaluates. A quaternion whose largest component lies outside
+/// [2^-60, 2^60] is normalized in f64 first, so that scales f32 cannot hold (float64 inputs of
+/// 1e300 or 1e-300, denormals that a GPU may flush to zero) keep their orientation; others are
+/// rounded as they are (the shader is scale-invariant), so f32-exact inputs reach it bit for
+/// bit. Zero, NaN and infinite quaternions pass unchanged and stay invalid.
 pub fn to_f32(chunk: Vec<[f64; 4]>) -> Vec<[f32; 4]> {
-    chunk.into_iter().map(|q| q.map(|c| c as f32)).collect()
+    const SAFE: std::ops::RangeInclusive<f64> = 8.673617379884035e-19..=1.152921504606847e18;
+    chunk
+        .into_iter()
+        .map(|q| {
+            let largest = q.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+            let q = if SAFE.contains(&largest) {
+                q
+            } else {
+                crate::swing_twist::normalize_quat(q).map_or(q, |u| u.to_array())
+            };
+            q.map(|c| c as f32)
+        })
+        .collect()
 }

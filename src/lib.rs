@@ -51,6 +51,8 @@
 
 pub mod error;
 pub mod evaluator;
+#[doc(hidden)]
+pub mod fuzzing;
 pub mod gpu;
 pub mod io;
 pub mod joint;
@@ -59,6 +61,7 @@ pub mod limits;
 pub mod plot;
 pub mod presets;
 pub mod sampling;
+pub mod stress;
 pub mod swing_twist;
 pub mod volume;
 

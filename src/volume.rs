@@ -16,7 +16,7 @@ pub const SO3_VOLUME: f64 = 8.0 * PI * PI;
 /// Samples per parallel block on the CPU.
 const CPU_BLOCK: u64 = 1 << 16;
 
-/// Tallies `range` of a sample stream on the CPU with the f64 reference, in parallel;
+/// Tallies `range` of a sample stream on the CPU with the f64 reference (status only), in parallel;
 /// `progress` hears of each block's sample count.
 pub fn tally_cpu(
     joint: &Joint,
@@ -34,7 +34,7 @@ pub fn tally_cpu(
             let end = (start + CPU_BLOCK).min(range.end);
             for i in start..end {
                 let q = sampler.sample(seed, i);
-                t[sampler.randomization(i)][joint.classify(q.to_array()).status as usize] += 1;
+                t[sampler.randomization(i)][joint.status_only(q.to_array()) as usize] += 1;
             }
             progress(end - start);
             t
@@ -286,7 +286,7 @@ pub fn compare_cpu(a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Ran
             let start = range.start + k * CPU_BLOCK;
             for i in start..(start + CPU_BLOCK).min(range.end) {
                 let q = sampler.sample(seed, i).to_array();
-                c.add(a.classify(q).status == Status::Valid, b.classify(q).status == Status::Valid);
+                c.add(a.status_only(q) == Status::Valid, b.status_only(q) == Status::Valid);
             }
             c
         })

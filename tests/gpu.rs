@@ -13,15 +13,12 @@
 
 mod common;
 
-use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 use std::sync::OnceLock;
+use swingtwist::Joint;
 use swingtwist::gpu::layout::ClassifyRow;
 use swingtwist::gpu::{Gpu, RunOptions};
-use swingtwist::swing_twist::{great_circle_angle, limb_direction, normalize_quat, orientation_angle};
-use swingtwist::{Joint, Status};
-
-const BAND: f64 = 1e-5;
+use swingtwist::stress::{self, Agreement, BAND};
 
 fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
@@ -64,159 +61,18 @@ fn run_clamp(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<[f32; 4
     out
 }
 
-/// What a comparison found.
-#[derive(Default, Debug)]
-struct Report {
-    samples: usize,
-    in_band: usize,
-    in_band_disagreements: usize,
-    singular: usize,
-    worst_swing: f64,
-    worst_twist: f64,
-    worst_clamp: f64,
-    non_unique_clamps: usize,
-    failures: Vec<String>,
-}
-
-impl Report {
-    fn merge(mut self, other: Report) -> Report {
-        self.samples += other.samples;
-        self.in_band += other.in_band;
-        self.in_band_disagreements += other.in_band_disagreements;
-        self.singular += other.singular;
-        self.worst_swing = self.worst_swing.max(other.worst_swing);
-        self.worst_twist = self.worst_twist.max(other.worst_twist);
-        self.worst_clamp = self.worst_clamp.max(other.worst_clamp);
-        self.non_unique_clamps += other.non_unique_clamps;
-        self.failures.extend(other.failures.into_iter().take(8));
-        self.failures.truncate(8);
-        self
-    }
-
-    fn fail(&mut self, message: String) {
-        if self.failures.len() < 8 {
-            self.failures.push(message);
-        }
-    }
-
-    fn assert_clean(&self, what: &str) {
-        println!("{what}: {self:?}");
-        assert!(
-            self.failures.is_empty(),
-            "{what}: {} failures, e.g.\n{}",
-            self.failures.len(),
-            self.failures.join("\n")
-        );
-    }
-}
-
-fn margin_ok(reference: f64, gpu: f64) -> Option<f64> {
-    if reference.is_nan() || gpu.is_nan() {
-        return (reference.is_nan() && gpu.is_nan()).then_some(0.0);
-    }
-    if reference.is_infinite() || gpu.is_infinite() {
-        return (reference == gpu).then_some(0.0);
-    }
-    let diff = (reference - gpu).abs();
-    (diff <= BAND).then_some(diff)
-}
-
-/// Compares one row of GPU output with the reference.
-fn compare_row(joint: &Joint, q32: [f32; 4], row: &ClassifyRow, clamped: Option<[f32; 4]>) -> Report {
-    let mut r = Report { samples: 1, ..Report::default() };
-    let q = q32.map(f64::from);
-    let (c, clamp_ref) = joint.classify_and_clamp(q);
-    let g = match row.to_classification() {
-        Ok(g) => g,
-        Err(e) => {
-            r.fail(format!("{q:?}: {e}"));
-            return r;
-        }
-    };
-    if (c.status == Status::InvalidInput) != (g.status == Status::InvalidInput) {
-        r.fail(format!("{q:?}: reference {c:?}, GPU {g:?}"));
-        return r;
-    }
-    let in_band = c.swing_margin.abs() <= BAND || c.twist_margin.abs() <= BAND;
-    if in_band {
-        r.in_band = 1;
-        r.in_band_disagreements = (c.status != g.status) as usize;
-    } else if c.status != g.status {
-        r.fail(format!("{q:?}: status {:?} on the GPU, {:?} in the reference ({c:?} vs {g:?})", g.status, c.status));
-    }
-    match margin_ok(c.swing_margin, g.swing_margin) {
-        Some(d) => r.worst_swing = d,
-        None => {
-            r.fail(format!("{q:?}: swing margin {} on the GPU, {} in the reference", g.swing_margin, c.swing_margin))
-        }
-    }
-    r.singular = c.singular as usize;
-    if !c.singular {
-        match margin_ok(c.twist_margin, g.twist_margin) {
-            Some(d) => r.worst_twist = d,
-            None => r.fail(format!(
-                "{q:?}: twist margin {} on the GPU, {} in the reference",
-                g.twist_margin, c.twist_margin
-            )),
-        }
-    }
-    if let Some(out) = clamped {
-        compare_clamp(joint, q, &c, clamp_ref, out.map(f64::from), &mut r);
-    }
-    r
-}
-
-fn compare_clamp(
-    joint: &Joint,
-    q: [f64; 4],
-    c: &swingtwist::Classification,
-    reference: [f64; 4],
-    gpu: [f64; 4],
-    r: &mut Report,
-) {
-    if c.status == Status::InvalidInput {
-        if !gpu.iter().all(|v| v.is_nan()) {
-            r.fail(format!("{q:?}: invalid input clamped to {gpu:?}"));
-        }
-        return;
-    }
-    let (Some(a), Some(b)) = (normalize_quat(reference), normalize_quat(gpu)) else {
-        r.fail(format!("{q:?}: clamp gave {gpu:?}"));
-        return;
-    };
-    let angle = orientation_angle(a, b);
-    if angle <= BAND {
-        r.worst_clamp = angle;
-        return;
-    }
-    // Not within the band: the GPU must have found a second nearest valid orientation, at a
-    // second nearest swing boundary point or, with the swing inside, at the other twist bound
-    // when the twist lies halfway between them.
-    let input = normalize_quat(q).unwrap();
-    let d = limb_direction(input);
-    let optimum = (-c.swing_margin).max(0.0);
-    let reached = great_circle_angle(d, limb_direction(b));
-    let after = joint.classify(gpu);
-    let valid = after.swing_margin >= -BAND && (after.singular || after.twist_margin >= -BAND);
-    let second_boundary_point = c.swing_margin < 0.0 && reached <= optimum + BAND;
-    let twist_tie = c.swing_margin >= 0.0
-        && reached <= BAND
-        && (orientation_angle(input, a) - orientation_angle(input, b)).abs() <= BAND;
-    if valid && (second_boundary_point || twist_tie) {
-        r.non_unique_clamps = 1;
-    } else {
-        r.fail(format!(
-            "{q:?}: clamp {gpu:?} is {angle:e} from the reference {reference:?}; limb moved {reached:e} (optimum {optimum:e}), result {after:?}"
-        ));
-    }
-}
-
-fn compare(joint: &Joint, qs: &[[f32; 4]], rows: &[ClassifyRow], clamped: Option<&[[f32; 4]]>) -> Report {
+/// The GPU's rows and clamps of f32 inputs against the reference on the same (f32) values.
+fn compare(joint: &Joint, qs: &[[f32; 4]], rows: &[ClassifyRow], clamped: Option<&[[f32; 4]]>) -> Agreement {
     assert_eq!(rows.len(), qs.len());
-    (0..qs.len())
-        .into_par_iter()
-        .map(|i| compare_row(joint, qs[i], &rows[i], clamped.map(|c| c[i])))
-        .reduce(Report::default, Report::merge)
+    let qs: Vec<[f64; 4]> = qs.iter().map(|q| q.map(f64::from)).collect();
+    let classes: Vec<_> = rows.iter().map(|r| r.to_classification().expect("a well-formed GPU row")).collect();
+    let clamped: Option<Vec<[f64; 4]>> = clamped.map(|c| c.iter().map(|q| q.map(f64::from)).collect());
+    stress::compare(joint, &qs, &classes, clamped.as_deref())
+}
+
+fn assert_clean(report: &Agreement, what: &str) {
+    println!("{what}: {report:?}");
+    assert!(report.failures == 0, "{what}: {} failures, e.g.\n{}", report.failures, report.examples.join("\n"));
 }
 
 fn joint(toml: &str) -> Joint {
@@ -258,7 +114,7 @@ fn haar_random_orientations_agree_with_the_reference() {
     let total = haar_samples();
     let chunk = 1 << 20;
     for (seed, (name, j)) in models().into_iter().enumerate() {
-        let mut report = Report::default();
+        let mut report = Agreement::default();
         let mut start = 0;
         while start < total {
             let n = chunk.min(total - start);
@@ -268,7 +124,7 @@ fn haar_random_orientations_agree_with_the_reference() {
             report = report.merge(compare(&j, &qs, &rows, Some(&clamped)));
             start += n;
         }
-        report.assert_clean(name);
+        assert_clean(&report, name);
         assert_eq!(report.samples, total);
         assert!(
             (report.in_band_disagreements as f64) < 1e-5 * total as f64,
@@ -278,96 +134,22 @@ fn haar_random_orientations_agree_with_the_reference() {
     }
 }
 
-/// Orientations whose limb lies `offset` rad inside (positive) or outside the swing boundary,
-/// with random twists: from random directions, along the great circle through the nearest
-/// boundary point, which meets the boundary at right angles.
-fn boundary_hugging(j: &Joint, rng: &mut common::Rng, count: usize, offsets: &[f64]) -> Vec<[f32; 4]> {
-    let param = j.parametrization;
-    let mut out = Vec::new();
-    while out.len() < count {
-        let q = rng.quat();
-        let d = limb_direction(q);
-        let st = param.decompose(q);
-        let Some(s) = j.swing.query(param, st.swing, d) else { return out };
-        let b = s.nearest.point;
-        let axis = d.cross(b);
-        if axis.length() < 1e-6 || s.margin.abs() < 1e-9 {
-            continue;
-        }
-        // Rotating d towards b by its distance lands on b; further goes inside when d is out.
-        let inward = if s.margin < 0.0 { 1.0 } else { -1.0 };
-        let axis = axis.normalize() * inward;
-        for &offset in offsets {
-            let p = DQuat::from_axis_angle(axis, offset) * b;
-            let swing = DQuat::from_rotation_arc(DVec3::Z, p);
-            let twisted = swing * DQuat::from_rotation_z(rng.range(-3.1, 3.1));
-            out.push(twisted.to_array().map(|c| c as f32));
-        }
-    }
-    out
-}
-
 #[test]
 fn adversarial_orientations_agree_with_the_reference() {
-    let mut rng = common::Rng::new(7);
     for (name, j) in models() {
-        let mut sets: Vec<(&str, Vec<[f32; 4]>)> = Vec::new();
-        sets.push(("boundary ±1e-7", boundary_hugging(&j, &mut rng, 40_000, &[1e-7, -1e-7, 3e-7, -3e-7])));
-        // Twist bounds ±1e-7 and twist near ±180°, at random swings.
-        let mut twists = Vec::new();
-        for _ in 0..20_000 {
-            let q = rng.quat();
-            let base =
-                j.parametrization.compose(swingtwist::SwingTwist { twist: 0.0, ..j.parametrization.decompose(q) });
-            let range = j.twist.range_at(limb_direction(q));
-            let mut taus = vec![std::f64::consts::PI - 1e-7, -std::f64::consts::PI + 1e-7, std::f64::consts::PI];
-            if let Some(r) = range {
-                // Both sides of both bounds, and halfway round from them (equally near both).
-                let halfway = swingtwist::swing_twist::wrap_angle(0.5 * (r.min + r.max) + std::f64::consts::PI);
-                taus.extend([r.min + 1e-7, r.min - 1e-7, r.max + 1e-7, r.max - 1e-7, halfway]);
-            }
-            for tau in taus {
-                twists.push((base * DQuat::from_rotation_z(tau)).to_array().map(|c| c as f32));
-            }
-        }
-        sets.push(("twist bounds, halfway between them, ±180°", twists));
-        // Near each singular direction, approached along many directions, at many distances.
-        let mut singular = Vec::new();
-        for &s in j.parametrization.singular_directions() {
-            for exp in 1..=9 {
-                for _ in 0..2000 {
-                    let tilt_axis = s.cross(rng.direction()).normalize();
-                    let dir = DQuat::from_axis_angle(tilt_axis, 10f64.powi(-exp)) * s;
-                    let q = DQuat::from_rotation_arc(DVec3::Z, dir) * DQuat::from_rotation_z(rng.range(-3.1, 3.1));
-                    singular.push(q.to_array().map(|c| c as f32));
-                }
-            }
-        }
-        sets.push(("near singularities", singular));
-        // Scales, sign flips, and bad values.
-        let mut scaled = Vec::new();
-        for _ in 0..5000 {
-            let q = rng.quat().to_array();
-            for scale in [1e-30, 1e-20, 1e-5, 1.0, 3.0, 1e10, 1e30] {
-                scaled.push(q.map(|c| (c * scale) as f32));
-                scaled.push(q.map(|c| (-c * scale) as f32));
-            }
-        }
-        for bad in [
-            [0.0; 4],
-            [f32::NAN, 0.0, 0.0, 1.0],
-            [0.0, f32::INFINITY, 0.0, 1.0],
-            [0.0, 0.0, f32::NEG_INFINITY, 0.0],
-            [f32::NAN; 4],
-        ] {
-            scaled.push(bad);
-        }
-        sets.push(("scales, ±q, NaN, infinities, zero", scaled));
-        for (set, qs) in sets {
+        let families = stress::families(&j, 20_000, 7);
+        assert!(families.len() >= 8, "{name}: {} families", families.len());
+        for family in families {
+            let qs = swingtwist::evaluator::to_f32(family.quats.clone());
             let options = RunOptions { poison: true, ..RunOptions::default() };
             let rows = run_classify(&j, &qs, options);
             let clamped = run_clamp(&j, &qs, options);
-            compare(&j, &qs, &rows, Some(&clamped)).assert_clean(&format!("{name}, {set}"));
+            // The reference reads the family's own values: f32-exact, or beyond f32's range.
+            let classes: Vec<_> = rows.iter().map(|r| r.to_classification().expect("a well-formed GPU row")).collect();
+            let clamped: Vec<[f64; 4]> = clamped.iter().map(|q| q.map(f64::from)).collect();
+            let report = stress::compare(&j, &family.quats, &classes, Some(&clamped));
+            assert_clean(&report, &format!("{name}, {}", family.name));
+            assert_eq!(report.samples, family.quats.len());
         }
     }
 }
@@ -408,12 +190,12 @@ fn every_size_comes_back_whole_and_right() {
         let rows = run_classify(&j, &qs, options);
         assert_eq!(rows.len(), n);
         let report = compare(&j, &qs, &rows, None);
-        report.assert_clean(&format!("size {n}"));
+        assert_clean(&report, &format!("size {n}"));
         if n <= 257 {
             let clamped = run_clamp(&j, &qs, options);
             assert_eq!(clamped.len(), n);
             assert!(clamped.iter().all(|q| q.iter().all(|c| c.to_bits() != u32::MAX)), "unwritten clamp output");
-            compare(&j, &qs, &rows, Some(&clamped)).assert_clean(&format!("clamp size {n}"));
+            assert_clean(&compare(&j, &qs, &rows, Some(&clamped)), &format!("clamp size {n}"));
         }
     }
 }
@@ -436,4 +218,26 @@ fn a_missing_adapter_is_a_clear_error() {
     let err = Gpu::new(Some("no-such-adapter-anywhere")).err().expect("no adapter by that name");
     let text = err.to_string();
     assert!(text.contains("no-such-adapter-anywhere") && text.contains("the adapters are"), "{text}");
+}
+
+#[test]
+fn limits_the_adapter_cannot_give_are_a_clear_error() {
+    let too_much = wgpu::Limits { max_storage_buffer_binding_size: u64::MAX, ..wgpu::Limits::default() };
+    let err = Gpu::with_limits(None, Some(too_much)).err().expect("no adapter gives an unbounded binding");
+    let text = err.to_string();
+    assert!(text.starts_with("GPU: adapter ") && text.contains("no device"), "{text}");
+}
+
+#[test]
+fn stress_command_runs_every_family_on_the_gpu() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swingtwist"))
+        .args(["stress", "--joint", "shoulder-polygon", "--samples", "5000", "--device", "gpu", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["device"], "gpu");
+    assert_eq!(report["failures"], 0);
+    let rows = report["families"].as_array().unwrap();
+    assert!(rows.len() >= 9 && rows.iter().all(|r| r["count"].as_u64().unwrap() >= 4900), "{report}");
 }

@@ -261,6 +261,57 @@ fn shards_merge_exactly_into_the_whole_run() {
 }
 
 #[test]
+fn shards_of_a_stream_longer_than_2_pow_32_count_and_merge_exactly() {
+    // A stream of 2^32 + 2^21 + 7 samples in 8192 shards: the shard that straddles index 2^32, the
+    // next one and the last one, counted apart and merged through JSON, equal a run over their union.
+    let j = common::preset("shoulder-polygon");
+    let total = (1u64 << 32) + (1 << 21) + 7;
+    let n = 8192;
+    let straddling = (1..=n).find(|&k| shard_range(total, k, n).contains(&(1u64 << 32))).unwrap();
+    let ks = [straddling, straddling + 1, n];
+    let mut merged: Option<VolumeCounts> = None;
+    for k in ks {
+        let range = shard_range(total, k, n);
+        let part = counts(
+            &j,
+            Sampler::Random,
+            range.clone(),
+            total,
+            gpu().volume(&j, Sampler::Random, 1, range, |_| {}).unwrap(),
+        );
+        let part = VolumeCounts::from_summary(&part.summary(), "shard").unwrap();
+        merged = Some(match merged {
+            None => part,
+            Some(m) => m.merge(part).unwrap(),
+        });
+    }
+    let merged = merged.unwrap();
+    let (a, b) = (shard_range(total, ks[0], n), shard_range(total, ks[1], n));
+    assert_eq!(a.end, b.start);
+    let mut direct = gpu().volume(&j, Sampler::Random, 1, a.start..b.end, |_| {}).unwrap();
+    let last = gpu().volume(&j, Sampler::Random, 1, shard_range(total, n, n), |_| {}).unwrap();
+    for (row, other) in direct.iter_mut().zip(&last) {
+        row.iter_mut().zip(other).for_each(|(x, y)| *x += y);
+    }
+    assert_eq!(merged.tallies, direct);
+    assert_eq!(shard_range(total, n, n).end, total);
+    let summary = merged.summary();
+    assert_eq!(summary["samples"].as_u64().unwrap(), (b.end - a.start) + shard_range(total, n, n).count() as u64);
+    // The CPU counts the straddling shard alike, outside the band.
+    let cpu = tally_cpu(&j, Sampler::Random, 1, a.clone(), |_| {});
+    let in_band = a
+        .clone()
+        .filter(|&i| {
+            let c = j.classify(Sampler::Random.sample(1, i).to_array());
+            c.swing_margin.abs() <= 1e-5 || c.twist_margin.abs() <= 1e-5
+        })
+        .count() as u64;
+    let gpu_a = gpu().volume(&j, Sampler::Random, 1, a, |_| {}).unwrap();
+    let diff: u64 = cpu.iter().flatten().zip(gpu_a.iter().flatten()).map(|(x, y)| x.abs_diff(*y)).sum();
+    assert!(diff <= 2 * in_band, "CPU and GPU tallies of the shard at 2^32 differ by {diff} ({in_band} in the band)");
+}
+
+#[test]
 fn twist_map_integrates_to_the_volume_fraction() {
     let j = cone(40.0, 120.0);
     let rows = twist_map(&j, 100_000);

@@ -89,6 +89,12 @@ impl Gpu {
     /// `adapter` (case-insensitive); `WGPU_ADAPTER_NAME` in the environment acts as `adapter`
     /// when none is given.
     pub fn new(adapter: Option<&str>) -> Result<Gpu> {
+        Gpu::with_limits(adapter, None)
+    }
+
+    /// As [`Self::new`], asking the device for `limits` instead of everything the adapter
+    /// offers; limits the adapter cannot give are an error naming the adapter.
+    pub fn with_limits(adapter: Option<&str>, limits: Option<wgpu::Limits>) -> Result<Gpu> {
         let env_filter = std::env::var("WGPU_ADAPTER_NAME").ok();
         let filter = adapter.or(env_filter.as_deref()).map(str::to_lowercase);
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
@@ -119,7 +125,7 @@ impl Gpu {
                 ))
             })?;
         let info = adapter.get_info();
-        let limits = adapter.limits();
+        let limits = limits.unwrap_or_else(|| adapter.limits());
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("swingtwist"),
             required_limits: limits.clone(),

@@ -2,6 +2,7 @@
 
 pub mod ellipse;
 pub mod mapped_curve;
+pub mod outline;
 pub mod param_polygon;
 pub mod spherical_polygon;
 pub mod twist;
