@@ -1,4 +1,4 @@
-// Stage: generate samples of SO(3), classify them, and set one bit per valid sample; two
+// Stage: generate samples of SO(3), classify them (status only), and set one bit per valid sample; two
 // joints' masks over one stream give their intersection and differences.
 #import evaluate
 #import sampling
@@ -8,7 +8,7 @@
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if (id.x < params.counts.x && evaluate(stream_sample(params, id.x)).status == STATUS_VALID) {
+    if (id.x < params.counts.x && evaluate_status(stream_sample(params, id.x)) == STATUS_VALID) {
         atomicOr(&valid_bits[id.x / 32u], 1u << (id.x % 32u));
     }
 }

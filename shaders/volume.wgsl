@@ -1,4 +1,4 @@
-// Stage: generate samples of SO(3), classify them, and tally their statuses in the shader;
+// Stage: generate samples of SO(3), classify them (status only), and tally their statuses in the shader;
 // only the tallies leave the GPU.
 #import evaluate
 #import sampling
@@ -16,9 +16,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_
     if (id.x < params.counts.x) {
         let index = add_index(params.first.xy, id.x);
         let q = stream_sample(params, id.x);
-        let e = evaluate(q);
+        let status = evaluate_status(q);
         let r = select(0u, index.x & (QMC_RANDOMIZATIONS - 1u), params.counts.y == SAMPLER_QMC);
-        atomicAdd(&local_tallies[8u * r + e.status], 1u);
+        atomicAdd(&local_tallies[8u * r + status], 1u);
     }
     workgroupBarrier();
     let mine = atomicLoad(&local_tallies[lane]);

@@ -1,17 +1,74 @@
-//! `swingtwist bench`: orientations per second for classify and clamp, on the f64 reference
-//! (one thread) and on the GPU, with the GPU's upload, compute and readback shown apart.
+//! `swingtwist bench`: orientations per second for each limit model and operation on the f64
+//! reference (one thread), the fast CPU path (one thread and all threads) and the GPU (upload,
+//! compute and readback shown apart), with the machine, the adapter and the peak RSS.
 
 use anyhow::Result;
 use serde_json::{Value, json};
 use std::time::Instant;
 use swingtwist::Joint;
+use swingtwist::cpu::CpuTwin;
 use swingtwist::gpu::{Gpu, RunOptions, Timings};
+use swingtwist::sampling::Sampler;
 
-/// The models measured: one preset per limit model.
-const MODELS: [&str; 4] = ["shoulder", "hip", "shoulder-polygon", "shoulder-varying-twist"];
+/// A model measured: its label and how to get it.
+struct Model {
+    label: &'static str,
+    joint: Joint,
+}
+
+fn models() -> Result<Vec<Model>> {
+    Ok(vec![
+        Model { label: "ellipse, axis-angle (shoulder)", joint: Joint::load("shoulder")? },
+        Model { label: "parameter polygon, euler-xy (hip)", joint: Joint::load("hip")? },
+        Model { label: "spherical polygon, 8 vertices", joint: star_polygon(8)? },
+        Model { label: "spherical polygon, 32 vertices", joint: star_polygon(32)? },
+        Model {
+            label: "ellipse, swing-dependent twist (shoulder-varying-twist)",
+            joint: Joint::load("shoulder-varying-twist")?,
+        },
+    ])
+}
+
+/// A concave star of `n` vertices about +z, alternately 45° and 60° from it, counter-clockwise.
+fn star_polygon(n: usize) -> Result<Joint> {
+    let vertices: Vec<String> = (0..n)
+        .map(|i| {
+            let polar = if i % 2 == 0 { 60f64 } else { 45f64 }.to_radians();
+            let azimuth = std::f64::consts::TAU * i as f64 / n as f64;
+            format!("[{}, {}, {}]", polar.sin() * azimuth.cos(), polar.sin() * azimuth.sin(), polar.cos())
+        })
+        .collect();
+    let toml = format!(
+        "name = \"star {n}\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"spherical-polygon\"\n\
+         vertices = [{}]\n[twist]\nmin_deg = -50.0\nmax_deg = 55.0\n",
+        vertices.join(", ")
+    );
+    Ok(Joint::from_toml(&toml, &format!("bench star {n}"))?)
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Op {
+    Status,
+    Classify,
+    Clamp,
+    Volume,
+}
+
+impl Op {
+    const ALL: [Op; 4] = [Op::Status, Op::Classify, Op::Clamp, Op::Volume];
+
+    fn name(self) -> &'static str {
+        match self {
+            Op::Status => "status-only classify",
+            Op::Classify => "classify with margins",
+            Op::Clamp => "clamp",
+            Op::Volume => "volume sampling",
+        }
+    }
+}
 
 /// Haar-random unit quaternions (Shoemake), from a fixed SplitMix64 stream.
-fn haar(n: usize) -> Vec<[f32; 4]> {
+fn haar(n: usize) -> Vec<[f64; 4]> {
     let mut state = 0x5eed_u64;
     let mut next = move || {
         state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
@@ -25,7 +82,7 @@ fn haar(n: usize) -> Vec<[f32; 4]> {
             let (u1, u2, u3) = (next(), next(), next());
             let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
             let tau = std::f64::consts::TAU;
-            [a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin(), b * (tau * u3).cos()].map(|c| c as f32)
+            [a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin(), b * (tau * u3).cos()]
         })
         .collect()
 }
@@ -47,109 +104,189 @@ fn peak_rss_mib() -> Option<f64> {
     Some(kib / 1024.0)
 }
 
-fn reference_rate(joint: &Joint, qs: &[[f32; 4]], clamp: bool) -> f64 {
-    let started = Instant::now();
-    let mut checksum = 0.0;
-    for q in qs {
-        let q = q.map(f64::from);
-        checksum += if clamp { joint.clamp(q)[3] } else { joint.classify(q).swing_margin };
-    }
-    std::hint::black_box(checksum);
-    qs.len() as f64 / started.elapsed().as_secs_f64()
+/// How long and how large the timed runs are.
+struct Budget {
+    /// Each figure runs at least this long (seconds), growing its size by 4× until it does...
+    min_s: f64,
+    /// ...or reaches this many rows (volume: 64× as many samples).
+    max_rows: usize,
 }
 
-fn gpu_row(gpu: &Gpu, joint: &Joint, qs: &[[f32; 4]], clamp: bool) -> Result<Value> {
-    let started = Instant::now();
-    let chunks = || qs.chunks(1 << 20).map(|c| Ok(c.to_vec()));
-    let run = |options: RunOptions| -> Result<Timings> {
-        Ok(if clamp {
-            gpu.clamp(joint, chunks(), |_| Ok(()), options)?
-        } else {
-            gpu.classify(joint, chunks(), |_| Ok(()), options)?
+/// Items per second of `run(n)`, growing n from 4096 until a run lasts `min_s` or n reaches
+/// `max`.
+fn rate(min_s: f64, max: usize, mut run: impl FnMut(usize) -> Result<()>) -> Result<f64> {
+    let mut n = 4096.min(max);
+    loop {
+        let started = Instant::now();
+        run(n)?;
+        let elapsed = started.elapsed().as_secs_f64();
+        if elapsed >= min_s || n >= max {
+            return Ok(n as f64 / elapsed);
+        }
+        n = (n * 4).min(max);
+    }
+}
+
+/// One figure on the f64 reference, on the calling thread.
+fn reference_rate(joint: &Joint, op: Op, qs: &[[f64; 4]], budget: &Budget) -> Result<f64> {
+    let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    one_thread.install(|| {
+        rate(budget.min_s, if op == Op::Volume { 64 * budget.max_rows } else { qs.len() }, |n| {
+            let mut checksum = 0.0;
+            match op {
+                Op::Status => qs[..n].iter().for_each(|q| checksum += joint.status_only(*q) as u8 as f64),
+                Op::Classify => qs[..n].iter().for_each(|q| checksum += joint.classify(*q).swing_margin),
+                Op::Clamp => qs[..n].iter().for_each(|q| checksum += joint.clamp(*q)[3]),
+                Op::Volume => {
+                    checksum +=
+                        swingtwist::volume::tally_cpu(joint, Sampler::Random, 0, 0..n as u64, |_| {})[0][0] as f64
+                }
+            }
+            std::hint::black_box(checksum);
+            Ok(())
+        })
+    })
+}
+
+/// One figure on the fast CPU path, on `threads` threads (0: all).
+fn cpu_rate(twin: &CpuTwin, op: Op, qs: &[[f32; 4]], budget: &Budget, threads: usize) -> Result<f64> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    pool.install(|| {
+        rate(budget.min_s, if op == Op::Volume { 64 * budget.max_rows } else { qs.len() }, |n| {
+            match op {
+                Op::Status => drop(std::hint::black_box(twin.status(&qs[..n]))),
+                Op::Classify => drop(std::hint::black_box(twin.classify(&qs[..n]))),
+                Op::Clamp => drop(std::hint::black_box(twin.clamp(&qs[..n]))),
+                Op::Volume => drop(std::hint::black_box(twin.tally(Sampler::Random, 0, 0..n as u64, |_| {}))),
+            }
+            Ok(())
+        })
+    })
+}
+
+/// One figure on the GPU: the overlapped rate and, for batch operations, the phases timed
+/// alone in a second run of the same rows.
+fn gpu_figure(gpu: &Gpu, joint: &Joint, op: Op, qs: &[[f32; 4]], budget: &Budget) -> Result<Value> {
+    let chunks = |n: usize| qs[..n].chunks(1 << 20).map(|c| Ok(c.to_vec())).collect::<Vec<_>>();
+    let run = |n: usize, options: RunOptions| -> Result<Timings> {
+        Ok(match op {
+            Op::Status => gpu.status(joint, chunks(n), |_| Ok(()), options)?,
+            Op::Classify => gpu.classify(joint, chunks(n), |_| Ok(()), options)?,
+            Op::Clamp => gpu.clamp(joint, chunks(n), |_| Ok(()), options)?,
+            Op::Volume => {
+                gpu.volume(joint, Sampler::Random, 0, 0..n as u64, |_| {})?;
+                Timings::default()
+            }
         })
     };
-    run(RunOptions::default())?;
-    let total = started.elapsed().as_secs_f64();
-    // Again with the phases one after the other, to time each alone.
-    let timings = run(RunOptions { serial: true, ..RunOptions::default() })?;
+    run(1024, RunOptions::default())?; // pipelines built and warm before timing
+    let max = if op == Op::Volume { 64 * budget.max_rows } else { qs.len() };
+    let mut rows = 0;
+    let per_s = rate(budget.min_s, max, |n| {
+        rows = n;
+        run(n, RunOptions::default()).map(drop)
+    })?;
+    if op == Op::Volume {
+        return Ok(json!({"per_s": per_s, "samples": rows}));
+    }
+    let t = run(rows, RunOptions { serial: true, ..RunOptions::default() })?;
     Ok(json!({
-        "rows": qs.len(), "per_s": qs.len() as f64 / total, "total_s": total,
-        "upload_s": timings.upload_s, "compute_s": timings.compute_s, "readback_s": timings.readback_s,
-        "compute_per_s": qs.len() as f64 / timings.compute_s,
+        "per_s": per_s, "rows": rows, "upload_s": t.upload_s, "compute_s": t.compute_s,
+        "readback_s": t.readback_s, "compute_per_s": rows as f64 / t.compute_s,
     }))
+}
+
+fn per_s(v: f64) -> String {
+    if v >= 1e6 { format!("{:.1} M/s", v / 1e6) } else { format!("{:.0} k/s", v / 1e3) }
 }
 
 /// Runs the benchmark and prints a table, or JSON.
 pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
-    let (gpu_rows, reference_rows) = if quick { (200_000, 10_000) } else { (2_000_000, 100_000) };
-    let gpu = Gpu::new(adapter)?;
-    let qs = haar(gpu_rows);
+    let budget =
+        if quick { Budget { min_s: 0.2, max_rows: 1 << 20 } } else { Budget { min_s: 1.0, max_rows: 1 << 22 } };
+    let gpu = Gpu::new(adapter);
+    let qs = haar(budget.max_rows);
+    let qs32 = swingtwist::evaluator::to_f32(qs.clone());
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    if !as_json {
+        println!(
+            "{:56} {:22} {:>11} {:>11} {:>11} {:>11}  GPU phases alone (rows: upload / compute / readback)",
+            "model",
+            "operation",
+            "ref 1 thr",
+            "cpu 1 thr",
+            format!("cpu {threads} thr"),
+            "GPU"
+        );
+    }
     let mut results = Vec::new();
-    for name in MODELS {
-        let joint = Joint::load(name)?;
-        // Small runs first, so that the timed ones include no driver warm-up.
-        gpu.classify(&joint, [Ok(qs[..1024].to_vec())], |_| Ok(()), RunOptions::default())?;
-        gpu.clamp(&joint, [Ok(qs[..1024].to_vec())], |_| Ok(()), RunOptions::default())?;
-        for (op, clamp) in [("classify", false), ("clamp", true)] {
-            let reference = reference_rate(&joint, &qs[..reference_rows], clamp);
-            let on_gpu = gpu_row(&gpu, &joint, &qs, clamp)?;
+    for model in models()? {
+        let twin = CpuTwin::new(&model.joint);
+        for op in Op::ALL {
+            let reference = reference_rate(&model.joint, op, &qs, &budget)?;
+            let cpu_one = cpu_rate(&twin, op, &qs32, &budget, 1)?;
+            let cpu_all = cpu_rate(&twin, op, &qs32, &budget, 0)?;
+            let on_gpu = match &gpu {
+                Ok(gpu) => Some(gpu_figure(gpu, &model.joint, op, &qs32, &budget)?),
+                Err(_) => None,
+            };
             if !as_json {
+                let g = |k: &str| on_gpu.as_ref().and_then(|v| v[k].as_f64()).unwrap_or(0.0);
+                let phases = match &on_gpu {
+                    Some(v) if op != Op::Volume => format!(
+                        "{}: {:.3} s / {:.3} s ({}) / {:.3} s",
+                        v["rows"],
+                        g("upload_s"),
+                        g("compute_s"),
+                        per_s(g("compute_per_s")),
+                        g("readback_s")
+                    ),
+                    _ => String::new(),
+                };
+                let gpu_rate = on_gpu.as_ref().map_or("-".to_string(), |_| per_s(g("per_s")));
                 println!(
-                    "{name:24} {op:8}  reference (1 thread) {:>9.0}/s   GPU {:>9.0}/s overlapped  (phases alone for {} rows: upload {:.3} s, compute {:.3} s = {:.0}/s, readback {:.3} s)",
-                    reference,
-                    on_gpu["per_s"].as_f64().unwrap_or(0.0),
-                    gpu_rows,
-                    on_gpu["upload_s"].as_f64().unwrap_or(0.0),
-                    on_gpu["compute_s"].as_f64().unwrap_or(0.0),
-                    on_gpu["compute_per_s"].as_f64().unwrap_or(0.0),
-                    on_gpu["readback_s"].as_f64().unwrap_or(0.0),
+                    "{:56} {:22} {:>11} {:>11} {:>11} {:>11}  {phases}",
+                    model.label,
+                    op.name(),
+                    per_s(reference),
+                    per_s(cpu_one),
+                    per_s(cpu_all),
+                    gpu_rate
                 );
             }
-            results.push(json!({"model": name, "op": op, "reference_1_thread_per_s": reference, "reference_rows": reference_rows, "gpu": on_gpu}));
+            results.push(json!({
+                "model": model.label, "op": op.name(), "reference_1_thread_per_s": reference,
+                "cpu_1_thread_per_s": cpu_one, "cpu_all_threads_per_s": cpu_all, "gpu": on_gpu,
+            }));
         }
     }
-    let sampling = sampling_rows(&gpu, quick, as_json)?;
+    let best: &dyn Fn(&Joint, Sampler, u64) -> Result<u64> = match &gpu {
+        Ok(gpu) => &|j, s, n| Ok(gpu.volume(j, s, 1, 0..n, |_| {})?.iter().map(|r| r[0]).sum()),
+        Err(_) => &|j, s, n| Ok(CpuTwin::new(j).tally(s, 1, 0..n, |_| {}).iter().map(|r| r[0]).sum()),
+    };
+    let errors = cone_errors(quick, as_json, best)?;
+    let adapter_name = gpu.as_ref().map(|g| g.adapter_name().to_string()).map_err(|e| e.to_string());
     let summary = json!({
-        "machine": machine(), "adapter": gpu.adapter_name(), "peak_rss_mib": peak_rss_mib(), "results": results,
-        "sampling": sampling,
+        "machine": machine(), "adapter": adapter_name.as_ref().ok(), "gpu_error": adapter_name.as_ref().err(),
+        "peak_rss_mib": peak_rss_mib(), "results": results, "cone_error_vs_n": errors,
     });
     if as_json {
         println!("{summary}");
     } else {
         println!(
-            "machine: {}; adapter: {}; peak RSS {:.0} MiB",
-            summary["machine"],
-            gpu.adapter_name(),
+            "machine: {} ({} threads); adapter: {}; peak RSS {:.0} MiB",
+            summary["machine"]["cpu"].as_str().unwrap_or(""),
+            threads,
+            adapter_name.unwrap_or_else(|e| format!("none ({e})")),
             peak_rss_mib().unwrap_or(0.0)
         );
     }
     Ok(())
 }
 
-/// Volume sampling speed per sampler (CPU reference on all threads, GPU in-shader), and the
-/// absolute error against the closed form of a cone against N for `random` and `qmc`.
-fn sampling_rows(gpu: &Gpu, quick: bool, as_json: bool) -> Result<Value> {
-    use swingtwist::sampling::Sampler;
-    use swingtwist::volume::tally_cpu;
-    let joint = Joint::load("shoulder")?;
-    let (gpu_n, cpu_n) = if quick { (1_000_000, 100_000) } else { (10_000_000, 1_000_000) };
-    let mut speed = Vec::new();
-    for sampler in [Sampler::Random, Sampler::Qmc, Sampler::grid(gpu_n).expect("small grid")] {
-        gpu.volume(&joint, sampler, 0, 0..4096, |_| {})?;
-        let started = Instant::now();
-        gpu.volume(&joint, sampler, 0, 0..gpu_n, |_| {})?;
-        let gpu_rate = gpu_n as f64 / started.elapsed().as_secs_f64();
-        let started = Instant::now();
-        tally_cpu(&joint, sampler, 0, 0..cpu_n, |_| {});
-        let cpu_rate = cpu_n as f64 / started.elapsed().as_secs_f64();
-        if !as_json {
-            println!(
-                "volume {:6} (shoulder)  CPU reference, all threads {cpu_rate:>10.0}/s   GPU {gpu_rate:>10.0}/s",
-                sampler.name()
-            );
-        }
-        speed.push(json!({"sampler": sampler.name(), "cpu_all_threads_per_s": cpu_rate, "gpu_per_s": gpu_rate}));
-    }
+/// Absolute error of the valid fraction of a cone (40°, twist 120°) against its closed form,
+/// against N, for `random` and `qmc`.
+fn cone_errors(quick: bool, as_json: bool, tally: &dyn Fn(&Joint, Sampler, u64) -> Result<u64>) -> Result<Value> {
     let cone = Joint::from_toml(
         "name = \"cone 40°, twist 120°\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [40.0, 40.0]\n[twist]\nmin_deg = -60.0\nmax_deg = 60.0\n",
         "bench cone",
@@ -160,9 +297,7 @@ fn sampling_rows(gpu: &Gpu, quick: bool, as_json: bool) -> Result<Value> {
     for &n in sizes {
         let mut row = json!({"samples": n});
         for sampler in [Sampler::Random, Sampler::Qmc] {
-            let t = gpu.volume(&cone, sampler, 1, 0..n, |_| {})?;
-            let valid: u64 = t.iter().map(|r| r[0]).sum();
-            row[sampler.name()] = json!((valid as f64 / n as f64 - exact).abs());
+            row[sampler.name()] = json!((tally(&cone, sampler, n)? as f64 / n as f64 - exact).abs());
         }
         if !as_json {
             println!(
@@ -173,5 +308,5 @@ fn sampling_rows(gpu: &Gpu, quick: bool, as_json: bool) -> Result<Value> {
         }
         errors.push(row);
     }
-    Ok(json!({"speed": speed, "cone_error_vs_n": errors, "exact": exact}))
+    Ok(json!({"exact": exact, "rows": errors}))
 }

@@ -1,7 +1,8 @@
-//! Where batches run (the GPU, or the f64 reference on all CPU threads) and running them
-//! chunk by chunk from a reader to a sink.
+//! Where batches run (the GPU, the fast f32 CPU path, or the f64 reference, both on all CPU
+//! threads) and running them chunk by chunk from a reader to a sink.
 
 use crate::Result;
+use crate::cpu::CpuTwin;
 use crate::gpu::layout::ClassifyRow;
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::io::OrientationReader;
@@ -10,12 +11,21 @@ use crate::joint::{Classification, Joint};
 /// Which device to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Device {
-    /// A GPU adapter when one can be created, else the CPU.
+    /// A GPU adapter when one can be created, else the fast CPU path.
     Auto,
     /// A GPU adapter, or an error.
     Gpu,
-    /// The CPU.
+    /// The fast CPU path: the f32 twin of the shaders on all threads.
     Cpu,
+    /// The f64 reference on all threads.
+    Reference,
+}
+
+/// What runs the batches.
+enum Backend {
+    Gpu(Gpu),
+    Twin,
+    Reference,
 }
 
 /// Rows per chunk on the CPU.
@@ -23,7 +33,7 @@ const CPU_CHUNK_ROWS: usize = 1 << 18;
 
 /// A chosen device, ready to run batches.
 pub struct Evaluator {
-    gpu: Option<Gpu>,
+    backend: Backend,
     fallback: Option<String>,
     options: RunOptions,
 }
@@ -31,20 +41,21 @@ pub struct Evaluator {
 impl Evaluator {
     /// Chooses the device; `adapter` picks a GPU adapter by a substring of its name.
     pub fn new(device: Device, adapter: Option<&str>) -> Result<Evaluator> {
-        let (gpu, fallback) = match device {
-            Device::Cpu => (None, None),
-            Device::Gpu => (Some(Gpu::new(adapter)?), None),
+        let (backend, fallback) = match device {
+            Device::Cpu => (Backend::Twin, None),
+            Device::Reference => (Backend::Reference, None),
+            Device::Gpu => (Backend::Gpu(Gpu::new(adapter)?), None),
             Device::Auto => match Gpu::new(adapter) {
-                Ok(gpu) => (Some(gpu), None),
-                Err(e) => (None, Some(e.to_string())),
+                Ok(gpu) => (Backend::Gpu(gpu), None),
+                Err(e) => (Backend::Twin, Some(e.to_string())),
             },
         };
-        Ok(Evaluator { gpu, fallback, options: RunOptions::default() })
+        Ok(Evaluator { backend, fallback, options: RunOptions::default() })
     }
 
     /// An evaluator on a GPU already set up, with run options (chunk size, poisoning).
     pub fn with_gpu(gpu: Gpu, options: RunOptions) -> Evaluator {
-        Evaluator { gpu: Some(gpu), fallback: None, options }
+        Evaluator { backend: Backend::Gpu(gpu), fallback: None, options }
     }
 
     /// Why `Device::Auto` fell back to the CPU, if it did.
@@ -52,20 +63,29 @@ impl Evaluator {
         self.fallback.as_deref()
     }
 
-    /// "gpu" or "cpu".
+    /// "gpu", "cpu" (the fast f32 path) or "reference" (f64).
     pub fn device_name(&self) -> &'static str {
-        if self.gpu.is_some() { "gpu" } else { "cpu" }
+        match self.backend {
+            Backend::Gpu(_) => "gpu",
+            Backend::Twin => "cpu",
+            Backend::Reference => "reference",
+        }
     }
 
     /// The GPU adapter's name, when on the GPU.
     pub fn adapter_name(&self) -> Option<&str> {
-        self.gpu.as_ref().map(Gpu::adapter_name)
+        match &self.backend {
+            Backend::Gpu(gpu) => Some(gpu.adapter_name()),
+            _ => None,
+        }
     }
 
     fn chunk_rows(&self) -> usize {
-        match &self.gpu {
-            Some(gpu) => self.options.chunk_rows.unwrap_or(crate::gpu::DEFAULT_CHUNK_ROWS).min(gpu.max_chunk_rows()),
-            None => CPU_CHUNK_ROWS,
+        match &self.backend {
+            Backend::Gpu(gpu) => {
+                self.options.chunk_rows.unwrap_or(crate::gpu::DEFAULT_CHUNK_ROWS).min(gpu.max_chunk_rows())
+            }
+            _ => CPU_CHUNK_ROWS,
         }
     }
 
@@ -87,6 +107,17 @@ impl Evaluator {
         mut sink: impl FnMut(&[[f64; 4]]) -> Result<()>,
     ) -> Result<Timings> {
         self.run::<ClampOp>(joint, reader, |rows| sink(&rows))
+    }
+
+    /// The status and singular flag of every quaternion of `reader`, no margins (NaN in the
+    /// classifications handed to `sink`).
+    pub fn status(
+        &self,
+        joint: &Joint,
+        reader: &mut OrientationReader,
+        mut sink: impl FnMut(&[Classification]) -> Result<()>,
+    ) -> Result<Timings> {
+        self.run::<StatusOp>(joint, reader, |rows| sink(&rows))
     }
 
     /// Classifies the quaternions of a slice.
@@ -125,14 +156,26 @@ impl Evaluator {
         chunks: impl Iterator<Item = Result<Vec<[f64; 4]>>>,
         mut sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
-        let Some(gpu) = &self.gpu else {
-            for chunk in chunks {
-                sink(O::on_cpu(joint, &chunk?))?;
+        match &self.backend {
+            Backend::Reference => {
+                for chunk in chunks {
+                    sink(O::on_reference(joint, &chunk?))?;
+                }
+                Ok(Timings::default())
             }
-            return Ok(Timings::default());
-        };
-        let sink = |out: &[O::Gpu]| sink(out.iter().map(O::to_host).collect::<Result<Vec<_>>>()?);
-        gpu.run(O::STAGE, joint, chunks.map(|c| c.map(to_f32)), sink, self.options)
+            Backend::Twin => {
+                let twin = CpuTwin::new(joint);
+                for chunk in chunks {
+                    let out = O::on_twin(&twin, &to_f32(chunk?));
+                    sink(out.iter().map(O::to_host).collect::<Result<Vec<_>>>()?)?;
+                }
+                Ok(Timings::default())
+            }
+            Backend::Gpu(gpu) => {
+                let sink = |out: &[O::Gpu]| sink(out.iter().map(O::to_host).collect::<Result<Vec<_>>>()?);
+                gpu.run(O::STAGE, joint, chunks.map(|c| c.map(to_f32)), sink, self.options)
+            }
+        }
     }
 }
 
@@ -147,9 +190,10 @@ impl Evaluator {
         range: std::ops::Range<u64>,
         progress: impl Fn(u64) + Sync,
     ) -> Result<crate::gpu::Tallies> {
-        match &self.gpu {
-            Some(gpu) => gpu.volume(joint, sampler, seed, range, progress),
-            None => Ok(crate::volume::tally_cpu(joint, sampler, seed, range, progress)),
+        match &self.backend {
+            Backend::Gpu(gpu) => gpu.volume(joint, sampler, seed, range, progress),
+            Backend::Twin => Ok(CpuTwin::new(joint).tally(sampler, seed, range, progress)),
+            Backend::Reference => Ok(crate::volume::tally_cpu(joint, sampler, seed, range, progress)),
         }
     }
 
@@ -162,8 +206,10 @@ impl Evaluator {
         seed: u64,
         range: std::ops::Range<u64>,
     ) -> Result<crate::volume::Comparison> {
-        let Some(gpu) = &self.gpu else {
-            return Ok(crate::volume::compare_cpu(a, b, sampler, seed, range));
+        let gpu = match &self.backend {
+            Backend::Gpu(gpu) => gpu,
+            Backend::Twin => return Ok(CpuTwin::new(a).compare(&CpuTwin::new(b), sampler, seed, range)),
+            Backend::Reference => return Ok(crate::volume::compare_cpu(a, b, sampler, seed, range)),
         };
         // Blocks of 2^28 samples keep the two masks at 32 MiB each.
         let mut comparison = crate::volume::Comparison::default();
@@ -186,12 +232,14 @@ impl Evaluator {
     }
 }
 
-/// An operation as both devices do it: the GPU stage and output element, and the CPU twin.
+/// An operation as every backend does it: the GPU stage and output element, the CPU twin's
+/// (the same element) and the reference's.
 trait Op {
     const STAGE: Stage;
     type Gpu: bytemuck::Pod;
     type Host;
-    fn on_cpu(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Self::Host>;
+    fn on_reference(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Self::Host>;
+    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Gpu>;
     fn to_host(out: &Self::Gpu) -> Result<Self::Host>;
 }
 
@@ -201,8 +249,11 @@ impl Op for ClassifyOp {
     const STAGE: Stage = Stage::Classify;
     type Gpu = ClassifyRow;
     type Host = Classification;
-    fn on_cpu(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Classification> {
+    fn on_reference(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Classification> {
         joint.classify_all(chunk)
+    }
+    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<ClassifyRow> {
+        twin.classify(chunk)
     }
     fn to_host(out: &ClassifyRow) -> Result<Classification> {
         out.to_classification()
@@ -215,11 +266,33 @@ impl Op for ClampOp {
     const STAGE: Stage = Stage::Clamp;
     type Gpu = [f32; 4];
     type Host = [f64; 4];
-    fn on_cpu(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<[f64; 4]> {
+    fn on_reference(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<[f64; 4]> {
         joint.clamp_all(chunk)
+    }
+    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<[f32; 4]> {
+        twin.clamp(chunk)
     }
     fn to_host(out: &[f32; 4]) -> Result<[f64; 4]> {
         Ok(out.map(f64::from))
+    }
+}
+
+struct StatusOp;
+
+impl Op for StatusOp {
+    const STAGE: Stage = Stage::Status;
+    type Gpu = u32;
+    type Host = Classification;
+    fn on_reference(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Classification> {
+        use rayon::prelude::*;
+        chunk.par_iter().with_min_len(256).map(|&q| joint.status_classification(q)).collect()
+    }
+    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<u32> {
+        twin.status(chunk)
+    }
+    fn to_host(out: &u32) -> Result<Classification> {
+        ClassifyRow { status: out & 0xff, singular: out >> 8, swing_margin: f32::NAN, twist_margin: f32::NAN }
+            .to_classification()
     }
 }
 

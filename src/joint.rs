@@ -167,6 +167,17 @@ impl Joint {
         }
     }
 
+    /// [`Self::status_only`] with the singular flag, margins NaN.
+    pub fn status_classification(&self, q: [f64; 4]) -> Classification {
+        let status = self.status_only(q);
+        if status == Status::InvalidInput {
+            return Classification::INVALID;
+        }
+        let d = limb_direction(normalize_quat(q).expect("a usable quaternion"));
+        let singular = self.parametrization.singularity_distance(d) < SINGULAR_BAND;
+        Classification { status, singular, swing_margin: f64::NAN, twist_margin: f64::NAN }
+    }
+
     /// The nearest valid orientation in swing-twist space.
     ///
     /// A valid input comes back bit for bit. Otherwise the limb direction moves to the nearest

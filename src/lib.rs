@@ -49,6 +49,7 @@
 //! # Ok::<(), swingtwist::Error>(())
 //! ```
 
+pub mod cpu;
 pub mod error;
 pub mod evaluator;
 #[doc(hidden)]

@@ -42,6 +42,10 @@ enum Command {
         /// The .npz to write.
         #[arg(long)]
         output: PathBuf,
+        /// Write only `status` and `singular`, skipping the margins (much faster for
+        /// ellipse and parameter-plane polygon limits, whose margins need a curve search).
+        #[arg(long)]
+        status_only: bool,
     },
     /// Orientations per second for classify and clamp: the f64 reference on one thread and
     /// the GPU (upload, compute and readback apart).
@@ -175,7 +179,8 @@ struct BatchArgs {
 #[derive(clap::Args)]
 struct DeviceArgs {
     /// Where to run: a GPU adapter when one can be created (else the CPU, said on stderr),
-    /// the GPU (an error when there is none), or the CPU's f64 reference.
+    /// the GPU (an error when there is none), the fast CPU path (the shaders' f32 twin, all
+    /// threads), or the f64 reference (all threads).
     #[arg(long, value_enum, default_value_t = DeviceArg::Auto)]
     device: DeviceArg,
     /// Pick the GPU adapter whose name contains this (case-insensitive), e.g. llvmpipe.
@@ -216,6 +221,7 @@ enum DeviceArg {
     Auto,
     Gpu,
     Cpu,
+    Reference,
 }
 
 fn main() {
@@ -235,7 +241,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Classify { batch, output } => classify(&batch, &output),
+        Command::Classify { batch, output, status_only } => classify(&batch, &output, status_only),
         Command::Clamp { batch, output } => clamp(&batch, &output),
         Command::Bench { quick, json, adapter } => bench::run(quick, json, adapter.as_deref()),
         Command::Volume { joint, stream, shard, device } => volume(&joint, &stream, shard.as_deref(), &device),
@@ -333,6 +339,7 @@ fn evaluator(args: &DeviceArgs) -> Result<Evaluator> {
         DeviceArg::Auto => Device::Auto,
         DeviceArg::Gpu => Device::Gpu,
         DeviceArg::Cpu => Device::Cpu,
+        DeviceArg::Reference => Device::Reference,
     };
     let evaluator = Evaluator::new(device, args.adapter.as_deref())?;
     if let Some(reason) = evaluator.fallback_reason() {
@@ -349,26 +356,32 @@ fn print_summary(mut summary: Value, joint: &Joint, evaluator: &Evaluator, start
     println!("{summary}");
 }
 
-/// Classifies the whole input, counting statuses, with `also` seeing each chunk.
+/// Classifies the whole input (with margins, or status only), counting statuses, with `also`
+/// seeing each chunk.
 fn count_statuses(
     evaluator: &Evaluator,
     joint: &Joint,
     input: &Path,
-    what: &'static str,
+    status_only: bool,
     mut also: impl FnMut(&[Classification]) -> swingtwist::Result<()>,
 ) -> Result<Counts> {
     let mut reader = OrientationReader::open(input)?;
-    let mut progress = Progress::new(what, reader.rows());
+    let mut progress = Progress::new("classify", reader.rows());
     let mut counts = Counts::default();
-    evaluator.classify(joint, &mut reader, |chunk| {
+    let sink = |chunk: &[Classification]| {
         counts.add(chunk);
         progress.advance(chunk.len());
         also(chunk)
-    })?;
+    };
+    if status_only {
+        evaluator.status(joint, &mut reader, sink)?;
+    } else {
+        evaluator.classify(joint, &mut reader, sink)?;
+    }
     Ok(counts)
 }
 
-fn classify(batch: &BatchArgs, output: &Path) -> Result<()> {
+fn classify(batch: &BatchArgs, output: &Path, status_only: bool) -> Result<()> {
     let started = Instant::now();
     if extension(output) != "npz" {
         bail!("--output {}: classify writes an .npz archive; give a path ending in .npz", output.display());
@@ -376,8 +389,8 @@ fn classify(batch: &BatchArgs, output: &Path) -> Result<()> {
     let joint = Joint::load(&batch.joint)?;
     let rows = OrientationReader::open(&batch.input)?.rows();
     let evaluator = evaluator(&batch.device)?;
-    let mut writer = ClassificationWriter::create(output, rows)?;
-    let counts = count_statuses(&evaluator, &joint, &batch.input, "classify", |chunk| writer.write(chunk))?;
+    let mut writer = ClassificationWriter::create(output, rows, !status_only)?;
+    let counts = count_statuses(&evaluator, &joint, &batch.input, status_only, |chunk| writer.write(chunk))?;
     writer.commit()?;
     print_summary(counts.json(), &joint, &evaluator, started);
     Ok(())
@@ -397,8 +410,8 @@ fn clamp(batch: &BatchArgs, output: &Path) -> Result<()> {
         (_, SourceFormat::Npy(dtype)) => QuatWriter::npy(output, dtype, reader.rows())?,
         (_, SourceFormat::Csv) => QuatWriter::npy(output, Dtype::F64, reader.rows())?,
     };
-    // The summary counts the input's statuses: a classify pass, then the clamp pass.
-    let counts = count_statuses(&evaluator, &joint, &batch.input, "classify", |_| Ok(()))?;
+    // The summary counts the input's statuses: a status pass, then the clamp pass.
+    let counts = count_statuses(&evaluator, &joint, &batch.input, true, |_| Ok(()))?;
     let mut progress = Progress::new("clamp", reader.rows());
     evaluator.clamp(&joint, &mut reader, |chunk| {
         progress.advance(chunk.len());

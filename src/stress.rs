@@ -318,6 +318,11 @@ fn margin_difference(reference: f64, device: f64) -> Option<f64> {
     (diff <= BAND).then_some(diff)
 }
 
+/// The reference's classification and clamp of each orientation, in parallel.
+pub fn reference(joint: &Joint, qs: &[[f64; 4]]) -> Vec<(Classification, [f64; 4])> {
+    qs.par_iter().with_min_len(64).map(|&q| joint.classify_and_clamp(q)).collect()
+}
+
 /// Compares a device's classifications and (when given) clamps of `qs` with the reference's.
 pub fn compare(
     joint: &Joint,
@@ -325,17 +330,81 @@ pub fn compare(
     classified: &[Classification],
     clamped: Option<&[[f64; 4]]>,
 ) -> Agreement {
-    assert!(classified.len() == qs.len() && clamped.is_none_or(|c| c.len() == qs.len()), "one result per orientation");
-    (0..qs.len())
+    compare_with_reference(joint, qs, &reference(joint, qs), classified, clamped)
+}
+
+/// [`compare`] against reference results computed once (see [`reference`]), so that several
+/// devices can be checked against one reference run.
+pub fn compare_with_reference(
+    joint: &Joint,
+    qs: &[[f64; 4]],
+    reference: &[(Classification, [f64; 4])],
+    classified: &[Classification],
+    clamped: Option<&[[f64; 4]]>,
+) -> Agreement {
+    let n = qs.len();
+    assert!(
+        reference.len() == n && classified.len() == n && clamped.is_none_or(|c| c.len() == n),
+        "one result per orientation"
+    );
+    (0..n)
         .into_par_iter()
         .with_min_len(64)
-        .map(|i| compare_row(joint, qs[i], &classified[i], clamped.map(|c| c[i])))
+        .map(|i| compare_row(joint, qs[i], reference[i], &classified[i], clamped.map(|c| c[i])))
         .reduce(Agreement::default, Agreement::merge)
 }
 
-fn compare_row(joint: &Joint, q: [f64; 4], g: &Classification, out: Option<[f64; 4]>) -> Agreement {
+/// How statuses alone (a status-only path) agree with the reference's classifications: the
+/// same outside the band, disagreements inside it counted; the singular flags the same except
+/// within a factor of two of the singular band.
+pub fn compare_statuses(
+    joint: &Joint,
+    qs: &[[f64; 4]],
+    reference: &[(Classification, [f64; 4])],
+    statuses: &[Classification],
+) -> Agreement {
+    assert!(reference.len() == qs.len() && statuses.len() == qs.len(), "one result per orientation");
+    (0..qs.len())
+        .into_par_iter()
+        .with_min_len(64)
+        .map(|i| {
+            let (c, g) = (reference[i].0, statuses[i]);
+            let mut r = Agreement { samples: 1, ..Agreement::default() };
+            let q = qs[i];
+            if c.status != Status::InvalidInput && (c.swing_margin.abs() <= BAND || c.twist_margin.abs() <= BAND) {
+                r.in_band = 1;
+                r.in_band_disagreements = (c.status != g.status) as usize;
+            } else {
+                r.outside_band = 1;
+                if c.status == g.status {
+                    r.outside_band_agree = 1;
+                } else {
+                    r.fail(format!("{q:?}: status {:?}, reference {c:?}", g.status));
+                }
+            }
+            if c.singular != g.singular && c.status != Status::InvalidInput {
+                let d = limb_direction(normalize_quat(q).expect("valid input normalizes"));
+                let distance = joint.parametrization.singularity_distance(d);
+                if (distance - crate::SINGULAR_BAND).abs() > 0.5 * crate::SINGULAR_BAND {
+                    r.fail(format!(
+                        "{q:?}: singular {}, reference {c:?} ({distance:e} from a singularity)",
+                        g.singular
+                    ));
+                }
+            }
+            r
+        })
+        .reduce(Agreement::default, Agreement::merge)
+}
+
+fn compare_row(
+    joint: &Joint,
+    q: [f64; 4],
+    (c, reference): (Classification, [f64; 4]),
+    g: &Classification,
+    out: Option<[f64; 4]>,
+) -> Agreement {
     let mut r = Agreement { samples: 1, ..Agreement::default() };
-    let (c, reference) = joint.classify_and_clamp(q);
     if (c.status == Status::InvalidInput) != (g.status == Status::InvalidInput) {
         r.outside_band = 1;
         r.fail(format!("{q:?}: reference {c:?}, device {g:?}"));

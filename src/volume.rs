@@ -42,7 +42,8 @@ pub fn tally_cpu(
         .reduce(Tallies::default, add_tallies)
 }
 
-fn add_tallies(mut a: Tallies, b: Tallies) -> Tallies {
+/// The sum of two tallies.
+pub fn add_tallies(mut a: Tallies, b: Tallies) -> Tallies {
     for (ra, rb) in a.iter_mut().zip(&b) {
         for (x, y) in ra.iter_mut().zip(rb) {
             *x += y;
@@ -260,6 +261,16 @@ impl Comparison {
         self.samples += count as u64;
     }
 
+    /// The counts of both.
+    pub fn merge(self, other: Comparison) -> Comparison {
+        Comparison {
+            both: self.both + other.both,
+            first_only: self.first_only + other.first_only,
+            second_only: self.second_only + other.second_only,
+            samples: self.samples + other.samples,
+        }
+    }
+
     /// Volumes (rad³) of A∩B, A∖B, B∖A and the Jaccard index |A∩B|/|A∪B|.
     pub fn summary(&self) -> Value {
         let n = self.samples as f64;
@@ -290,12 +301,7 @@ pub fn compare_cpu(a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Ran
             }
             c
         })
-        .reduce(Comparison::default, |x, y| Comparison {
-            both: x.both + y.both,
-            first_only: x.first_only + y.first_only,
-            second_only: x.second_only + y.second_only,
-            samples: x.samples + y.samples,
-        })
+        .reduce(Comparison::default, Comparison::merge)
 }
 
 /// One direction of a twist map.

@@ -9,12 +9,12 @@ use std::process::{Command, Output};
 use swingtwist::io::npy::{Dtype, write_header};
 use swingtwist::{Joint, Status};
 
-/// Runs the binary; batch commands get `--device cpu`, as these tests compare with the f64
-/// reference bit for bit (tests/gpu.rs covers the GPU).
+/// Runs the binary; batch commands get `--device reference`, as these tests compare with the
+/// f64 reference bit for bit (tests/gpu.rs covers the GPU and the fast CPU path).
 fn run(args: &[&str]) -> Output {
     let mut args: Vec<&str> = args.to_vec();
     if matches!(args.first(), Some(&"classify" | &"clamp")) && !args.contains(&"--device") {
-        args.extend(["--device", "cpu"]);
+        args.extend(["--device", "reference"]);
     }
     Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(&args).output().expect("the binary runs")
 }
@@ -363,6 +363,8 @@ fn device_choice_is_reported_and_a_missing_gpu_is_an_error() {
     };
     let cpu = run_ok(&args(&["--device", "cpu"]));
     assert_eq!((cpu["device"].as_str(), cpu["adapter"].is_null()), (Some("cpu"), true));
+    let reference = run_ok(&args(&["--device", "reference"]));
+    assert_eq!((reference["device"].as_str(), reference["valid"].clone()), (Some("reference"), cpu["valid"].clone()));
     let err = run_err(&args(&["--device", "gpu", "--adapter", "no-such-adapter"]));
     assert!(err.contains("no-such-adapter") && err.contains("adapters are"), "{err}");
     // auto falls back to the CPU, saying so in one line.
@@ -488,5 +490,38 @@ fn twist_map_and_compare_write_what_they_say() {
     assert_eq!(compared["counts"]["first_only"], 0);
     for key in ["volume_both", "volume_first_only", "volume_second_only"] {
         assert!(compared[key].is_f64(), "{key}");
+    }
+}
+
+#[test]
+fn status_only_classify_writes_statuses_and_singular_flags() {
+    let dir = tmp();
+    let input = p(&dir, "in.npy");
+    let qs = quats(3000, 21);
+    write_npy(&input, &qs, Dtype::F64);
+    for device in ["reference", "cpu"] {
+        let (full, fast) = (p(&dir, "full.npz"), p(&dir, "fast.npz"));
+        let a = run_ok(&["classify", "--joint", "hip", "--input", s(&input), "--output", s(&full), "--device", device]);
+        let b = run_ok(&[
+            "classify",
+            "--joint",
+            "hip",
+            "--input",
+            s(&input),
+            "--output",
+            s(&fast),
+            "--device",
+            device,
+            "--status-only",
+        ]);
+        for key in ["valid", "swing_out", "twist_out", "both_out", "invalid", "singular"] {
+            assert_eq!(a[key], b[key], "{device}: {key}");
+        }
+        let (full, fast) = (read_npz(&full), read_npz(&fast));
+        let names: Vec<&str> = fast.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["status.npy", "singular.npy"], "{device}");
+        let array = |arrays: &[(String, Array)], name: &str| arrays.iter().find(|(n, _)| n == name).unwrap().1.clone();
+        assert_eq!(array(&full, "status.npy"), array(&fast, "status.npy"), "{device}");
+        assert_eq!(array(&full, "singular.npy"), array(&fast, "singular.npy"), "{device}");
     }
 }

@@ -1,6 +1,7 @@
-//! The GPU path against the f64 reference, on whatever adapter wgpu finds (lavapipe in CI).
-//! These tests fail, never skip, when no adapter can be created. Run them in release mode
-//! (scripts/test.sh does).
+//! The f32 paths against the f64 reference: the GPU, on whatever adapter wgpu finds (lavapipe
+//! in CI), and the CPU twin of its shaders (`--device cpu`), checked by the same comparisons
+//! against one reference run, with classify, clamp and status only. These tests fail, never
+//! skip, when no adapter can be created. Run them in release mode (scripts/test.sh does).
 //!
 //! Bands: statuses agree exactly wherever the reference's margins are farther than 1e-5 rad
 //! from zero; inside that band disagreements are counted and must stay under 1e-5 of the
@@ -15,10 +16,11 @@ mod common;
 
 use rayon::prelude::*;
 use std::sync::OnceLock;
-use swingtwist::Joint;
+use swingtwist::cpu::CpuTwin;
 use swingtwist::gpu::layout::ClassifyRow;
 use swingtwist::gpu::{Gpu, RunOptions};
 use swingtwist::stress::{self, Agreement, BAND};
+use swingtwist::{Classification, Joint};
 
 fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
@@ -61,13 +63,91 @@ fn run_clamp(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<[f32; 4
     out
 }
 
+fn run_status(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<u32> {
+    let mut out = Vec::with_capacity(qs.len());
+    gpu()
+        .status(
+            joint,
+            [Ok(qs.to_vec())],
+            |words| {
+                out.extend_from_slice(words);
+                Ok(())
+            },
+            options,
+        )
+        .expect("GPU status");
+    out
+}
+
+/// The two f32 paths the reference checks: the GPU, and the CPU twin of its shaders.
+#[derive(Clone, Copy, Debug)]
+enum Path {
+    Gpu,
+    Twin,
+}
+
+const PATHS: [Path; 2] = [Path::Gpu, Path::Twin];
+
+/// One path's outputs for f32 inputs: classifications, clamps, status-only classifications.
+struct Outputs {
+    classified: Vec<Classification>,
+    clamped: Vec<[f64; 4]>,
+    statuses: Vec<Classification>,
+}
+
+fn status_word(word: u32) -> Classification {
+    ClassifyRow { status: word & 0xff, singular: word >> 8, swing_margin: f32::NAN, twist_margin: f32::NAN }
+        .to_classification()
+        .expect("a status the stages write")
+}
+
+fn run_path(path: Path, joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Outputs {
+    let (rows, clamped, words) = match path {
+        Path::Gpu => (run_classify(joint, qs, options), run_clamp(joint, qs, options), run_status(joint, qs, options)),
+        Path::Twin => {
+            let twin = CpuTwin::new(joint);
+            (twin.classify(qs), twin.clamp(qs), twin.status(qs))
+        }
+    };
+    Outputs {
+        classified: rows.iter().map(|r| r.to_classification().expect("a well-formed row")).collect(),
+        clamped: clamped.iter().map(|q| q.map(f64::from)).collect(),
+        statuses: words.into_iter().map(status_word).collect(),
+    }
+}
+
+/// Each path's classify, clamp and status-only results for `qs`, against one reference run on
+/// `reference_qs` (the values the paths read: `qs` itself, or what it was rounded from).
+fn check_paths(
+    joint: &Joint,
+    paths: &[Path],
+    reference_qs: &[[f64; 4]],
+    qs: &[[f32; 4]],
+    options: RunOptions,
+) -> Vec<(Agreement, Agreement)> {
+    let reference = stress::reference(joint, reference_qs);
+    paths
+        .iter()
+        .map(|&path| {
+            let out = run_path(path, joint, qs, options);
+            let full =
+                stress::compare_with_reference(joint, reference_qs, &reference, &out.classified, Some(&out.clamped));
+            let status = stress::compare_statuses(joint, reference_qs, &reference, &out.statuses);
+            (full, status)
+        })
+        .collect()
+}
+
+fn widen(qs: &[[f32; 4]]) -> Vec<[f64; 4]> {
+    qs.iter().map(|q| q.map(f64::from)).collect()
+}
+
 /// The GPU's rows and clamps of f32 inputs against the reference on the same (f32) values.
 fn compare(joint: &Joint, qs: &[[f32; 4]], rows: &[ClassifyRow], clamped: Option<&[[f32; 4]]>) -> Agreement {
     assert_eq!(rows.len(), qs.len());
-    let qs: Vec<[f64; 4]> = qs.iter().map(|q| q.map(f64::from)).collect();
     let classes: Vec<_> = rows.iter().map(|r| r.to_classification().expect("a well-formed GPU row")).collect();
     let clamped: Option<Vec<[f64; 4]>> = clamped.map(|c| c.iter().map(|q| q.map(f64::from)).collect());
-    stress::compare(joint, &qs, &classes, clamped.as_deref())
+    stress::compare(joint, &widen(qs), &classes, clamped.as_deref())
 }
 
 fn assert_clean(report: &Agreement, what: &str) {
@@ -109,28 +189,44 @@ fn haar_samples() -> usize {
     std::env::var("SWINGTWIST_GPU_SAMPLES").ok().and_then(|v| v.parse().ok()).unwrap_or(10_000_000)
 }
 
+/// Samples per model on the CPU twin: the first of the GPU's (its margins and clamps cost about
+/// as much as the reference's on the CPU).
+fn twin_haar_samples() -> usize {
+    std::env::var("SWINGTWIST_TWIN_SAMPLES").ok().and_then(|v| v.parse().ok()).unwrap_or(2_000_000).min(haar_samples())
+}
+
 #[test]
 fn haar_random_orientations_agree_with_the_reference() {
-    let total = haar_samples();
+    let (total, twin_total) = (haar_samples(), twin_haar_samples());
     let chunk = 1 << 20;
     for (seed, (name, j)) in models().into_iter().enumerate() {
-        let mut report = Agreement::default();
+        let mut reports: [(Agreement, Agreement); 2] = Default::default();
         let mut start = 0;
         while start < total {
             let n = chunk.min(total - start);
             let qs = haar_chunk(seed as u64 + 100, start as u64, n);
-            let rows = run_classify(&j, &qs, RunOptions::default());
-            let clamped = run_clamp(&j, &qs, RunOptions::default());
-            report = report.merge(compare(&j, &qs, &rows, Some(&clamped)));
+            let paths: &[Path] = if start < twin_total { &PATHS } else { &PATHS[..1] };
+            let found = check_paths(&j, paths, &widen(&qs), &qs, RunOptions::default());
+            for (report, (full, status)) in reports.iter_mut().zip(found) {
+                *report = (std::mem::take(&mut report.0).merge(full), std::mem::take(&mut report.1).merge(status));
+            }
             start += n;
         }
-        assert_clean(&report, name);
-        assert_eq!(report.samples, total);
-        assert!(
-            (report.in_band_disagreements as f64) < 1e-5 * total as f64,
-            "{name}: {} in-band disagreements",
-            report.in_band_disagreements
-        );
+        for ((path, (full, status)), expected) in
+            PATHS.iter().zip(&reports).zip([total, twin_total.div_ceil(chunk) * chunk])
+        {
+            let what = format!("{name}, {path:?}");
+            assert_clean(full, &what);
+            assert_clean(status, &format!("{what}, status only"));
+            assert_eq!(full.samples, expected.min(total), "{what}");
+            for report in [full, status] {
+                assert!(
+                    (report.in_band_disagreements as f64) < 1e-5 * report.samples as f64,
+                    "{what}: {} in-band disagreements",
+                    report.in_band_disagreements
+                );
+            }
+        }
     }
 }
 
@@ -140,16 +236,15 @@ fn adversarial_orientations_agree_with_the_reference() {
         let families = stress::families(&j, 20_000, 7);
         assert!(families.len() >= 8, "{name}: {} families", families.len());
         for family in families {
+            // The reference reads the family's own values: f32-exact, or beyond f32's range.
             let qs = swingtwist::evaluator::to_f32(family.quats.clone());
             let options = RunOptions { poison: true, ..RunOptions::default() };
-            let rows = run_classify(&j, &qs, options);
-            let clamped = run_clamp(&j, &qs, options);
-            // The reference reads the family's own values: f32-exact, or beyond f32's range.
-            let classes: Vec<_> = rows.iter().map(|r| r.to_classification().expect("a well-formed GPU row")).collect();
-            let clamped: Vec<[f64; 4]> = clamped.iter().map(|q| q.map(f64::from)).collect();
-            let report = stress::compare(&j, &family.quats, &classes, Some(&clamped));
-            assert_clean(&report, &format!("{name}, {}", family.name));
-            assert_eq!(report.samples, family.quats.len());
+            for (path, (full, status)) in PATHS.iter().zip(check_paths(&j, &PATHS, &family.quats, &qs, options)) {
+                let what = format!("{name}, {}, {path:?}", family.name);
+                assert_clean(&full, &what);
+                assert_clean(&status, &format!("{what}, status only"));
+                assert_eq!(full.samples, family.quats.len());
+            }
         }
     }
 }

@@ -7,6 +7,7 @@ use common::joint;
 use glam::DVec3;
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
+use swingtwist::cpu::CpuTwin;
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::gpu::{Gpu, RunOptions};
 use swingtwist::sampling::{QMC_RANDOMIZATIONS, Sampler, shard_range};
@@ -27,9 +28,10 @@ fn valid_fraction(t: &swingtwist::gpu::Tallies) -> (f64, u64) {
 /// Checks a random-sampling estimate against `exact` at 4 standard errors, on both devices.
 fn check_closed_form(name: &str, j: &Joint, exact: f64, samples: u64) {
     let gpu_tallies = gpu().volume(j, Sampler::Random, 11, 0..samples, |_| {}).unwrap();
-    let cpu_tallies = tally_cpu(j, Sampler::Random, 11, 0..samples, |_| {});
+    let twin_tallies = CpuTwin::new(j).tally(Sampler::Random, 11, 0..samples, |_| {});
+    let reference_tallies = tally_cpu(j, Sampler::Random, 11, 0..samples, |_| {});
     let se = (exact * (1.0 - exact) / samples as f64).sqrt();
-    for (device, t) in [("gpu", gpu_tallies), ("cpu", cpu_tallies)] {
+    for (device, t) in [("gpu", gpu_tallies), ("cpu", twin_tallies), ("reference", reference_tallies)] {
         let (f, n) = valid_fraction(&t);
         assert_eq!(n, samples);
         println!("{name} ({device}): {f} vs {exact}, {:.2} SE", (f - exact) / se);
@@ -126,9 +128,10 @@ fn swing_dependent_twist_fraction_is_the_integral_of_its_range() {
 fn qmc_error_bars_hold_and_shrink_faster_than_random() {
     let j = cone(40.0, 120.0);
     let exact = (1.0 - 40f64.to_radians().cos()) / 2.0 / 3.0;
-    for device in ["gpu", "cpu"] {
+    for device in ["gpu", "cpu", "reference"] {
         let t = match device {
             "gpu" => gpu().volume(&j, Sampler::Qmc, 3, 0..SAMPLES, |_| {}).unwrap(),
+            "cpu" => CpuTwin::new(&j).tally(Sampler::Qmc, 3, 0..SAMPLES, |_| {}),
             _ => tally_cpu(&j, Sampler::Qmc, 3, 0..SAMPLES, |_| {}),
         };
         let per: Vec<f64> = t.iter().map(|r| r[0] as f64 / r.iter().sum::<u64>() as f64).collect();
@@ -330,13 +333,15 @@ fn compare_counts_intersection_and_differences() {
     let (wide, narrow) = (cone(40.0, 120.0), cone(30.0, 120.0));
     let range = 0..1_000_000;
     let gpu_eval = Evaluator::with_gpu(Gpu::new(None).unwrap(), RunOptions::default());
-    let cpu_eval = Evaluator::new(Device::Cpu, None).unwrap();
     let g = gpu_eval.compare(&wide, &narrow, Sampler::Random, 4, range.clone()).unwrap();
-    let c = cpu_eval.compare(&wide, &narrow, Sampler::Random, 4, range.clone()).unwrap();
     assert_eq!(g.samples, 1_000_000);
     assert_eq!(g.second_only, 0, "the narrow cone lies inside the wide one");
     let close = |a: u64, b: u64| a.abs_diff(b) <= 20;
-    assert!(close(g.both, c.both) && close(g.first_only, c.first_only), "{g:?} vs {c:?}");
+    for device in [Device::Cpu, Device::Reference] {
+        let c =
+            Evaluator::new(device, None).unwrap().compare(&wide, &narrow, Sampler::Random, 4, range.clone()).unwrap();
+        assert!(close(g.both, c.both) && close(g.first_only, c.first_only), "{device:?}: {g:?} vs {c:?}");
+    }
     let narrow_alone = gpu().volume(&narrow, Sampler::Random, 4, range, |_| {}).unwrap();
     assert!(close(g.both, narrow_alone[0][Status::Valid as usize]));
     let same = gpu_eval.compare(&wide, &wide, Sampler::Random, 4, 0..100_000).unwrap();

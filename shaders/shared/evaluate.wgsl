@@ -72,3 +72,30 @@ fn evaluate(raw: vec4<f32>) -> Evaluation {
     e.singular = singularity_distance(e.direction, param) < SINGULAR_BAND;
     return e;
 }
+
+// The status alone, the twin of Joint::status_only: the swing by its shape's direct test, no
+// nearest-point search. It equals evaluate's status except within BOUNDARY_TOLERANCE outside
+// a parameter-plane boundary.
+fn evaluate_status(raw: vec4<f32>) -> u32 {
+    if (!quat_is_usable(raw)) {
+        return STATUS_INVALID;
+    }
+    let scaled = quat_prescale(raw);
+    let param = parametrization();
+    let parts = decompose(scaled, param);
+    let direction = normalize(quat_rotate(normalize(scaled), vec3<f32>(0.0, 0.0, 1.0)));
+    var swing_ok = true;
+    let shape = limits.kind.y;
+    if (shape == SWING_ELLIPSE) {
+        swing_ok = ellipse_contains(parts.swing);
+    } else if (shape == SWING_POLYGON) {
+        swing_ok = polygon_contains(parts.swing);
+    } else if (shape == SWING_SPHERICAL_POLYGON) {
+        swing_ok = spherical_polygon_nearest(direction).inside;
+    }
+    var twist_ok = true;
+    if (limits.kind.z != TWIST_UNLIMITED) {
+        twist_ok = twist_margin(parts.twist, twist_range_at(direction), infinity()) >= -BOUNDARY_TOLERANCE;
+    }
+    return select(select(STATUS_BOTH_OUT, STATUS_SWING_OUT, twist_ok), select(STATUS_TWIST_OUT, STATUS_VALID, twist_ok), swing_ok);
+}

@@ -43,7 +43,7 @@ pub struct TwistSample {
 
 /// `ClassifyRow` (storage, output of the classify stage).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct ClassifyRow {
     /// Status code, as [`crate::Status`].
     pub status: u32,

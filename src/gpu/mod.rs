@@ -36,10 +36,12 @@ pub enum Stage {
     Sample,
     /// Sample, classify, and set a bit per valid sample.
     Mask,
+    /// Status and singular flag per orientation, no margins.
+    Status,
 }
 
 impl Stage {
-    const ALL: [Stage; 5] = [Stage::Classify, Stage::Clamp, Stage::Volume, Stage::Sample, Stage::Mask];
+    const ALL: [Stage; 6] = [Stage::Classify, Stage::Clamp, Stage::Volume, Stage::Sample, Stage::Mask, Stage::Status];
 
     fn name(self) -> &'static str {
         match self {
@@ -48,6 +50,7 @@ impl Stage {
             Stage::Volume => "volume",
             Stage::Sample => "sample",
             Stage::Mask => "mask",
+            Stage::Status => "status",
         }
     }
 }
@@ -77,7 +80,7 @@ pub struct Gpu {
     max_binding: u64,
     max_workgroups: u32,
     /// Each stage's pipeline, built on first use and kept for the run.
-    pipelines: [std::sync::OnceLock<wgpu::ComputePipeline>; 5],
+    pipelines: [std::sync::OnceLock<wgpu::ComputePipeline>; 6],
 }
 
 fn gpu_error(message: impl Into<String>) -> Error {
@@ -198,6 +201,18 @@ impl Gpu {
         options: RunOptions,
     ) -> Result<Timings> {
         self.run(Stage::Clamp, joint, chunks, sink, options)
+    }
+
+    /// The status and singular flag of chunks of orientations, no margins: each output word is
+    /// `status | singular << 8`.
+    pub fn status(
+        &self,
+        joint: &Joint,
+        chunks: impl IntoIterator<Item = Result<Vec<[f32; 4]>>>,
+        sink: impl FnMut(&[u32]) -> Result<()>,
+        options: RunOptions,
+    ) -> Result<Timings> {
+        self.run(Stage::Status, joint, chunks, sink, options)
     }
 
     /// Runs a stage over chunks of orientations, handing each chunk's results to `sink` in

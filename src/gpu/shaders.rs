@@ -25,6 +25,7 @@ pub const STAGES: &[(&str, &str)] = &[
     ("volume", include_str!("../../shaders/volume.wgsl")),
     ("sample", include_str!("../../shaders/sample.wgsl")),
     ("mask", include_str!("../../shaders/mask.wgsl")),
+    ("status", include_str!("../../shaders/status.wgsl")),
 ];
 
 /// The assembled WGSL of a stage.

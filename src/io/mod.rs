@@ -201,28 +201,39 @@ impl AtomicOutput {
 const CLASSIFICATION_ARRAYS: [(&str, Dtype); 4] =
     [("status", Dtype::U8), ("swing_margin", Dtype::F64), ("twist_margin", Dtype::F64), ("singular", Dtype::Bool)];
 
+/// The arrays of a status-only archive.
+const STATUS_ARRAYS: [(&str, Dtype); 2] = [("status", Dtype::U8), ("singular", Dtype::Bool)];
+
 /// Writes classifications, chunk by chunk, as an .npz with `status` (uint8), `swing_margin`
-/// and `twist_margin` (float64, radians) and `singular` (bool), each of shape (N,).
+/// and `twist_margin` (float64, radians) and `singular` (bool), each of shape (N,); without
+/// margins, only `status` and `singular`.
 pub struct ClassificationWriter {
     out: AtomicOutput,
     npz: npz::NpzWriter,
+    margins: bool,
 }
 
 impl ClassificationWriter {
-    /// Starts an archive of `rows` rows at `dest`.
-    pub fn create(dest: &Path, rows: usize) -> Result<Self> {
+    /// Starts an archive of `rows` rows at `dest`, with or without the margin arrays.
+    pub fn create(dest: &Path, rows: usize, margins: bool) -> Result<Self> {
         let out = AtomicOutput::create(dest)?;
-        let npz = npz::NpzWriter::new(out.file()?, &CLASSIFICATION_ARRAYS, rows).map_err(|e| out.error(e))?;
-        Ok(ClassificationWriter { out, npz })
+        let arrays: &[(&str, Dtype)] = if margins { &CLASSIFICATION_ARRAYS } else { &STATUS_ARRAYS };
+        let npz = npz::NpzWriter::new(out.file()?, arrays, rows).map_err(|e| out.error(e))?;
+        Ok(ClassificationWriter { out, npz, margins })
     }
 
     /// Appends the next rows.
     pub fn write(&mut self, rows: &[Classification]) -> Result<()> {
         let status: Vec<u8> = rows.iter().map(|c| c.status as u8).collect();
-        let swing: Vec<u8> = rows.iter().flat_map(|c| c.swing_margin.to_le_bytes()).collect();
-        let twist: Vec<u8> = rows.iter().flat_map(|c| c.twist_margin.to_le_bytes()).collect();
         let singular: Vec<u8> = rows.iter().map(|c| c.singular as u8).collect();
-        for (index, bytes) in [status, swing, twist, singular].iter().enumerate() {
+        let arrays = if self.margins {
+            let swing: Vec<u8> = rows.iter().flat_map(|c| c.swing_margin.to_le_bytes()).collect();
+            let twist: Vec<u8> = rows.iter().flat_map(|c| c.twist_margin.to_le_bytes()).collect();
+            vec![status, swing, twist, singular]
+        } else {
+            vec![status, singular]
+        };
+        for (index, bytes) in arrays.iter().enumerate() {
             self.npz.append(index, bytes).map_err(|e| self.out.error(e))?;
         }
         Ok(())

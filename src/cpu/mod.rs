@@ -1,0 +1,115 @@
+//! The fast CPU path: an f32 twin of every WGSL stage, read from the same limit layout as the
+//! shaders and written to read like them (one file per shared shader file), run over batches on
+//! all threads. It computes what the GPU computes, so the same agreement bands against the f64
+//! reference hold for it, and the tests check it as they check the GPU.
+//!
+//! Batches are split into fixed blocks of rows, each written in place into the output: no
+//! allocation per orientation or per block, and the thread pool is rayon's, made once.
+
+mod evaluate;
+mod joint;
+mod mapped_curve;
+mod math;
+mod quat;
+mod spherical_polygon;
+mod swing_twist;
+mod twist;
+
+use crate::gpu::Tallies;
+use crate::gpu::layout::{ClassifyRow, JointData};
+use crate::sampling::Sampler;
+use crate::volume::Comparison;
+use glam::Vec4;
+use joint::Kernel;
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Rows per parallel block.
+const BLOCK: usize = 4096;
+
+/// A joint's limits, laid out once for the twin.
+pub struct CpuTwin {
+    data: JointData,
+}
+
+impl CpuTwin {
+    /// Lays out a joint's limits.
+    pub fn new(joint: &crate::Joint) -> CpuTwin {
+        CpuTwin { data: JointData::new(joint) }
+    }
+
+    fn kernel(&self) -> Kernel<'_> {
+        Kernel::new(&self.data)
+    }
+
+    fn map<T: Send + Copy + Default>(&self, qs: &[[f32; 4]], one: impl Fn(&Kernel, Vec4) -> T + Sync) -> Vec<T> {
+        let mut out = vec![T::default(); qs.len()];
+        out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| {
+            let kernel = self.kernel();
+            for (o, q) in out.iter_mut().zip(qs) {
+                *o = one(&kernel, Vec4::from_array(*q));
+            }
+        });
+        out
+    }
+
+    /// The classify stage: status, singular flag and margins per orientation.
+    pub fn classify(&self, qs: &[[f32; 4]]) -> Vec<ClassifyRow> {
+        self.map(qs, |k, q| k.classify_one(q))
+    }
+
+    /// The clamp stage.
+    pub fn clamp(&self, qs: &[[f32; 4]]) -> Vec<[f32; 4]> {
+        self.map(qs, |k, q| k.clamp_one(q).to_array())
+    }
+
+    /// The status stage: `status | singular << 8` per orientation.
+    pub fn status(&self, qs: &[[f32; 4]]) -> Vec<u32> {
+        self.map(qs, |k, q| k.status_one(q))
+    }
+
+    /// Samples `range` of the stream, classifies each sample by status alone and tallies.
+    pub fn tally(&self, sampler: Sampler, seed: u64, range: Range<u64>, progress: impl Fn(u64) + Sync) -> Tallies {
+        let blocks = (range.end - range.start).div_ceil(BLOCK as u64);
+        (0..blocks)
+            .into_par_iter()
+            .fold(Tallies::default, |mut t, b| {
+                let kernel = self.kernel();
+                let start = range.start + b * BLOCK as u64;
+                let end = (start + BLOCK as u64).min(range.end);
+                for i in start..end {
+                    let q = sample_f32(sampler, seed, i);
+                    t[sampler.randomization(i)][kernel.evaluate_status(q) as usize] += 1;
+                }
+                progress(end - start);
+                t
+            })
+            .reduce(Tallies::default, crate::volume::add_tallies)
+    }
+
+    /// Counts the samples of `range` valid in `self`, in `other`, in both.
+    pub fn compare(&self, other: &CpuTwin, sampler: Sampler, seed: u64, range: Range<u64>) -> Comparison {
+        let blocks = (range.end - range.start).div_ceil(BLOCK as u64);
+        (0..blocks)
+            .into_par_iter()
+            .fold(Comparison::default, |mut c, b| {
+                let (ka, kb) = (self.kernel(), other.kernel());
+                let start = range.start + b * BLOCK as u64;
+                for i in start..(start + BLOCK as u64).min(range.end) {
+                    let q = sample_f32(sampler, seed, i);
+                    c.add(
+                        ka.evaluate_status(q) == evaluate::STATUS_VALID,
+                        kb.evaluate_status(q) == evaluate::STATUS_VALID,
+                    );
+                }
+                c
+            })
+            .reduce(Comparison::default, Comparison::merge)
+    }
+}
+
+/// Sample `index` of the stream in f32, as the shader draws it (up to rounding).
+fn sample_f32(sampler: Sampler, seed: u64, index: u64) -> Vec4 {
+    let q = sampler.sample(seed, index);
+    Vec4::new(q.x as f32, q.y as f32, q.z as f32, q.w as f32)
+}

@@ -1,0 +1,68 @@
+//! Twin of shaders/shared/spherical_polygon.wgsl: nearest boundary point and side.
+
+use super::joint::Kernel;
+use super::math::atan2_accurate;
+use super::swing_twist::great_circle_angle;
+use glam::{Vec3, Vec4Swizzles};
+
+pub struct SphericalNearest {
+    pub distance: f32,
+    pub point: Vec3,
+    pub inside: bool,
+}
+
+#[inline]
+fn on_arc(a: Vec3, b: Vec3, normal: Vec3, p: Vec3) -> bool {
+    a.cross(p).dot(normal) >= 0.0 && p.cross(b).dot(normal) >= 0.0
+}
+
+impl Kernel<'_> {
+    fn vertex(&self, i: usize) -> Vec3 {
+        glam::Vec4::from_array(self.swing_vertices[i].point).xyz()
+    }
+
+    fn edge_normal(&self, i: usize) -> Vec3 {
+        glam::Vec4::from_array(self.swing_vertices[i].normal).xyz()
+    }
+
+    pub fn spherical_polygon_nearest(&self, d: Vec3) -> SphericalNearest {
+        let n = self.limits.kind[3] as usize;
+        let (mut best_distance, mut best_point) = (1e30_f32, d);
+        // Feature: edge i is 2i, vertex i is 2i + 1.
+        let mut feature = 1;
+        for i in 0..n {
+            let (a, b, normal) = (self.vertex(i), self.vertex((i + 1) % n), self.edge_normal(i));
+            let foot = d - normal * normal.dot(d);
+            let (mut distance_here, mut point_here, mut feature_here) = (1e30_f32, a, 2 * i + 1);
+            // Projected twice: near the pole the first projection leaves a large part along
+            // the normal.
+            let unit_foot = foot.normalize();
+            let on_circle = (unit_foot - normal * normal.dot(unit_foot)).normalize();
+            if foot.length() > 1e-30 && on_arc(a, b, normal, on_circle) {
+                point_here = on_circle;
+                distance_here = atan2_accurate(normal.dot(d).abs(), foot.length());
+                feature_here = 2 * i;
+            } else {
+                let (to_a, to_b) = (great_circle_angle(d, a), great_circle_angle(d, b));
+                distance_here = distance_here.min(to_a.min(to_b));
+                if to_b < to_a {
+                    point_here = b;
+                    feature_here = 2 * ((i + 1) % n) + 1;
+                }
+            }
+            if distance_here < best_distance {
+                best_distance = distance_here;
+                best_point = point_here;
+                feature = feature_here;
+            }
+        }
+        let index = feature / 2;
+        let mut inside = self.edge_normal(index).dot(d) >= 0.0;
+        if feature % 2 == 1 {
+            let before = self.edge_normal((index + n - 1) % n).dot(d) >= 0.0;
+            let after = inside;
+            inside = if self.swing_vertices[index].normal[3] >= 0.0 { before && after } else { before || after };
+        }
+        SphericalNearest { distance: best_distance, point: best_point, inside }
+    }
+}

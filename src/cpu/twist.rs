@@ -1,0 +1,62 @@
+//! Twin of shaders/shared/twist.wgsl: twist limits.
+
+use super::joint::{Kernel, TWIST_CONSTANT};
+use super::swing_twist::{TAU, great_circle_angle, wrap_angle};
+use glam::{Vec3, Vec4Swizzles};
+
+const SAMPLE_SNAP: f32 = 1e-7;
+
+#[derive(Clone, Copy, Debug)]
+pub struct TwistRange {
+    pub min: f32,
+    pub max: f32,
+}
+
+#[inline]
+fn circular_distance(a: f32, b: f32) -> f32 {
+    wrap_angle(a - b).abs()
+}
+
+#[inline]
+fn twist_is_full(r: TwistRange) -> bool {
+    r.max - r.min >= TAU - 1e-6
+}
+
+#[inline]
+pub fn twist_margin(tau: f32, r: TwistRange, unlimited: f32) -> f32 {
+    if twist_is_full(r) {
+        return unlimited;
+    }
+    if tau >= r.min && tau <= r.max {
+        return (tau - r.min).min(r.max - tau);
+    }
+    -circular_distance(tau, r.min).min(circular_distance(tau, r.max))
+}
+
+#[inline]
+pub fn twist_clamp(tau: f32, r: TwistRange) -> f32 {
+    if twist_is_full(r) || (tau >= r.min && tau <= r.max) {
+        return tau;
+    }
+    if circular_distance(tau, r.min) < circular_distance(tau, r.max) { r.min } else { r.max }
+}
+
+impl Kernel<'_> {
+    pub fn twist_range_at(&self, d: Vec3) -> TwistRange {
+        if self.limits.kind[2] == TWIST_CONSTANT {
+            return TwistRange { min: self.limits.twist[0], max: self.limits.twist[1] };
+        }
+        let (mut wsum, mut lo, mut hi) = (0.0, 0.0, 0.0);
+        for s in &self.twist_samples[..self.limits.counts[0] as usize] {
+            let angle = great_circle_angle(d, glam::Vec4::from_array(s.direction).xyz());
+            if angle < SAMPLE_SNAP {
+                return TwistRange { min: s.range[0], max: s.range[1] };
+            }
+            let w = 1.0 / (angle * angle);
+            wsum += w;
+            lo += w * s.range[0];
+            hi += w * s.range[1];
+        }
+        TwistRange { min: lo / wsum, max: hi / wsum }
+    }
+}
