@@ -23,7 +23,7 @@ pub enum Device {
 
 /// What runs the batches.
 enum Backend {
-    Gpu(Gpu),
+    Gpu(Box<Gpu>),
     Twin,
     Reference,
 }
@@ -44,9 +44,9 @@ impl Evaluator {
         let (backend, fallback) = match device {
             Device::Cpu => (Backend::Twin, None),
             Device::Reference => (Backend::Reference, None),
-            Device::Gpu => (Backend::Gpu(Gpu::new(adapter)?), None),
+            Device::Gpu => (Backend::Gpu(Box::new(Gpu::new(adapter)?)), None),
             Device::Auto => match Gpu::new(adapter) {
-                Ok(gpu) => (Backend::Gpu(gpu), None),
+                Ok(gpu) => (Backend::Gpu(Box::new(gpu)), None),
                 Err(e) => (Backend::Twin, Some(e.to_string())),
             },
         };
@@ -55,7 +55,7 @@ impl Evaluator {
 
     /// An evaluator on a GPU already set up, with run options (chunk size, poisoning).
     pub fn with_gpu(gpu: Gpu, options: RunOptions) -> Evaluator {
-        Evaluator { backend: Backend::Gpu(gpu), fallback: None, options }
+        Evaluator { backend: Backend::Gpu(Box::new(gpu)), fallback: None, options }
     }
 
     /// Why `Device::Auto` fell back to the CPU, if it did.

@@ -6,7 +6,7 @@ use super::joint::{Kernel, SWING_ELLIPSE};
 use super::swing_twist::{AXIS_ANGLE, HALF_PI, TAU, swing_direction};
 use glam::{Vec2, Vec3, Vec4};
 
-const SAMPLE_SPACING: f32 = 0.104_719_755; // 6°
+const SAMPLE_SPACING: f32 = 0.104_719_76; // 6°
 const GOLDEN_STEPS: u32 = 8;
 const INV_PHI: f32 = 0.618_034;
 
