@@ -8,6 +8,7 @@
 
 mod evaluate;
 mod joint;
+mod lanes;
 mod mapped_curve;
 mod math;
 mod quat;
@@ -63,13 +64,38 @@ impl CpuTwin {
         self.map(qs, |k, q| k.clamp_one(q).to_array())
     }
 
-    /// The status stage: `status | singular << 8` per orientation.
+    /// The status stage: `status | singular << 8` per orientation; eight at a time where the
+    /// model and the group allow (see `lanes`).
     pub fn status(&self, qs: &[[f32; 4]]) -> Vec<u32> {
-        self.map(qs, |k, q| k.status_one(q))
+        let Some(limits) = lanes::LaneLimits::new(&self.kernel()) else {
+            return self.map(qs, |k, q| k.status_one(q));
+        };
+        let mut out = vec![0u32; qs.len()];
+        out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| {
+            let kernel = self.kernel();
+            let mut groups = out.chunks_exact_mut(lanes::LANES).zip(qs.chunks_exact(lanes::LANES));
+            for (out, group) in &mut groups {
+                let (out, group): (&mut [u32; lanes::LANES], &[[f32; 4]; lanes::LANES]) =
+                    (out.try_into().expect("a full group"), group.try_into().expect("a full group"));
+                if lanes::group_fits(group) {
+                    lanes::status_group(&limits, group, out);
+                } else {
+                    for (o, q) in out.iter_mut().zip(group) {
+                        *o = kernel.status_one(Vec4::from_array(*q));
+                    }
+                }
+            }
+            let tail = qs.len() / lanes::LANES * lanes::LANES;
+            for (o, q) in out[tail..].iter_mut().zip(&qs[tail..]) {
+                *o = kernel.status_one(Vec4::from_array(*q));
+            }
+        });
+        out
     }
 
     /// Samples `range` of the stream, classifies each sample by status alone and tallies.
     pub fn tally(&self, sampler: Sampler, seed: u64, range: Range<u64>, progress: impl Fn(u64) + Sync) -> Tallies {
+        let lanes = lanes::LaneLimits::new(&self.kernel());
         let blocks = (range.end - range.start).div_ceil(BLOCK as u64);
         (0..blocks)
             .into_par_iter()
@@ -77,7 +103,27 @@ impl CpuTwin {
                 let kernel = self.kernel();
                 let start = range.start + b * BLOCK as u64;
                 let end = (start + BLOCK as u64).min(range.end);
-                for i in start..end {
+                let mut i = start;
+                if let Some(limits) = &lanes {
+                    let (mut group, mut words) = ([[0f32; 4]; lanes::LANES], [0u32; lanes::LANES]);
+                    while i + lanes::LANES as u64 <= end {
+                        for (l, q) in group.iter_mut().enumerate() {
+                            *q = sample_f32(sampler, seed, i + l as u64).to_array();
+                        }
+                        if lanes::group_fits(&group) {
+                            lanes::status_group(limits, &group, &mut words);
+                        } else {
+                            for (w, q) in words.iter_mut().zip(&group) {
+                                *w = kernel.evaluate_status(Vec4::from_array(*q));
+                            }
+                        }
+                        for (l, w) in words.iter().enumerate() {
+                            t[sampler.randomization(i + l as u64)][(w & 0xff) as usize] += 1;
+                        }
+                        i += lanes::LANES as u64;
+                    }
+                }
+                for i in i..end {
                     let q = sample_f32(sampler, seed, i);
                     t[sampler.randomization(i)][kernel.evaluate_status(q) as usize] += 1;
                 }

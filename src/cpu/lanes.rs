@@ -1,0 +1,134 @@
+//! Status-only classification, eight orientations at a time, for the commonest models: an
+//! ellipse (or no swing limit) under either parametrization with a constant (or no) twist
+//! range. The same status as `evaluate_status` (within f32 rounding), computed without
+//! branches so that the compiler vectorizes each step across the lanes: the ellipse test and
+//! the twist test need no nearest-point search and, written on the quaternion's components,
+//! only the atan2 of the swing angle and of the twist.
+
+use super::joint::{Kernel, SWING_ELLIPSE, TWIST_CONSTANT, TWIST_UNLIMITED};
+use super::math::ATAN_PI;
+use super::swing_twist::{AXIS_ANGLE, HALF_PI, PI, TAU};
+
+/// Orientations per group.
+pub const LANES: usize = 8;
+
+/// tan(SINGULAR_BAND / 2): a limb within the singular band of a singular direction has the
+/// smaller of its two half-angle norms below this fraction of the larger.
+const SINGULAR_TAN: f32 = 5e-7;
+
+/// What the lanes need of the limits, or `None` when the model needs the scalar twin.
+#[derive(Clone, Copy)]
+pub struct LaneLimits {
+    axis_angle: bool,
+    /// 1/r², per swing parameter; zero when the swing is unlimited.
+    inverse_radii2: [f32; 2],
+    /// Smaller radius (axis-angle: decides the directions where the swing axis is undefined).
+    min_radius: f32,
+    twist: Option<[f32; 2]>,
+}
+
+impl LaneLimits {
+    pub fn new(kernel: &Kernel) -> Option<LaneLimits> {
+        let l = kernel.limits;
+        let swing_limited = match l.kind[1] {
+            SWING_ELLIPSE => true,
+            0 => false,
+            _ => return None,
+        };
+        let twist = match l.kind[2] {
+            TWIST_UNLIMITED => None,
+            TWIST_CONSTANT if l.twist[1] - l.twist[0] >= TAU - 1e-6 => None,
+            TWIST_CONSTANT => Some([l.twist[0], l.twist[1]]),
+            _ => return None,
+        };
+        let [r1, r2] = [l.swing[0], l.swing[1]];
+        Some(LaneLimits {
+            axis_angle: kernel.parametrization() == AXIS_ANGLE,
+            inverse_radii2: if swing_limited { [1.0 / (r1 * r1), 1.0 / (r2 * r2)] } else { [0.0; 2] },
+            min_radius: if swing_limited { r1.min(r2) } else { f32::INFINITY },
+            twist,
+        })
+    }
+}
+
+/// atan2 without branches, for (y, x) not both zero: atan2_accurate's polynomial.
+#[inline(always)]
+fn atan2_lane(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let z = ax.min(ay) / ax.max(ay);
+    let large = z > 0.414_213_57;
+    let u = if large { (z - 1.0) / (z + 1.0) } else { z };
+    let u2 = u * u;
+    let mut p = -1.0 / 15.0;
+    p = p * u2 + 1.0 / 13.0;
+    p = p * u2 - 1.0 / 11.0;
+    p = p * u2 + 1.0 / 9.0;
+    p = p * u2 - 1.0 / 7.0;
+    p = p * u2 + 1.0 / 5.0;
+    p = p * u2 - 1.0 / 3.0;
+    p = p * u2 + 1.0;
+    let mut a = (if large { 0.25 * ATAN_PI } else { 0.0 }) + u * p;
+    a = if ay > ax { 0.5 * ATAN_PI - a } else { a };
+    a = if x < 0.0 { ATAN_PI - a } else { a };
+    if y < 0.0 { -a } else { a }
+}
+
+/// Into (−π, π], without branches.
+#[inline(always)]
+fn wrap(a: f32) -> f32 {
+    a - TAU * ((a - PI) / TAU).ceil()
+}
+
+/// Whether a group can take the lane path: every component finite and the largest of each
+/// quaternion between 2^-30 and 2^30, so that every square is a normal f32.
+#[inline]
+pub fn group_fits(qs: &[[f32; 4]; LANES]) -> bool {
+    qs.iter().all(|q| {
+        let m = q.iter().fold(0.0_f32, |m, c| m.max(c.abs()));
+        (9.313_226e-10..=1.073_741_8e9).contains(&m)
+    })
+}
+
+/// The status words (`status | singular << 8`) of a group that [`group_fits`].
+#[inline]
+pub fn status_group(limits: &LaneLimits, qs: &[[f32; 4]; LANES], out: &mut [u32; LANES]) {
+    let [k1, k2] = limits.inverse_radii2;
+    for l in 0..LANES {
+        let [x, y, z, w] = qs[l];
+        let (swing_ok, tau, singular) = if limits.axis_angle {
+            // θ = 2·atan2(|(x, y)|, |(z, w)|); with C + iS = (x + iy)(w + iz)·e^{0}, the swing
+            // s = θ·(C, S)/|C + iS|, so the ellipse test θ²(C²/r1² + S²/r2²) ≤ C² + S².
+            let (sin2, cos2) = (x * x + y * y, z * z + w * w);
+            let (sin_half, cos_half) = (sin2.sqrt(), cos2.sqrt());
+            let theta = 2.0 * atan2_lane(sin_half, cos_half);
+            // At the limb's singular direction −z (to rounding), the twist is what remains of
+            // a half turn about x, as decompose has it.
+            let at_singularity = cos_half < 5e-15 * sin_half;
+            let (c, s) = (x * w - y * z, y * w + x * z);
+            let (c2, s2) = (c * c, s * s);
+            let norm2 = c2 + s2;
+            let inside = theta * theta * (c2 * k1 + s2 * k2) <= norm2 && (norm2 > 0.0 || theta <= limits.min_radius);
+            let singular = cos_half < SINGULAR_TAN * sin_half;
+            let tau = if at_singularity { 2.0 * atan2_lane(-y, x) } else { 2.0 * atan2_lane(z, w) };
+            (inside, wrap(tau), singular)
+        } else {
+            // Bernardes–Viollet, as decompose: β + π/2 = 2·atan2(|(c, d)|, |(a, b)|).
+            let (a, b, c, d) = (w - y, z - x, y + w, -(x + z));
+            let (ab, cd) = ((a * a + b * b).sqrt(), (c * c + d * d).sqrt());
+            let beta = 2.0 * atan2_lane(cd, ab) - HALF_PI;
+            let (plus, minus) = (atan2_lane(b, a), atan2_lane(d, c));
+            // At the singular directions only one combination is defined, and α = 0 there.
+            let at_singularity = ab.min(cd) < 5e-15 * ab.max(cd);
+            let alpha = if at_singularity { 0.0 } else { wrap(-(plus + minus)) };
+            let twist = if at_singularity { if cd < ab { 2.0 * plus } else { -2.0 * minus } } else { plus - minus };
+            let inside = alpha * alpha * k1 + beta * beta * k2 <= 1.0;
+            (inside, wrap(twist), ab.min(cd) < SINGULAR_TAN * ab.max(cd))
+        };
+        let twist_ok = match limits.twist {
+            Some([lo, hi]) => tau >= lo && tau <= hi,
+            None => true,
+        };
+        let status = (!swing_ok) as u32 | ((!twist_ok) as u32) << 1;
+        out[l] = status | (singular as u32) << 8;
+    }
+}
