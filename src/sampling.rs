@@ -73,6 +73,7 @@ impl Sampler {
 
     /// The unit-cube point of sample `index` as three 32-bit fixed-point words (random and
     /// QMC samplers).
+    #[inline]
     pub fn point(self, seed: u64, index: u64) -> [u32; 3] {
         let (seed_lo, seed_hi) = (seed as u32, (seed >> 32) as u32);
         match self {
@@ -138,6 +139,7 @@ pub fn nested_scramble(x: u32, seed: u32) -> u32 {
 }
 
 /// A pcg4d-style hash (Jarzynski & Olano 2020): four words in, four well-mixed words out.
+#[inline]
 pub fn hash4(v: [u32; 4]) -> [u32; 4] {
     let mut v = v.map(|x| x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223));
     let mix = |v: &mut [u32; 4]| {

@@ -189,6 +189,15 @@ fn cpu_and_gpu_draw_the_same_samples_and_differ_only_in_band() {
         for (k, q32) in on_gpu.iter().enumerate() {
             let q = sampler.sample(5, first + k as u64);
             let gq = glam::DQuat::from_array(q32.map(f64::from));
+            // The fast CPU path's own f32 generator draws the same sample too.
+            let twin = glam::DQuat::from_array(
+                swingtwist::cpu::sample_f32(sampler, 5, first + k as u64).to_array().map(f64::from),
+            );
+            assert!(
+                swingtwist::swing_twist::orientation_angle(q, twin) < 1e-6,
+                "{sampler:?} sample {} on the CPU path: {q:?} vs {twin:?}",
+                first + k as u64
+            );
             // The same words; the quaternions differ by f32 rounding of the map (sin and cos of up to 2π).
             assert!(
                 swingtwist::swing_twist::orientation_angle(q, gq) < 1e-5,

@@ -73,10 +73,12 @@ fn atan2_lane(y: f32, x: f32) -> f32 {
     if y < 0.0 { -a } else { a }
 }
 
-/// Into (−π, π], without branches.
+/// From (−2π, 2π] into (−π, π], without branches (ceil() is a library call on baseline
+/// x86-64, which would keep the loop from vectorizing).
 #[inline(always)]
 fn wrap(a: f32) -> f32 {
-    a - TAU * ((a - PI) / TAU).ceil()
+    let a = if a > PI { a - TAU } else { a };
+    if a <= -PI { a + TAU } else { a }
 }
 
 /// Whether a group can take the lane path: every component finite and the largest of each

@@ -12,6 +12,7 @@ mod lanes;
 mod mapped_curve;
 mod math;
 mod quat;
+mod sampling;
 mod spherical_polygon;
 mod swing_twist;
 mod twist;
@@ -107,8 +108,12 @@ impl CpuTwin {
                 if let Some(limits) = &lanes {
                     let (mut group, mut words) = ([[0f32; 4]; lanes::LANES], [0u32; lanes::LANES]);
                     while i + lanes::LANES as u64 <= end {
-                        for (l, q) in group.iter_mut().enumerate() {
-                            *q = sample_f32(sampler, seed, i + l as u64).to_array();
+                        if sampler == Sampler::Random {
+                            sampling::random_group(seed, i, &mut group);
+                        } else {
+                            for (l, q) in group.iter_mut().enumerate() {
+                                *q = sample_f32(sampler, seed, i + l as u64).to_array();
+                            }
                         }
                         if lanes::group_fits(&group) {
                             lanes::status_group(limits, &group, &mut words);
@@ -154,8 +159,14 @@ impl CpuTwin {
     }
 }
 
-/// Sample `index` of the stream in f32, as the shader draws it (up to rounding).
-fn sample_f32(sampler: Sampler, seed: u64, index: u64) -> Vec4 {
-    let q = sampler.sample(seed, index);
-    Vec4::new(q.x as f32, q.y as f32, q.z as f32, q.w as f32)
+/// Sample `index` of the stream in f32, as the shader draws it (up to rounding): Shoemake's
+/// map in f32 for the random and QMC samplers, the f64 grid rounded.
+pub fn sample_f32(sampler: Sampler, seed: u64, index: u64) -> Vec4 {
+    match sampler {
+        Sampler::Grid { .. } => {
+            let q = sampler.sample(seed, index);
+            Vec4::new(q.x as f32, q.y as f32, q.z as f32, q.w as f32)
+        }
+        _ => sampling::shoemake(sampler.point(seed, index)),
+    }
 }

@@ -1,0 +1,55 @@
+//! Twin of shaders/shared/sampling.wgsl's Shoemake map in f32, without branches or library
+//! calls, so that sample generation vectorizes with the lane classification: the unit-cube
+//! point comes from the same 32-bit integer streams (`crate::sampling`), and sin and cos of
+//! 2πt from polynomials on an eighth of a turn.
+
+use glam::Vec4;
+
+/// Cell k of 2²⁴ as a number in (0, 1), at the cell's centre.
+#[inline(always)]
+fn cell_centre(k: u32) -> f32 {
+    (k as f32 + 0.5) * (1.0 / 16_777_216.0)
+}
+
+/// (sin 2πt, cos 2πt) to about 1e-7, for t in [0, 1): t is taken to the nearest quarter
+/// turn q/4 and a remainder r of at most 1/8 turn, whose sine and cosine are Taylor
+/// polynomials (first omitted terms below 2e-9), then turned by q quarter turns.
+#[inline(always)]
+pub fn sin_cos_turn(t: f32) -> (f32, f32) {
+    // Rounded by truncation (t ≥ 0): a conversion the compiler vectorizes, where round() is a
+    // library call on baseline x86-64.
+    let quadrant = (4.0 * t + 0.5) as i32;
+    let x = std::f32::consts::TAU * (t - 0.25 * quadrant as f32);
+    let x2 = x * x;
+    let s = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))));
+    let c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 - x2 / 3_628_800.0))));
+    // Turned by q quarter turns without branches (the quadrant is random from sample to
+    // sample, which a branch would mispredict).
+    let odd = quadrant & 1 != 0;
+    let (s, c) = (if odd { c } else { s }, if odd { -s } else { c });
+    let flip = if quadrant & 2 != 0 { -1.0 } else { 1.0 };
+    (flip * s, flip * c)
+}
+
+/// Shoemake: a point of the unit cube, as 24-bit cells (the top bits of three words), to a
+/// Haar-uniform quaternion; 1 − u1 from the complementary cell, exact where small.
+#[inline(always)]
+pub fn shoemake(w: [u32; 3]) -> Vec4 {
+    let k = w.map(|x| x >> 8);
+    let (a, b) = (cell_centre(0xff_ffff - k[0]).sqrt(), cell_centre(k[0]).sqrt());
+    let (s2, c2) = sin_cos_turn(cell_centre(k[1]));
+    let (s3, c3) = sin_cos_turn(cell_centre(k[2]));
+    Vec4::new(a * s2, a * c2, b * s3, b * c3)
+}
+
+/// Samples `first..first + LANES` of a random stream, as `crate::sampling` and the shader
+/// draw them, in one straight-line loop over the lanes (which the compiler vectorizes).
+#[inline]
+pub fn random_group(seed: u64, first: u64, out: &mut [[f32; 4]; super::lanes::LANES]) {
+    let (seed_lo, seed_hi) = (seed as u32, (seed >> 32) as u32);
+    for (l, q) in out.iter_mut().enumerate() {
+        let index = first + l as u64;
+        let w = crate::sampling::hash4([index as u32, (index >> 32) as u32, seed_lo, seed_hi]);
+        *q = shoemake([w[0], w[1], w[2]]).to_array();
+    }
+}
