@@ -67,24 +67,9 @@ impl Op {
     }
 }
 
-/// Haar-random unit quaternions (Shoemake), from a fixed SplitMix64 stream.
+/// Haar-random unit quaternions: the first `n` of the `random` sample stream of seed 0x5eed.
 fn haar(n: usize) -> Vec<[f64; 4]> {
-    let mut state = 0x5eed_u64;
-    let mut next = move || {
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..n)
-        .map(|_| {
-            let (u1, u2, u3) = (next(), next(), next());
-            let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-            let tau = std::f64::consts::TAU;
-            [a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin(), b * (tau * u3).cos()]
-        })
-        .collect()
+    (0..n as u64).map(|i| Sampler::Random.sample(0x5eed, i).to_array()).collect()
 }
 
 fn machine() -> Value {

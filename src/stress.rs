@@ -297,6 +297,26 @@ impl Agreement {
         self
     }
 
+    /// Counts one status against the reference's: inside the band (a margin within [`BAND`]
+    /// of zero) a disagreement is counted; outside it (invalid input included, whose margins
+    /// are NaN) it fails.
+    fn check_status(&mut self, q: [f64; 4], c: &Classification, g: &Classification) {
+        if c.swing_margin.abs() <= BAND || c.twist_margin.abs() <= BAND {
+            self.in_band = 1;
+            self.in_band_disagreements = (c.status != g.status) as usize;
+        } else {
+            self.outside_band = 1;
+            if c.status == g.status {
+                self.outside_band_agree = 1;
+            } else {
+                self.fail(format!(
+                    "{q:?}: status {:?} on the device, {:?} in the reference ({c:?} vs {g:?})",
+                    g.status, c.status
+                ));
+            }
+        }
+    }
+
     fn fail(&mut self, message: String) {
         self.failures += 1;
         if self.examples.len() < EXAMPLES {
@@ -371,17 +391,7 @@ pub fn compare_statuses(
             let (c, g) = (reference[i].0, statuses[i]);
             let mut r = Agreement { samples: 1, ..Agreement::default() };
             let q = qs[i];
-            if c.status != Status::InvalidInput && (c.swing_margin.abs() <= BAND || c.twist_margin.abs() <= BAND) {
-                r.in_band = 1;
-                r.in_band_disagreements = (c.status != g.status) as usize;
-            } else {
-                r.outside_band = 1;
-                if c.status == g.status {
-                    r.outside_band_agree = 1;
-                } else {
-                    r.fail(format!("{q:?}: status {:?}, reference {c:?}", g.status));
-                }
-            }
+            r.check_status(q, &c, &g);
             if c.singular != g.singular && c.status != Status::InvalidInput {
                 let d = limb_direction(normalize_quat(q).expect("valid input normalizes"));
                 let distance = joint.parametrization.singularity_distance(d);
@@ -410,20 +420,7 @@ fn compare_row(
         r.fail(format!("{q:?}: reference {c:?}, device {g:?}"));
         return r;
     }
-    if c.swing_margin.abs() <= BAND || c.twist_margin.abs() <= BAND {
-        r.in_band = 1;
-        r.in_band_disagreements = (c.status != g.status) as usize;
-    } else {
-        r.outside_band = 1;
-        if c.status == g.status {
-            r.outside_band_agree = 1;
-        } else {
-            r.fail(format!(
-                "{q:?}: status {:?} on the device, {:?} in the reference ({c:?} vs {g:?})",
-                g.status, c.status
-            ));
-        }
-    }
+    r.check_status(q, &c, g);
     match margin_difference(c.swing_margin, g.swing_margin) {
         Some(d) => r.worst_swing_margin = d,
         None => {

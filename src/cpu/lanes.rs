@@ -6,7 +6,7 @@
 //! only the atan2 of the swing angle and of the twist.
 
 use super::joint::{Kernel, SWING_ELLIPSE, TWIST_CONSTANT, TWIST_UNLIMITED};
-use super::math::ATAN_PI;
+use super::math::{ATAN_PI, atan_unit};
 use super::swing_twist::{AXIS_ANGLE, HALF_PI, PI, TAU};
 
 /// Orientations per group.
@@ -51,23 +51,12 @@ impl LaneLimits {
     }
 }
 
-/// atan2 without branches, for (y, x) not both zero: atan2_accurate's polynomial.
+/// atan2 without branches, for (y, x) not both zero: atan2_accurate's reduction with its
+/// polynomial, every branch a select.
 #[inline(always)]
 fn atan2_lane(y: f32, x: f32) -> f32 {
     let (ax, ay) = (x.abs(), y.abs());
-    let z = ax.min(ay) / ax.max(ay);
-    let large = z > 0.414_213_57;
-    let u = if large { (z - 1.0) / (z + 1.0) } else { z };
-    let u2 = u * u;
-    let mut p = -1.0 / 15.0;
-    p = p * u2 + 1.0 / 13.0;
-    p = p * u2 - 1.0 / 11.0;
-    p = p * u2 + 1.0 / 9.0;
-    p = p * u2 - 1.0 / 7.0;
-    p = p * u2 + 1.0 / 5.0;
-    p = p * u2 - 1.0 / 3.0;
-    p = p * u2 + 1.0;
-    let mut a = (if large { 0.25 * ATAN_PI } else { 0.0 }) + u * p;
+    let mut a = atan_unit(ax.min(ay) / ax.max(ay));
     a = if ay > ax { 0.5 * ATAN_PI - a } else { a };
     a = if x < 0.0 { ATAN_PI - a } else { a };
     if y < 0.0 { -a } else { a }

@@ -3,8 +3,8 @@
 pub const ATAN_PI: f32 = std::f32::consts::PI;
 
 /// atan(z) for z in [0, 1]: shifted to |u| ≤ tan(π/8) about π/4 when large, then the Taylor
-/// series to u^15.
-#[inline]
+/// series to u^15. Branch-free (the shift is a select), so lane loops vectorize it.
+#[inline(always)]
 pub fn atan_unit(z: f32) -> f32 {
     let large = z > 0.414_213_57;
     let u = if large { (z - 1.0) / (z + 1.0) } else { z };
