@@ -102,7 +102,11 @@ impl Joint {
         swing: SwingLimit,
         twist: TwistLimit,
     ) -> Self {
-        Joint { name: name.into(), parametrization, swing, twist }
+        let joint = Joint { name: name.into(), parametrization, swing, twist };
+        // Sample and bound the boundary now, and check its certificate, rather than on the
+        // first query.
+        joint.swing.prepare(parametrization);
+        joint
     }
 
     /// Parses a joint definition in the TOML format of the README; `source_name` (a path or

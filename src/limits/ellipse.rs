@@ -1,15 +1,33 @@
 //! Grassia's swing ellipse: f(p) = (p1/r1)² + (p2/r2)² − 1 ≤ 0 over the swing parameters.
 
-use super::mapped_curve::{AREA_PIECES, BoundaryPoint, ParamCurve};
+use super::curve::area::{AREA_PIECES, area_integral};
+use super::curve::piece::{Piece, PieceCurve};
+use super::curve::quarter::QuarterArc;
+use super::curve::{BoundaryPoint, Place};
 use crate::swing_twist::Parametrization;
 use crate::{Error, Result};
 use glam::DVec3;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
+use std::sync::OnceLock;
 
 /// An ellipse in the swing-parameter plane, centred on the rest direction.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone)]
 pub struct Ellipse {
     radii: [f64; 2],
+    /// The quarter arc prepared for each parametrization, on first use.
+    arcs: [OnceLock<QuarterArc>; 2],
+}
+
+impl PartialEq for Ellipse {
+    fn eq(&self, other: &Ellipse) -> bool {
+        self.radii == other.radii
+    }
+}
+
+impl std::fmt::Debug for Ellipse {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Ellipse").field("radii", &self.radii).finish()
+    }
 }
 
 impl Ellipse {
@@ -23,7 +41,7 @@ impl Ellipse {
                 )));
             }
         }
-        Ok(Ellipse { radii })
+        Ok(Ellipse { radii, arcs: Default::default() })
     }
 
     /// The radii, radians.
@@ -37,23 +55,27 @@ impl Ellipse {
         u * u + v * v <= 1.0
     }
 
-    fn boundary(&self) -> ParamCurve<impl Fn(f64) -> [f64; 2] + '_> {
-        ParamCurve {
-            at: move |t: f64| {
-                let (s, c) = (TAU * t).sin_cos();
-                [self.radii[0] * c, self.radii[1] * s]
-            },
-            speed: TAU * self.radii[0].max(self.radii[1]),
-        }
+    /// The quarter arc under `param`, prepared (and its certificate checked) on first use.
+    pub fn arc(&self, param: Parametrization) -> &QuarterArc {
+        self.arcs[param as usize].get_or_init(|| QuarterArc::new(param, self.radii))
     }
 
-    /// The boundary point nearest to the unit limb direction `d`.
-    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3) -> BoundaryPoint {
-        self.boundary().nearest(param, d)
+    /// The boundary point nearest to the unit limb direction `d`; `seed`, the ellipse angle
+    /// of a point believed near it, starts the search.
+    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3, seed: Option<f64>) -> BoundaryPoint {
+        let hit = self.arc(param).nearest(d, seed);
+        let place = if hit.corner { Place::Corner { piece: 0, t: hit.t } } else { Place::Curve { piece: 0, t: hit.t } };
+        BoundaryPoint::measured(d, hit.point, place)
+    }
+
+    /// The boundary's tangent at ellipse angle t (not normalized).
+    pub fn tangent(&self, param: Parametrization, t: f64) -> DVec3 {
+        PieceCurve::Ellipse { radii: self.radii }.frame(param, t).b1
     }
 
     /// Area of the allowed region of limb directions, steradians.
     pub fn area(&self, param: Parametrization) -> f64 {
-        self.boundary().area_integral(param, AREA_PIECES).abs()
+        let whole = Piece { curve: PieceCurve::Ellipse { radii: self.radii }, span: [0.0, std::f64::consts::TAU] };
+        area_integral(param, &whole, AREA_PIECES).abs()
     }
 }

@@ -1,14 +1,14 @@
 //! Range-of-motion limits on the swing and the twist.
 
+pub mod curve;
 pub mod ellipse;
-pub mod mapped_curve;
 pub mod outline;
 pub mod param_polygon;
 pub mod spherical_polygon;
 pub mod twist;
 
 pub use ellipse::Ellipse;
-pub use mapped_curve::BoundaryPoint;
+pub use curve::{BoundaryPoint, Place};
 pub use param_polygon::ParamPolygon;
 pub use spherical_polygon::SphericalPolygon;
 pub use twist::{TwistLimit, TwistRange, TwistSample, VaryingTwist};
@@ -45,12 +45,22 @@ impl SwingLimit {
     pub fn query(&self, param: Parametrization, swing: [f64; 2], d: DVec3) -> Option<SwingQuery> {
         let (nearest, inside) = match self {
             SwingLimit::Unlimited => return None,
-            SwingLimit::Ellipse(e) => (e.nearest_boundary(param, d), e.contains(swing)),
-            SwingLimit::Polygon(p) => (p.nearest_boundary(param, d), p.contains(swing)),
+            SwingLimit::Ellipse(e) => (e.nearest_boundary(param, d, None), e.contains(swing)),
+            SwingLimit::Polygon(p) => (p.nearest_boundary(param, d, None), p.contains(swing)),
             SwingLimit::SphericalPolygon(p) => p.nearest_boundary(d),
         };
         let margin = if inside { nearest.distance } else { -nearest.distance };
         Some(SwingQuery { margin, nearest })
+    }
+
+    /// Prepares the nearest-point search under `param` (sampling and bounding the boundary,
+    /// checking an ellipse's single-root certificate), which is otherwise done on first use.
+    pub fn prepare(&self, param: Parametrization) {
+        match self {
+            SwingLimit::Ellipse(e) => drop(e.arc(param)),
+            SwingLimit::Polygon(p) => drop(p.sampled(param)),
+            SwingLimit::Unlimited | SwingLimit::SphericalPolygon(_) => {}
+        }
     }
 
     /// Whether the unit limb direction `d`, with swing parameters `swing`, is allowed (on the

@@ -1,15 +1,33 @@
 //! Maurel's planar polygon in the swing-parameter plane, convex or concave.
 
-use super::mapped_curve::{AREA_PIECES, BoundaryPoint, ChordSearch, ParamCurve};
+use super::curve::area::{AREA_PIECES, area_integral};
+use super::curve::piece::{Piece, PieceCurve};
+use super::curve::sampled::SampledCurve;
+use super::curve::{BoundaryPoint, Place};
 use crate::swing_twist::Parametrization;
 use crate::{Error, Result};
 use glam::{DVec2, DVec3};
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::OnceLock;
 
 /// A simple polygon in the swing-parameter plane (radians); its inside is the bounded region.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone)]
 pub struct ParamPolygon {
     vertices: Vec<DVec2>,
+    /// The edges sampled and bounded for each parametrization, on first use.
+    curves: [OnceLock<SampledCurve>; 2],
+}
+
+impl PartialEq for ParamPolygon {
+    fn eq(&self, other: &ParamPolygon) -> bool {
+        self.vertices == other.vertices
+    }
+}
+
+impl std::fmt::Debug for ParamPolygon {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ParamPolygon").field("vertices", &self.vertices).finish()
+    }
 }
 
 impl ParamPolygon {
@@ -64,7 +82,7 @@ impl ParamPolygon {
                 }
             }
         }
-        Ok(ParamPolygon { vertices })
+        Ok(ParamPolygon { vertices, curves: Default::default() })
     }
 
     /// The vertices, radians.
@@ -92,19 +110,39 @@ impl ParamPolygon {
         inside
     }
 
-    fn edge_curve(a: DVec2, b: DVec2) -> ParamCurve<impl Fn(f64) -> [f64; 2]> {
-        ParamCurve { at: move |t: f64| a.lerp(b, t).to_array(), speed: a.distance(b) }
+    /// The edges as curve pieces, t ∈ [0, 1] each.
+    pub fn pieces(&self) -> Vec<Piece> {
+        self.edges().map(|(a, b)| Piece { curve: PieceCurve::Segment { a, b }, span: [0.0, 1.0] }).collect()
     }
 
-    /// The boundary point nearest to the unit limb direction `d`.
-    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3) -> BoundaryPoint {
-        self.edges().fold(ChordSearch::START, |best, (a, b)| Self::edge_curve(a, b).search(param, d, best)).finish(d)
+    /// The edges sampled and bounded under `param`, prepared on first use.
+    pub fn sampled(&self, param: Parametrization) -> &SampledCurve {
+        self.curves[param as usize].get_or_init(|| SampledCurve::new(param, &self.pieces()))
+    }
+
+    /// The boundary point nearest to the unit limb direction `d`; `seed` (edge, t) is a point
+    /// believed near it, searched first.
+    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3, seed: Option<(usize, f64)>) -> BoundaryPoint {
+        let hit = self.sampled(param).nearest(d, seed);
+        let place = if hit.t == 0.0 || hit.t == 1.0 {
+            Place::Corner { piece: hit.piece, t: hit.t }
+        } else {
+            Place::Curve { piece: hit.piece, t: hit.t }
+        };
+        BoundaryPoint::measured(d, hit.point, place)
+    }
+
+    /// The tangent of edge `piece`'s image at t (not normalized).
+    pub fn tangent(&self, param: Parametrization, piece: usize, t: f64) -> DVec3 {
+        let n = self.vertices.len();
+        let curve = PieceCurve::Segment { a: self.vertices[piece % n], b: self.vertices[(piece + 1) % n] };
+        curve.frame(param, t).b1
     }
 
     /// Area of the allowed region of limb directions, steradians.
     pub fn area(&self, param: Parametrization) -> f64 {
-        let pieces = AREA_PIECES / self.vertices.len() + 64;
-        self.edges().map(|(a, b)| Self::edge_curve(a, b).area_integral(param, pieces)).sum::<f64>().abs()
+        let chords = AREA_PIECES / self.vertices.len() + 64;
+        self.pieces().iter().map(|piece| area_integral(param, piece, chords)).sum::<f64>().abs()
     }
 }
 

@@ -1,6 +1,6 @@
 //! Korein's spherical polygon: great-arc edges, inside on the left, convex or concave.
 
-use super::mapped_curve::BoundaryPoint;
+use super::curve::{BoundaryPoint, Place};
 use crate::swing_twist::great_circle_angle;
 use crate::{Error, Result};
 use glam::DVec3;
@@ -19,13 +19,6 @@ pub struct SphericalPolygon {
     normals: Vec<DVec3>,
     /// Signed turning angle at each vertex, positive for a left (convex) turn.
     turning: Vec<f64>,
-}
-
-/// Which part of the boundary a nearest point lies on.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Feature {
-    Edge(usize),
-    Vertex(usize),
 }
 
 impl SphericalPolygon {
@@ -146,39 +139,33 @@ impl SphericalPolygon {
     /// of both edges at a convex vertex and of either at a reflex one.
     pub fn nearest_boundary(&self, d: DVec3) -> (BoundaryPoint, bool) {
         let n = self.vertices.len();
-        let mut best = (BoundaryPoint { distance: f64::INFINITY, point: d }, Feature::Vertex(0));
+        let mut best = BoundaryPoint { distance: f64::INFINITY, point: d, place: Place::Vertex(0) };
         for i in 0..n {
-            let candidate = self.nearest_on_edge(i, d);
-            if candidate.0.distance < best.0.distance {
-                best = candidate;
-            }
+            best = best.nearer(self.nearest_on_edge(i, d));
         }
         let left = |edge: usize| self.normals[edge].dot(d) >= 0.0;
-        let inside = match best.1 {
-            Feature::Edge(i) => left(i),
-            Feature::Vertex(i) => {
+        let inside = match best.place {
+            Place::Vertex(i) => {
                 let (before, after) = (left((i + n - 1) % n), left(i));
                 if self.turning[i] >= 0.0 { before && after } else { before || after }
             }
+            Place::Edge(i) => left(i),
+            Place::Curve { .. } | Place::Corner { .. } => unreachable!("a spherical polygon has edges and vertices"),
         };
-        (best.0, inside)
+        (best, inside)
     }
 
-    fn nearest_on_edge(&self, i: usize, d: DVec3) -> (BoundaryPoint, Feature) {
+    fn nearest_on_edge(&self, i: usize, d: DVec3) -> BoundaryPoint {
         let (a, b, normal) = self.arc(i);
         let foot = d - normal * normal.dot(d);
         if foot.length() > 1e-300 && on_arc(a, b, normal, foot.normalize()) {
             // The angle to the great circle, well-conditioned even where d is near its pole.
             let distance = normal.dot(d).abs().atan2(foot.length());
-            return (BoundaryPoint { distance, point: foot.normalize() }, Feature::Edge(i));
+            return BoundaryPoint { distance, point: foot.normalize(), place: Place::Edge(i) };
         }
-        let to_a = BoundaryPoint { distance: great_circle_angle(d, a), point: a };
-        let to_b = BoundaryPoint { distance: great_circle_angle(d, b), point: b };
-        if to_b.distance < to_a.distance {
-            (to_b, Feature::Vertex((i + 1) % self.vertices.len()))
-        } else {
-            (to_a, Feature::Vertex(i))
-        }
+        let to_a = BoundaryPoint::measured(d, a, Place::Vertex(i));
+        let to_b = BoundaryPoint::measured(d, b, Place::Vertex((i + 1) % self.vertices.len()));
+        to_a.nearer(to_b)
     }
 
     /// Area of the inside, steradians: 2π minus the total turning (Gauss–Bonnet).

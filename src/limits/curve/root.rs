@@ -1,0 +1,86 @@
+//! Safeguarded Newton iteration for a root of F(t) = d·b′(t) inside a bracket where F falls
+//! from positive to negative: a Newton step where F′ < 0 and the step stays inside the
+//! bracket, else bisection. The bracket shrinks at every step, so the iteration converges
+//! whatever the start; from a good start it takes two or three steps.
+
+use super::swing_map::Frame;
+use glam::DVec3;
+
+/// Bisection alone needs 54 steps to take a bracket of π/2 below one ulp.
+const MAX_STEPS: usize = 64;
+
+/// A Newton step this small, relative to how well the root is conditioned (|F′|/|b′|²), ends
+/// the iteration: the error after it is about |F″/2F′| times its square, below 1e-16.
+const NEWTON_DONE: f64 = 1e-8;
+
+/// A bracket this narrow ends it too (where F′ vanishes at the root, near a focal point).
+const BRACKET_DONE: f64 = 4e-16;
+
+/// The root found and the curve there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Root {
+    /// The root.
+    pub t: f64,
+    /// The curve's point at t: from the last frame evaluated, carried to t by its Taylor
+    /// expansion when the last step was Newton's (an error of order step³, below 1e-24).
+    pub point: DVec3,
+    /// Frames evaluated.
+    pub work: usize,
+}
+
+/// A root of F in (lo, hi), given F(lo) > 0 > F(hi) in effect (zero ends taken by their side),
+/// starting from `start`; `frame(t)` gives b, b′, b″ and F = d·b′, F′ = d·b″.
+pub fn bracketed_root(mut lo: f64, mut hi: f64, start: f64, d: DVec3, mut frame: impl FnMut(f64) -> Frame) -> Root {
+    let mut t = if start > lo && start < hi { start } else { 0.5 * (lo + hi) };
+    for work in 1..=MAX_STEPS {
+        let f = frame(t);
+        let (rate, slope) = (d.dot(f.b1), d.dot(f.b2));
+        if rate > 0.0 {
+            lo = t;
+        } else if rate < 0.0 {
+            hi = t;
+        } else {
+            return Root { t, point: f.b, work };
+        }
+        let step = -rate / slope;
+        let newton = t + step;
+        if slope < 0.0 && step.abs() <= NEWTON_DONE * (-slope / f.b1.length_squared()).min(1.0) {
+            // Converged (a step below rounding may land on a bracket end: keep it inside).
+            let t_end = newton.clamp(lo, hi);
+            let s = t_end - t;
+            let point = (f.b + f.b1 * s + f.b2 * (0.5 * s * s)).normalize();
+            return Root { t: t_end, point, work };
+        }
+        t = if slope < 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        if hi - lo <= BRACKET_DONE * (1.0 + t.abs()) {
+            return Root { t, point: frame(t).b, work: work + 1 };
+        }
+    }
+    Root { t, point: frame(t).b, work: MAX_STEPS + 1 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A "curve" whose F is a given function: b′ = (F, 0, 0) against d = x.
+    fn frames(f: impl Fn(f64) -> (f64, f64)) -> impl FnMut(f64) -> Frame {
+        move |t| {
+            let (value, slope) = f(t);
+            Frame { b: DVec3::Z, b1: DVec3::new(value, 0.0, 0.0), b2: DVec3::new(slope, 0.0, 0.0) }
+        }
+    }
+
+    #[test]
+    fn converges_from_anywhere_in_the_bracket() {
+        // F = cos t − 0.3, falling through its root on (0, π/2).
+        let root = 0.3f64.acos();
+        for start in [0.0, 0.01, 0.7, 1.2, 1.5707, 9.0] {
+            let r = bracketed_root(0.0, std::f64::consts::FRAC_PI_2, start, DVec3::X, frames(|t| (t.cos() - 0.3, -t.sin())));
+            assert!((r.t - root).abs() < 1e-15, "start {start}: {} vs {root}", r.t);
+        }
+        // A triple root, where Newton is slow: the bracket still closes.
+        let r = bracketed_root(-1.0, 2.0, 1.9, DVec3::X, frames(|t| (-(t - 0.4).powi(3), -3.0 * (t - 0.4).powi(2))));
+        assert!((r.t - 0.4).abs() < 1e-5, "{}", r.t);
+    }
+}

@@ -1,0 +1,409 @@
+//! The certified nearest point over a set of sampled curve pieces (the edges of a
+//! parameter-plane polygon; an ellipse's quarter arc where its single-root certificate does
+//! not hold), in chord terms: c(t) = |d − b(t)|²/2 = 1 − d·b(t), which orders boundary points
+//! as their great-circle distance does.
+//!
+//! Each piece is sampled once, when the joint is loaded, at points t_i where b, b′ and b″ are
+//! stored, and for each interval between samples boxes B₂ ∋ b″(t) and B₃ ∋ b‴(t) are computed
+//! with interval arithmetic (rigorous enclosures over the whole interval). For a query d:
+//!
+//! - |c″| = |d·b″| ≤ M₂ = max |d·B₂|, so c ≥ min(c_a, c_b) − M₂h²/8 over an interval of
+//!   length h: an interval whose bound is not below the best point found holds nothing better
+//!   and is ruled out (this is the second-order bound);
+//! - F = d·b′ = −c′ and |F′| ≤ M₂, |F″| = |d·b‴| ≤ M₃. Where F keeps one sign at both ends and
+//!   |F_a| + |F_b| > M₂h, the interval holds no critical point (its minimum is at an end, a
+//!   sample). Where F falls from positive to negative and F′ < 0 throughout (F′_a + M₃h < 0),
+//!   it holds exactly one, a local minimum of c, which bracketed Newton finds. Where it rises,
+//!   with F′ > 0 throughout, the one critical point is a maximum of c.
+//! - Otherwise the interval is bisected (its boxes still hold) and the halves treated alike.
+//!
+//! Every interval is thus either ruled out or searched to the end, and the result is the
+//! global nearest point, up to a relative tolerance of [`TOLERANCE`] in c.
+
+use super::interval::Interval;
+use super::piece::Piece;
+use super::root::bracketed_root;
+use super::swing_map::Frame;
+use crate::swing_twist::Parametrization;
+use glam::DVec3;
+
+/// Points within this relative chord tolerance count as equally near (a distance difference
+/// of about 2e-15/sin g rad at distance g).
+pub const TOLERANCE: f64 = 1e-15;
+
+/// Largest value of M₂h²/8 (chord units) that the sampling aims for, when choosing the sample
+/// spacing of a piece: small enough that most intervals are ruled out by value.
+const SLACK: f64 = 2e-3;
+
+/// Most frame evaluations one query may spend on bisection and Newton steps beyond the
+/// samples. Never reached in the tests (they check); if it were, the best point so far is
+/// returned and the result flagged uncertified.
+const WORK_LIMIT: usize = 400;
+
+/// An axis-aligned box in R³.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Box3 {
+    /// Lower corner.
+    pub lo: DVec3,
+    /// Upper corner.
+    pub hi: DVec3,
+}
+
+impl Box3 {
+    /// The box of three intervals, ends within 1e-150 of zero moved outward to 0 or ±1e-150, so
+    /// that products with a query's components never go subnormal (which would cost a
+    /// hundred cycles each on x86).
+    fn from_intervals(x: [Interval; 3]) -> Box3 {
+        const TINY: f64 = 1e-150;
+        let lo = |v: f64| if v > 0.0 && v < TINY { 0.0 } else if v < 0.0 && v > -TINY { -TINY } else { v };
+        let hi = |v: f64| if v < 0.0 && v > -TINY { 0.0 } else if v > 0.0 && v < TINY { TINY } else { v };
+        Box3 { lo: DVec3::new(lo(x[0].lo), lo(x[1].lo), lo(x[2].lo)), hi: DVec3::new(hi(x[0].hi), hi(x[1].hi), hi(x[2].hi)) }
+    }
+
+    /// max over the box of |d·x|, rounded up.
+    pub fn max_abs_dot(&self, d: DVec3) -> f64 {
+        let (a, b) = (d * self.lo, d * self.hi);
+        let (lo, hi) = (a.min(b).element_sum(), a.max(b).element_sum());
+        let magnitude = a.abs().max(b.abs()).element_sum();
+        lo.abs().max(hi.abs()) + 1e-15 * magnitude
+    }
+
+    /// The largest |x| in the box.
+    pub fn max_norm(&self) -> f64 {
+        self.lo.abs().max(self.hi.abs()).length()
+    }
+}
+
+/// A sample of a piece, with the bounds over the interval that follows it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// The curve parameter.
+    pub t: f64,
+    /// b, b′, b″ at t.
+    pub frame: Frame,
+    /// Encloses b″ over [t, next t].
+    pub b2: Box3,
+    /// Encloses b‴ over [t, next t].
+    pub b3: Box3,
+    /// max |b″| h²/8 over [t, next t] (h its length): the floor test before any query-specific
+    /// bound.
+    pub slack: f64,
+}
+
+/// A sampled piece: `samples[first..first + count]`, and a cap on the sphere holding its
+/// whole image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampledPiece {
+    /// The piece.
+    pub piece: Piece,
+    /// Its first sample.
+    pub first: usize,
+    /// Its sample count (1 for a piece whose image is a single point).
+    pub count: usize,
+    /// The cap's centre.
+    pub centre: DVec3,
+    /// cos and sin of the cap's angular radius.
+    pub radius: [f64; 2],
+}
+
+impl SampledPiece {
+    /// Whether no point of the piece can be nearer to `d` than a point at distance g with
+    /// cos g = `cos_g`, sin g = `sin_g`: d lies farther than r + g from the cap's centre.
+    fn beyond(&self, d: DVec3, cos_g: f64, sin_g: f64) -> bool {
+        let [cos_r, sin_r] = self.radius;
+        // r + g ≥ π: nothing is beyond.
+        if cos_r * sin_g + sin_r * cos_g < 0.0 && cos_r * cos_g - sin_r * sin_g < 0.0 {
+            return false;
+        }
+        d.dot(self.centre) < (cos_r * cos_g - sin_r * sin_g) - 1e-12
+    }
+}
+
+/// A boundary point found by a search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurveHit {
+    /// c = |d − b|²/2.
+    pub chord: f64,
+    /// b, a unit vector.
+    pub point: DVec3,
+    /// Index of the piece.
+    pub piece: usize,
+    /// Curve parameter of the point on its piece.
+    pub t: f64,
+    /// Whether every interval was ruled out or searched (false only past [`WORK_LIMIT`]).
+    pub certified: bool,
+    /// Frame evaluations the search took beyond the stored samples.
+    pub work: usize,
+}
+
+/// Sampled pieces and their bounds, for one parametrization.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampledCurve {
+    param: Parametrization,
+    pieces: Vec<SampledPiece>,
+    samples: Vec<Sample>,
+}
+
+/// One end of an interval as the search sees it.
+#[derive(Clone, Copy, Debug)]
+struct End {
+    t: f64,
+    chord: f64,
+    /// F = d·b′.
+    rate: f64,
+    /// F′ = d·b″.
+    slope: f64,
+    /// b.
+    point: DVec3,
+}
+
+impl SampledCurve {
+    /// Samples the pieces and bounds them.
+    pub fn new(param: Parametrization, pieces: &[Piece]) -> SampledCurve {
+        let mut out = SampledCurve { param, pieces: Vec::new(), samples: Vec::new() };
+        for &piece in pieces {
+            let first = out.samples.len();
+            let [t0, t1] = piece.span;
+            let n = intervals_for(param, &piece);
+            let empty = Box3 { lo: DVec3::ZERO, hi: DVec3::ZERO };
+            for i in 0..=n {
+                let t = if i == n { t1 } else { t0 + (t1 - t0) * i as f64 / n as f64 };
+                let frame = piece.curve.frame(param, t);
+                out.samples.push(Sample { t, frame, b2: empty, b3: empty, slack: 0.0 });
+            }
+            // Half an interval's chord, bounded by |b′| at an end plus the growth b″ allows.
+            let mut reach = 0.0_f64;
+            for i in first..first + n {
+                let (a, b) = (out.samples[i].t, out.samples[i + 1].t);
+                let (b2, b3) = derivative_boxes(param, &piece, Interval::new(a, b));
+                let h = b - a;
+                let sample = &mut out.samples[i];
+                (sample.b2, sample.b3, sample.slack) = (b2, b3, b2.max_norm() * h * h / 8.0);
+                reach = reach.max(0.5 * h * (sample.frame.b1.length() + b2.max_norm() * h));
+            }
+            let points = &out.samples[first..=first + n];
+            let centre = points.iter().map(|s| s.frame.b).sum::<DVec3>().try_normalize().unwrap_or(points[0].frame.b);
+            let spread = points.iter().map(|s| crate::swing_twist::great_circle_angle(centre, s.frame.b)).fold(0.0, f64::max);
+            let r = (spread + reach) * (1.0 + 1e-12) + 1e-12;
+            let radius = if r >= std::f64::consts::PI { [-1.0, 0.0] } else { [r.cos(), r.sin()] };
+            out.pieces.push(SampledPiece { piece, first, count: n + 1, centre, radius });
+        }
+        out
+    }
+
+    /// The pieces.
+    pub fn pieces(&self) -> &[SampledPiece] {
+        &self.pieces
+    }
+
+    /// Every sample, piece after piece.
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// The parametrization the pieces are mapped by.
+    pub fn parametrization(&self) -> Parametrization {
+        self.param
+    }
+
+    /// The boundary point nearest to the unit direction `d`; `seed` (piece, t) is a point
+    /// believed near the answer (from an f32 device, or an earlier query), searched first so
+    /// that the bounds rule out the rest at once.
+    pub fn nearest(&self, d: DVec3, seed: Option<(usize, f64)>) -> CurveHit {
+        let mut search = Search { curve: self, d, best: None, work: 0 };
+        // The seed's piece, or else the piece whose cap is nearest; there the interval of the
+        // seed (or of the nearest sample) and its neighbours first.
+        let (first, t) = match seed {
+            Some((piece, t)) if piece < self.pieces.len() => (piece, Some(t)),
+            _ => {
+                let lead = |p: &SampledPiece| d.dot(p.centre) * p.radius[0] + d.cross(p.centre).length() * p.radius[1];
+                let nearest = (0..self.pieces.len()).max_by(|&a, &b| lead(&self.pieces[a]).total_cmp(&lead(&self.pieces[b])));
+                (nearest.expect("a boundary has pieces"), None)
+            }
+        };
+        let p = self.pieces[first];
+        let samples = &self.samples[p.first..p.first + p.count];
+        let t = t.unwrap_or_else(|| samples.iter().min_by(|a, b| chord(d, a.frame.b).total_cmp(&chord(d, b.frame.b))).expect("a sample").t);
+        search.consider_sample(first, p.first);
+        let mut done = [usize::MAX; 3];
+        if p.count >= 2 {
+            let j = samples.partition_point(|s| s.t <= t).saturating_sub(1).min(p.count - 2);
+            for (slot, k) in [Some(j), j.checked_sub(1), (j + 2 < p.count).then_some(j + 1)].into_iter().enumerate() {
+                if let Some(k) = k {
+                    search.interval(first, p.first + k);
+                    done[slot] = p.first + k;
+                }
+            }
+        }
+        for (index, p) in self.pieces.iter().enumerate() {
+            let best = search.best_chord();
+            let (cos_g, sin_g) = (1.0 - best, (best * (2.0 - best)).max(0.0).sqrt());
+            if index != first && p.beyond(d, cos_g, sin_g) {
+                continue;
+            }
+            search.consider_sample(index, p.first);
+            let mut before = chord(d, self.samples[p.first].frame.b);
+            for i in p.first..p.first + p.count - 1 {
+                let after = chord(d, self.samples[i + 1].frame.b);
+                let floor = before.min(after) - self.samples[i].slack;
+                before = after;
+                if floor >= search.best_chord() * (1.0 - TOLERANCE) || done.contains(&i) {
+                    continue;
+                }
+                search.interval(index, i);
+            }
+        }
+        let mut hit = search.best.expect("every boundary has a sample");
+        hit.certified = search.work <= WORK_LIMIT;
+        hit.work = search.work;
+        hit
+    }
+}
+
+/// c = |d − b|²/2.
+fn chord(d: DVec3, b: DVec3) -> f64 {
+    0.5 * (d - b).length_squared()
+}
+
+/// Intervals for a piece: enough that M₂h²/8 ≤ [`SLACK`] with M₂ estimated from the span's
+/// bound, at least one (a piece whose image is a point gets none).
+fn intervals_for(param: Parametrization, piece: &Piece) -> usize {
+    let [t0, t1] = piece.span;
+    // M₂ estimated from the largest |b″| over a fine scan (only the spacing depends on it).
+    let scan = (0..=64).map(|k| piece.curve.frame(param, t0 + (t1 - t0) * k as f64 / 64.0));
+    let (m2, speed) = scan.fold((0.0_f64, 0.0_f64), |(m, s), f| (m.max(f.b2.length()), s.max(f.b1.length())));
+    if speed == 0.0 && m2 == 0.0 {
+        return 0;
+    }
+    let h = (8.0 * SLACK / m2.max(1e-12)).sqrt();
+    (((t1 - t0) / h).ceil() as usize).clamp(1, 4096)
+}
+
+/// Boxes enclosing b″ and b‴ over a parameter interval, from interval jets; the interval is
+/// split until the boxes are tight (their width below their size), which the dependency
+/// effect of interval arithmetic may require on wide intervals.
+fn derivative_boxes(param: Parametrization, piece: &Piece, span: Interval) -> (Box3, Box3) {
+    let mut stack = vec![span];
+    let mut hull: Option<([Interval; 3], [Interval; 3])> = None;
+    while let Some(i) = stack.pop() {
+        let jets = piece.curve.jet::<_, 4>(param, i);
+        let b2 = jets.map(|j| j.derivative(2));
+        let b3 = jets.map(|j| j.derivative(3));
+        let width = b2.iter().chain(&b3).map(|x| x.hi - x.lo).fold(0.0, f64::max);
+        let size = b2.iter().chain(&b3).map(|x| x.magnitude()).fold(0.0, f64::max);
+        if width > 0.25 * size.max(1e-9) && i.hi - i.lo > 1e-6 * (span.hi - span.lo) {
+            let mid = 0.5 * (i.lo + i.hi);
+            stack.push(Interval::new(i.lo, mid));
+            stack.push(Interval::new(mid, i.hi));
+            continue;
+        }
+        hull = Some(match hull {
+            None => (b2, b3),
+            Some((h2, h3)) => (std::array::from_fn(|k| h2[k].hull(b2[k])), std::array::from_fn(|k| h3[k].hull(b3[k]))),
+        });
+    }
+    let (b2, b3) = hull.expect("at least one piece of the span");
+    (Box3::from_intervals(b2), Box3::from_intervals(b3))
+}
+
+/// One query's search state.
+struct Search<'a> {
+    curve: &'a SampledCurve,
+    d: DVec3,
+    best: Option<CurveHit>,
+    work: usize,
+}
+
+impl Search<'_> {
+    fn best_chord(&self) -> f64 {
+        self.best.map_or(f64::INFINITY, |b| b.chord)
+    }
+
+    fn offer(&mut self, piece: usize, t: f64, point: DVec3) {
+        let c = chord(self.d, point);
+        if c < self.best_chord() {
+            self.best = Some(CurveHit { chord: c, point, piece, t, certified: true, work: 0 });
+        }
+    }
+
+    fn consider_sample(&mut self, piece: usize, i: usize) {
+        let s = self.curve.samples[i];
+        self.offer(piece, s.t, s.frame.b);
+    }
+
+    fn offer_end(&mut self, piece: usize, e: End) {
+        if e.chord < self.best_chord() {
+            self.best = Some(CurveHit { chord: e.chord, point: e.point, piece, t: e.t, certified: true, work: 0 });
+        }
+    }
+
+    fn end(&self, t: f64, frame: &Frame) -> End {
+        let chord = chord(self.d, frame.b);
+        End { t, chord, rate: self.d.dot(frame.b1), slope: self.d.dot(frame.b2), point: frame.b }
+    }
+
+    /// Searches the interval from sample `i` to the next, as the module's header says.
+    fn interval(&mut self, piece: usize, i: usize) {
+        let samples = &self.curve.samples;
+        let (s, next) = (samples[i], samples[i + 1]);
+        let (a, b) = (self.end(s.t, &s.frame), self.end(next.t, &next.frame));
+        let bounds = [s.b2.max_abs_dot(self.d), s.b3.max_abs_dot(self.d)];
+        if self.decide(piece, a, b, bounds) {
+            return;
+        }
+        // Bisection, depth first; the boxes hold on every part.
+        let mut stack = vec![(a, b)];
+        while let Some((a, b)) = stack.pop() {
+            if self.work > WORK_LIMIT {
+                return;
+            }
+            let t = 0.5 * (a.t + b.t);
+            let frame = self.curve.pieces[piece].piece.curve.frame(self.curve.param, t);
+            self.work += 1;
+            let m = self.end(t, &frame);
+            for (x, y) in [(m, b), (a, m)] {
+                if !self.decide(piece, x, y, bounds) {
+                    stack.push((x, y));
+                }
+            }
+        }
+    }
+
+    /// Settles the interval (a, b) where the bounds [M₂, M₃] allow: ruled out, free of
+    /// critical points, or holding one minimum (searched here). False when it must be split.
+    fn decide(&mut self, piece: usize, a: End, b: End, [m2, m3]: [f64; 2]) -> bool {
+        self.offer_end(piece, a);
+        self.offer_end(piece, b);
+        let h = b.t - a.t;
+        let floor = a.chord.min(b.chord) - m2 * h * h / 8.0;
+        if floor >= self.best_chord() * (1.0 - TOLERANCE) {
+            return true;
+        }
+        // F's sign just inside each end (a zero end takes the side F′ gives it).
+        let inside_a = if a.rate != 0.0 { a.rate } else { a.slope };
+        let inside_b = if b.rate != 0.0 { b.rate } else { -b.slope };
+        let falling = a.slope + m3 * h < 0.0 || b.slope + m3 * h < 0.0;
+        let rising = a.slope - m3 * h > 0.0 || b.slope - m3 * h > 0.0;
+        if inside_a > 0.0 && inside_b < 0.0 {
+            if falling {
+                self.newton(piece, a, b);
+                return true;
+            }
+            false
+        } else if inside_a < 0.0 && inside_b > 0.0 {
+            rising
+        } else {
+            inside_a * inside_b > 0.0 && (a.rate.abs() + b.rate.abs() > m2 * h || falling || rising)
+        }
+    }
+
+    /// The one minimum of c in (a, b), where F falls through zero once.
+    fn newton(&mut self, piece: usize, a: End, b: End) {
+        let curve = self.curve.pieces[piece].piece.curve;
+        let (param, d) = (self.curve.param, self.d);
+        let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
+        let root = bracketed_root(a.t, b.t, start, d, |t| curve.frame(param, t));
+        self.work += root.work;
+        self.offer(piece, root.t, root.point);
+    }
+}

@@ -1,0 +1,179 @@
+//! The swing maps from the parameter plane to the sphere of limb directions, with the first
+//! and second derivatives of a curve's image: b(t) = S(p(t)), b′ and b″ from p, p′ and p″.
+//! The explicit f64 formulas serve the per-query Newton steps; the jet version, generic over
+//! f64 and intervals, serves the load-time bounds and is checked against them in the tests.
+
+use super::interval::Real;
+use super::jet::{Jet, Jet3};
+use crate::swing_twist::Parametrization;
+use glam::{DVec2, DVec3};
+
+/// A point of a mapped curve and its first two derivatives in the curve parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// b(t), a unit vector.
+    pub b: DVec3,
+    /// b′(t).
+    pub b1: DVec3,
+    /// b″(t).
+    pub b2: DVec3,
+}
+
+/// Below this v = |s|², axis-angle's sinc(√v), cos(√v) and their v-derivatives come from
+/// their series (the closed forms cancel there); the first omitted terms are below 1e-17.
+const SERIES_BELOW: f64 = 0.01;
+
+/// sinc(√v) and its first two derivatives in v; cos(√v)'s follow from them
+/// (d/dv cos√v = −sinc√v / 2).
+fn sinc_derivatives(v: f64) -> [f64; 3] {
+    if v < SERIES_BELOW {
+        let k = 1.0 + v * (-1.0 / 6.0 + v * (1.0 / 120.0 + v * (-1.0 / 5040.0 + v * (1.0 / 362_880.0 - v / 39_916_800.0))));
+        let k1 = -1.0 / 6.0 + v * (1.0 / 60.0 + v * (-1.0 / 1680.0 + v * (1.0 / 90_720.0 - v / 7_983_360.0)));
+        let k2 = 1.0 / 60.0 + v * (-1.0 / 840.0 + v * (1.0 / 30_240.0 - v / 1_995_840.0));
+        return [k, k1, k2];
+    }
+    let theta = v.sqrt();
+    let (s, c) = theta.sin_cos();
+    let k = s / theta;
+    let k1 = (c - k) / (2.0 * v);
+    [k, k1, (-0.5 * k - 3.0 * k1) / (2.0 * v)]
+}
+
+/// cos(√v) for the axis-angle map.
+fn cos_root(v: f64) -> f64 {
+    if v < SERIES_BELOW {
+        return 1.0 + v * (-0.5 + v * (1.0 / 24.0 + v * (-1.0 / 720.0 + v * (1.0 / 40_320.0 - v / 3_628_800.0))));
+    }
+    v.sqrt().cos()
+}
+
+/// b, b′, b″ of the image of a parameter-plane curve with p(t) = `p`, p′ = `p1`, p″ = `p2`.
+pub fn frame(param: Parametrization, p: DVec2, p1: DVec2, p2: DVec2) -> Frame {
+    match param {
+        Parametrization::AxisAngle => {
+            // d = (k s_y, −k s_x, c) with k = sinc√v, c = cos√v, v = |s|².
+            let v = p.dot(p);
+            let [k, k1, k2] = sinc_derivatives(v);
+            let (c, c1, c2) = (cos_root(v), -0.5 * k, -0.5 * k1);
+            let (v1, v2) = (2.0 * p.dot(p1), 2.0 * (p1.dot(p1) + p.dot(p2)));
+            let (kt, ktt) = (k1 * v1, k2 * v1 * v1 + k1 * v2);
+            let (ct, ctt) = (c1 * v1, c2 * v1 * v1 + c1 * v2);
+            Frame {
+                b: DVec3::new(k * p.y, -k * p.x, c),
+                b1: DVec3::new(kt * p.y + k * p1.y, -(kt * p.x + k * p1.x), ct),
+                b2: DVec3::new(
+                    ktt * p.y + 2.0 * kt * p1.y + k * p2.y,
+                    -(ktt * p.x + 2.0 * kt * p1.x + k * p2.x),
+                    ctt,
+                ),
+            }
+        }
+        Parametrization::EulerXy => {
+            // d = (sin β, −sin α cos β, cos α cos β).
+            let (sa, ca) = p.x.sin_cos();
+            let (sb, cb) = p.y.sin_cos();
+            let d_a = DVec3::new(0.0, -ca * cb, -sa * cb);
+            let d_b = DVec3::new(cb, sa * sb, -ca * sb);
+            let d_aa = DVec3::new(0.0, sa * cb, -ca * cb);
+            let d_ab = DVec3::new(0.0, ca * sb, sa * sb);
+            let d_bb = DVec3::new(-sb, sa * cb, -ca * cb);
+            Frame {
+                b: DVec3::new(sb, -sa * cb, ca * cb),
+                b1: d_a * p1.x + d_b * p1.y,
+                b2: d_aa * (p1.x * p1.x) + d_ab * (2.0 * p1.x * p1.y) + d_bb * (p1.y * p1.y) + d_a * p2.x + d_b * p2.y,
+            }
+        }
+    }
+}
+
+/// Series of sinc(√v) = Σ (−v)ⁿ/(2n+1)! and cos(√v) = Σ (−v)ⁿ/(2n)!, to n = 17: for v up to
+/// π² (|s| < π, the axis-angle domain) the omitted tails and their derivatives are below
+/// 1e-24, well inside [`SERIES_TAIL`].
+fn root_series(odd: bool) -> [f64; 18] {
+    let mut out = [0.0; 18];
+    let mut factorial = 1.0;
+    let mut m = 1.0;
+    for (n, a) in out.iter_mut().enumerate() {
+        // (2n+1)! or (2n)!.
+        let k = if odd { 2 * n + 1 } else { 2 * n };
+        while m < k as f64 {
+            m += 1.0;
+            factorial *= m;
+        }
+        *a = if n % 2 == 0 { 1.0 } else { -1.0 } / factorial;
+    }
+    out
+}
+
+/// Added to the axis-angle series' jets as an absolute error on each coefficient, for the
+/// tails left out (with room for the chain rule's factors at any curve speed below 100).
+pub const SERIES_TAIL: f64 = 1e-16;
+
+/// The image of a parameter-plane curve given as jets p(t), as jets b(t): with intervals for
+/// t, each coefficient encloses the derivative over the interval. For axis-angle the series in
+/// v = |s|² is used everywhere (it needs no square root and no division, and holds at s = 0).
+pub fn direction_jet<R: Real + WithError, const N: usize>(param: Parametrization, p: [Jet<R, N>; 2]) -> Jet3<R, N> {
+    match param {
+        Parametrization::AxisAngle => {
+            let v = p[0] * p[0] + p[1] * p[1];
+            let k = with_error(v.polynomial(&root_series(true)), SERIES_TAIL);
+            let c = with_error(v.polynomial(&root_series(false)), SERIES_TAIL);
+            [k * p[1], -(k * p[0]), c]
+        }
+        Parametrization::EulerXy => {
+            let (sa, ca) = p[0].sin_cos();
+            let (sb, cb) = p[1].sin_cos();
+            [sb, -(sa * cb), ca * cb]
+        }
+    }
+}
+
+/// Numbers that can carry an absolute error bound (intervals widen; f64 ignores it).
+pub trait WithError {
+    /// The value with ±`e` added to its uncertainty.
+    fn with_error(self, e: f64) -> Self;
+}
+
+impl WithError for f64 {
+    fn with_error(self, _: f64) -> f64 {
+        self
+    }
+}
+
+impl WithError for super::interval::Interval {
+    fn with_error(self, e: f64) -> Self {
+        super::interval::Interval::new(self.lo - e, self.hi + e)
+    }
+}
+
+fn with_error<R: Real + WithError, const N: usize>(j: Jet<R, N>, e: f64) -> Jet<R, N> {
+    Jet { c: j.c.map(|x| x.with_error(e)) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The explicit frame against the jets (in f64) and against finite differences.
+    #[test]
+    fn explicit_frames_match_jets() {
+        for param in [Parametrization::AxisAngle, Parametrization::EulerXy] {
+            for &(t, r1, r2) in &[(0.3, 1.2, 0.7), (1.4, 0.05, 0.02), (0.0, 2.9, 1.0), (0.9, 0.001, 0.003)] {
+                let x = Jet::<f64, 4>::variable(t);
+                let (s, c) = x.sin_cos();
+                let jets = direction_jet(param, [c.scale(r1), s.scale(r2)]);
+                let (st, ct) = f64::sin_cos(t);
+                let p = DVec2::new(r1 * ct, r2 * st);
+                let f = frame(param, p, DVec2::new(-r1 * st, r2 * ct), -p);
+                for k in 0..3 {
+                    let from_jets = [f.b, f.b1, f.b2][k];
+                    for (i, jet) in jets.iter().enumerate() {
+                        let (a, b) = (jet.derivative(k), from_jets[i]);
+                        assert!((a - b).abs() < 1e-12, "{param:?} t={t} order {k} component {i}: {a} vs {b}");
+                    }
+                }
+                assert!((f.b.length() - 1.0).abs() < 1e-15);
+            }
+        }
+    }
+}

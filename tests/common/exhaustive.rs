@@ -1,0 +1,149 @@
+//! The test oracle for nearest points on parameter-plane boundaries: the exhaustive search
+//! the library used before its certified one. Both swing maps are 1-Lipschitz from the
+//! parameter plane to the sphere, so over a sample interval the chord |d − b(t)| is at least
+//! (c_a + c_b − speed·h)/2; the curve is sampled every 3° of parameter length and every
+//! interval that bound cannot rule out is refined by golden-section search. Slow (hundreds of
+//! map evaluations a query) and independent of the library's search.
+
+use glam::{DVec2, DVec3};
+use swingtwist::Joint;
+use swingtwist::limits::SwingLimit;
+use swingtwist::swing_twist::great_circle_angle;
+
+const SAMPLE_SPACING: f64 = 3.0 * std::f64::consts::PI / 180.0;
+const GOLDEN_STEPS: usize = 90;
+
+struct Curve<F: Fn(f64) -> DVec2> {
+    at: F,
+    speed: f64,
+}
+
+#[derive(Clone, Copy)]
+struct Best {
+    chord: f64,
+    point: DVec3,
+}
+
+impl<F: Fn(f64) -> DVec2> Curve<F> {
+    fn eval(&self, j: &Joint, d: DVec3, t: f64) -> Best {
+        let point = j.parametrization.swing_direction((self.at)(t).to_array());
+        Best { chord: (d - point).length(), point }
+    }
+
+    fn search(&self, j: &Joint, d: DVec3, mut best: Best) -> Best {
+        let n = ((self.speed / SAMPLE_SPACING).ceil() as usize).max(2);
+        let step = 1.0 / n as f64;
+        let reach = self.speed * step;
+        let samples: Vec<(f64, Best)> = (0..=n).map(|i| (i as f64 * step, self.eval(j, d, i as f64 * step))).collect();
+        for s in &samples {
+            if s.1.chord < best.chord {
+                best = s.1;
+            }
+        }
+        let mut kept: Vec<(f64, f64, f64)> = samples
+            .windows(2)
+            .map(|w| (0.5 * (w[0].1.chord + w[1].1.chord - reach), w[0].0, w[1].0))
+            .filter(|k| k.0 <= best.chord)
+            .collect();
+        kept.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (bound, lo, hi) in kept {
+            if bound <= best.chord {
+                best = self.golden(j, d, lo, hi, best);
+            }
+        }
+        best
+    }
+
+    fn golden(&self, j: &Joint, d: DVec3, mut lo: f64, mut hi: f64, best: Best) -> Best {
+        const INV_PHI: f64 = 0.618_033_988_749_894_9;
+        let mut x1 = hi - INV_PHI * (hi - lo);
+        let mut x2 = lo + INV_PHI * (hi - lo);
+        let (mut f1, mut f2) = (self.eval(j, d, x1), self.eval(j, d, x2));
+        for _ in 0..GOLDEN_STEPS {
+            if f1.chord.min(f2.chord) - self.speed * (hi - lo) > best.chord {
+                return best;
+            }
+            if f1.chord <= f2.chord {
+                hi = x2;
+                (x2, f2) = (x1, f1);
+                x1 = hi - INV_PHI * (hi - lo);
+                f1 = self.eval(j, d, x1);
+            } else {
+                lo = x1;
+                (x1, f1) = (x2, f2);
+                x2 = lo + INV_PHI * (hi - lo);
+                f2 = self.eval(j, d, x2);
+            }
+        }
+        [f1, f2].into_iter().fold(best, |b, f| if f.chord < b.chord { f } else { b })
+    }
+}
+
+/// The nearest boundary point to the unit direction `d` and its distance (great-circle angle),
+/// for ellipse and parameter-polygon limits.
+pub fn nearest(j: &Joint, d: DVec3) -> (f64, DVec3) {
+    let start = Best { chord: f64::INFINITY, point: DVec3::ZERO };
+    let best = match &j.swing {
+        SwingLimit::Ellipse(e) => {
+            let [r1, r2] = e.radii();
+            let tau = std::f64::consts::TAU;
+            let curve = Curve { at: |t: f64| DVec2::new(r1 * (tau * t).cos(), r2 * (tau * t).sin()), speed: tau * r1.max(r2) };
+            curve.search(j, d, start)
+        }
+        SwingLimit::Polygon(p) => {
+            let v: Vec<DVec2> = p.vertices().map(DVec2::from_array).collect();
+            (0..v.len()).fold(start, |best, i| {
+                let (a, b) = (v[i], v[(i + 1) % v.len()]);
+                Curve { at: |t: f64| a.lerp(b, t), speed: a.distance(b) }.search(j, d, best)
+            })
+        }
+        _ => panic!("the oracle covers parameter-plane boundaries only"),
+    };
+    (great_circle_angle(d, best.point), best.point)
+}
+
+/// The distance from `d` to the boundary by dense sampling (`per_curve` points on an ellipse,
+/// or on each polygon edge), each sampled local minimum refined by golden section over its
+/// two neighbouring intervals: an independent check where the oracle and the search differ.
+pub fn dense_distance(j: &Joint, d: DVec3, per_curve: usize) -> f64 {
+    let param = j.parametrization;
+    let curves: Vec<Box<dyn Fn(f64) -> DVec2>> = match &j.swing {
+        SwingLimit::Ellipse(e) => {
+            let [r1, r2] = e.radii();
+            vec![Box::new(move |t: f64| {
+                let a = std::f64::consts::TAU * t;
+                DVec2::new(r1 * a.cos(), r2 * a.sin())
+            })]
+        }
+        SwingLimit::Polygon(p) => {
+            let v: Vec<DVec2> = p.vertices().map(DVec2::from_array).collect();
+            (0..v.len())
+                .map(|i| {
+                    let (a, b) = (v[i], v[(i + 1) % v.len()]);
+                    Box::new(move |t: f64| a.lerp(b, t)) as Box<dyn Fn(f64) -> DVec2>
+                })
+                .collect()
+        }
+        _ => panic!("parameter-plane boundaries only"),
+    };
+    let mut best = f64::INFINITY;
+    for curve in &curves {
+        let g = |t: f64| great_circle_angle(d, param.swing_direction(curve(t.clamp(0.0, 1.0)).to_array()));
+        let values: Vec<f64> = (0..=per_curve).map(|i| g(i as f64 / per_curve as f64)).collect();
+        for i in 0..=per_curve {
+            let left = if i > 0 { values[i - 1] } else { f64::INFINITY };
+            let right = if i < per_curve { values[i + 1] } else { f64::INFINITY };
+            best = best.min(values[i]);
+            if values[i] <= left && values[i] <= right {
+                let h = 1.0 / per_curve as f64;
+                let (mut lo, mut hi) = ((i as f64 - 1.0) * h, (i as f64 + 1.0) * h);
+                for _ in 0..100 {
+                    let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+                    if g(m1) <= g(m2) { hi = m2 } else { lo = m1 }
+                }
+                best = best.min(g(0.5 * (lo + hi)));
+            }
+        }
+    }
+    best
+}
