@@ -20,7 +20,7 @@ fn clamp_one(raw: vec4<f32>) -> vec4<f32> {
         swing = swing_from_direction(direction, param);
     }
     var twist = e.parts.twist;
-    if (limits.kind.z != TWIST_UNLIMITED) {
+    if (JOINT_TWIST != TWIST_UNLIMITED) {
         twist = twist_clamp(twist, twist_range_at(direction));
     }
     let out = compose(SwingTwist(swing, twist), param);

@@ -57,9 +57,7 @@ pub fn add_tallies(mut a: Tallies, b: Tallies) -> Tallies {
 pub fn fingerprint(joint: &Joint) -> String {
     let data = crate::gpu::layout::JointData::new(joint);
     let mut crc = crc32fast::Hasher::new();
-    crc.update(bytemuck::bytes_of(&data.limits));
-    crc.update(bytemuck::cast_slice(&data.vertices));
-    crc.update(bytemuck::cast_slice(&data.samples));
+    crc.update(&data.definition());
     crc.update(&[joint.parametrization as u8]);
     format!("{:08x}", crc.finalize())
 }

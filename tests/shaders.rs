@@ -2,35 +2,41 @@
 //! layouts of the shared structs match naga's reflection of the WGSL.
 
 use std::mem::{offset_of, size_of};
-use swingtwist::gpu::layout::{ClassifyRow, JointLimits, StreamParams, SwingVertex, TwistSample};
+use swingtwist::gpu::layout::{ClassifyRow, JointLimits, StreamParams, TwistSample, Variant};
 use swingtwist::gpu::shaders::{STAGES, assemble};
 
 fn module(stage: &str) -> naga::Module {
-    let source = assemble(stage).unwrap();
+    module_for(stage, &Variant { shape: 1, twist: 1, ..Variant::default() })
+}
+
+fn module_for(stage: &str, variant: &Variant) -> naga::Module {
+    let source = assemble(stage, variant).unwrap();
     naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{stage}: {}", e.emit_to_string(&source)))
 }
 
 #[test]
-fn every_stage_assembles_and_validates() {
+fn every_stage_assembles_and_validates_for_every_variant() {
     for (stage, _) in STAGES {
-        let module = module(stage);
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-            .validate(&module)
-            .unwrap_or_else(|e| panic!("{stage}: {e:?}"));
-        assert!(module.entry_points.iter().any(|e| e.name == "main" && e.stage == naga::ShaderStage::Compute));
+        for variant in Variant::all() {
+            let module = module_for(stage, &variant);
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{stage} {variant:?}: {e:?}"));
+            assert!(module.entry_points.iter().any(|e| e.name == "main" && e.stage == naga::ShaderStage::Compute));
+        }
     }
 }
 
 #[test]
 fn shared_code_is_included_once_per_stage() {
     for (stage, _) in STAGES {
-        let source = assemble(stage).unwrap();
+        let source = assemble(stage, &Variant::default()).unwrap();
         for shared in [
             "math",
             "quat",
             "swing_twist",
             "joint",
-            "mapped_curve",
+            "curve",
             "spherical_polygon",
             "twist",
             "evaluate",
@@ -69,8 +75,7 @@ fn rust_and_wgsl_layouts_agree() {
     let classify = module("classify");
     let clamp = module("clamp");
     for m in [&classify, &clamp] {
-        assert_eq!(wgsl_layout(m, "JointLimits"), rust_layout!(JointLimits, kind, counts, swing, twist));
-        assert_eq!(wgsl_layout(m, "SwingVertex"), rust_layout!(SwingVertex, point, normal));
+        assert_eq!(wgsl_layout(m, "JointLimits"), rust_layout!(JointLimits, kind, counts, offsets, swing, twist));
         assert_eq!(wgsl_layout(m, "TwistSample"), rust_layout!(TwistSample, direction, range));
     }
     assert_eq!(
@@ -84,5 +89,5 @@ fn rust_and_wgsl_layouts_agree() {
 
 #[test]
 fn an_unknown_stage_is_an_error() {
-    assert!(assemble("no-such-stage").is_err());
+    assert!(assemble("no-such-stage", &Variant::default()).is_err());
 }

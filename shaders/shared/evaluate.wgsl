@@ -2,7 +2,7 @@
 #import quat
 #import swing_twist
 #import joint
-#import mapped_curve
+#import curve
 #import spherical_polygon
 #import twist
 
@@ -50,7 +50,7 @@ fn evaluate(raw: vec4<f32>) -> Evaluation {
     e.direction = normalize(quat_rotate(e.q, vec3<f32>(0.0, 0.0, 1.0)));
     e.nearest = e.direction;
     e.swing_margin = infinity();
-    let shape = limits.kind.y;
+    let shape = JOINT_SHAPE;
     if (shape == SWING_ELLIPSE || shape == SWING_POLYGON) {
         let found = nearest_on_curve(e.direction);
         e.nearest = found.point;
@@ -63,7 +63,7 @@ fn evaluate(raw: vec4<f32>) -> Evaluation {
         e.swing_margin = select(-found.distance, found.distance, found.inside);
     }
     e.twist_margin = infinity();
-    if (limits.kind.z != TWIST_UNLIMITED) {
+    if (JOINT_TWIST != TWIST_UNLIMITED) {
         e.twist_margin = twist_margin(e.parts.twist, twist_range_at(e.direction), infinity());
     }
     let swing_ok = e.swing_margin >= -BOUNDARY_TOLERANCE;
@@ -85,7 +85,7 @@ fn evaluate_status(raw: vec4<f32>) -> u32 {
     let parts = decompose(scaled, param);
     let direction = normalize(quat_rotate(normalize(scaled), vec3<f32>(0.0, 0.0, 1.0)));
     var swing_ok = true;
-    let shape = limits.kind.y;
+    let shape = JOINT_SHAPE;
     if (shape == SWING_ELLIPSE) {
         swing_ok = ellipse_contains(parts.swing);
     } else if (shape == SWING_POLYGON) {
@@ -94,7 +94,7 @@ fn evaluate_status(raw: vec4<f32>) -> u32 {
         swing_ok = spherical_polygon_nearest(direction).inside;
     }
     var twist_ok = true;
-    if (limits.kind.z != TWIST_UNLIMITED) {
+    if (JOINT_TWIST != TWIST_UNLIMITED) {
         twist_ok = twist_margin(parts.twist, twist_range_at(direction), infinity()) >= -BOUNDARY_TOLERANCE;
     }
     return select(select(STATUS_BOTH_OUT, STATUS_SWING_OUT, twist_ok), select(STATUS_TWIST_OUT, STATUS_VALID, twist_ok), swing_ok);

@@ -32,3 +32,23 @@ fn atan2_accurate(y: f32, x: f32) -> f32 {
     a = select(a, ATAN_PI - a, x < 0.0);
     return select(a, -a, y < 0.0);
 }
+
+// π/2 in three parts (Cody & Waite): k·HI is exact for |k| < 2^16.
+const HALF_PI_HI: f32 = 1.5703125;
+const HALF_PI_MID: f32 = 4.837512969970703e-4;
+const HALF_PI_LO: f32 = 7.549789954891882e-8;
+
+// (sin x, cos x) for |x| < 2^16 to about 2e-7 on every adapter (the built-ins' accuracy is
+// the adapter's): x = kπ/2 + r with |r| ≤ π/4, Taylor polynomials to r⁹ and r¹⁰, turned by k
+// quarter turns.
+fn sin_cos(x: f32) -> vec2<f32> {
+    let k = round(x * 0.636619772367581);
+    let r = ((x - k * HALF_PI_HI) - k * HALF_PI_MID) - k * HALF_PI_LO;
+    let r2 = r * r;
+    let s = r + r * r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362880.0))));
+    let c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40320.0 - r2 / 3628800.0))));
+    let quarter = i32(k);
+    let odd = (quarter & 1) != 0;
+    let flip = select(1.0, -1.0, (quarter & 2) != 0);
+    return flip * vec2<f32>(select(s, c, odd), select(c, -s, odd));
+}

@@ -1,4 +1,5 @@
 // Quaternions are vec4<f32>(x, y, z, w), scalar last, as on the CPU.
+#import math
 
 fn quat_mul(a: vec4<f32>, b: vec4<f32>) -> vec4<f32> {
     return vec4<f32>(a.w * b.xyz + b.w * a.xyz + cross(a.xyz, b.xyz), a.w * b.w - dot(a.xyz, b.xyz));
@@ -14,15 +15,18 @@ fn quat_rotate(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
 }
 
 fn quat_rotation_x(angle: f32) -> vec4<f32> {
-    return vec4<f32>(sin(0.5 * angle), 0.0, 0.0, cos(0.5 * angle));
+    let sc = sin_cos(0.5 * angle);
+    return vec4<f32>(sc.x, 0.0, 0.0, sc.y);
 }
 
 fn quat_rotation_y(angle: f32) -> vec4<f32> {
-    return vec4<f32>(0.0, sin(0.5 * angle), 0.0, cos(0.5 * angle));
+    let sc = sin_cos(0.5 * angle);
+    return vec4<f32>(0.0, sc.x, 0.0, sc.y);
 }
 
 fn quat_rotation_z(angle: f32) -> vec4<f32> {
-    return vec4<f32>(0.0, 0.0, sin(0.5 * angle), cos(0.5 * angle));
+    let sc = sin_cos(0.5 * angle);
+    return vec4<f32>(0.0, 0.0, sc.x, sc.y);
 }
 
 // Finite by its bits, so that no compiler assumption about NaN or infinity can remove the test.

@@ -20,9 +20,9 @@ fn spherical_polygon_nearest(d: vec3<f32>) -> SphericalNearest {
     // Feature: edge i is 2i, vertex i is 2i + 1.
     var feature = 1u;
     for (var i = 0u; i < n; i++) {
-        let a = swing_vertices[i].point.xyz;
-        let b = swing_vertices[(i + 1u) % n].point.xyz;
-        let normal = swing_vertices[i].normal.xyz;
+        let a = sphere_vertex(i);
+        let b = sphere_vertex((i + 1u) % n);
+        let normal = sphere_edge(i).xyz;
         let foot = d - normal * dot(normal, d);
         var distance_here = 1e30;
         var point_here = a;
@@ -52,11 +52,11 @@ fn spherical_polygon_nearest(d: vec3<f32>) -> SphericalNearest {
         }
     }
     let index = feature / 2u;
-    var inside = dot(swing_vertices[index].normal.xyz, d) >= 0.0;
+    var inside = dot(sphere_edge(index).xyz, d) >= 0.0;
     if (feature % 2u == 1u) {
-        let before = dot(swing_vertices[(index + n - 1u) % n].normal.xyz, d) >= 0.0;
+        let before = dot(sphere_edge((index + n - 1u) % n).xyz, d) >= 0.0;
         let after = inside;
-        inside = select(before || after, before && after, swing_vertices[index].normal.w >= 0.0);
+        inside = select(before || after, before && after, sphere_edge(index).w >= 0.0);
     }
     return SphericalNearest(best_distance, best_point, inside);
 }

@@ -26,21 +26,11 @@ fn great_circle_angle(a: vec3<f32>, b: vec3<f32>) -> f32 {
 fn swing_quat(swing: vec2<f32>, param: u32) -> vec4<f32> {
     if (param == AXIS_ANGLE) {
         let theta = length(swing);
-        let k = select(0.5, sin(0.5 * theta) / theta, theta > 0.0);
-        return vec4<f32>(k * swing, 0.0, cos(0.5 * theta));
+        let sc = sin_cos(0.5 * theta);
+        let k = select(0.5, sc.x / theta, theta > 0.0);
+        return vec4<f32>(k * swing, 0.0, sc.y);
     }
     return quat_mul(quat_rotation_x(swing.x), quat_rotation_y(swing.y));
-}
-
-// β beyond ±π/2 is taken as ±π/2 (a curve crossing those lines maps onto the singular point).
-fn swing_direction(swing: vec2<f32>, param: u32) -> vec3<f32> {
-    if (param == AXIS_ANGLE) {
-        let theta = length(swing);
-        let k = select(1.0, sin(theta) / theta, theta > 0.0);
-        return vec3<f32>(k * swing.y, -k * swing.x, cos(theta));
-    }
-    let beta = clamp(swing.y, -HALF_PI, HALF_PI);
-    return vec3<f32>(sin(beta), -sin(swing.x) * cos(beta), cos(swing.x) * cos(beta));
 }
 
 fn swing_from_direction(d: vec3<f32>, param: u32) -> vec2<f32> {
@@ -72,7 +62,7 @@ fn decompose(q: vec4<f32>, param: u32) -> SwingTwist {
         let half_twist = atan2_accurate(q.z, q.w);
         let theta = 2.0 * atan2_accurate(sin_half, cos_half);
         let psi = atan2_accurate(q.y, q.x) + half_twist;
-        return SwingTwist(theta * vec2<f32>(cos(psi), sin(psi)), wrap_angle(2.0 * half_twist));
+        return SwingTwist(theta * sin_cos(psi).yx, wrap_angle(2.0 * half_twist));
     }
     let a = q.w - q.y;
     let b = q.z - q.x;

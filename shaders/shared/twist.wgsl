@@ -15,7 +15,7 @@ fn circular_distance(a: f32, b: f32) -> f32 {
 }
 
 fn twist_range_at(d: vec3<f32>) -> TwistRange {
-    if (limits.kind.z == TWIST_CONSTANT) {
+    if (JOINT_TWIST == TWIST_CONSTANT) {
         return TwistRange(limits.twist.x, limits.twist.y);
     }
     var wsum = 0.0;

@@ -1,28 +1,113 @@
 //! Twin of shaders/shared/joint.wgsl: the joint's limits as the shaders read them, from the
-//! same layout (src/gpu/layout.rs).
+//! same layout (src/gpu/layout.rs), and the accessors of `swing_data`'s records.
 
-use crate::gpu::layout::{JointData, JointLimits, SwingVertex, TwistSample};
-
-pub const SWING_ELLIPSE: u32 = 1;
-pub const SWING_POLYGON: u32 = 2;
-pub const SWING_SPHERICAL_POLYGON: u32 = 3;
-pub const TWIST_UNLIMITED: u32 = 0;
-pub const TWIST_CONSTANT: u32 = 1;
+pub use crate::gpu::layout::{
+    FLAG_SINGLE_ROOT, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON, SWING_UNLIMITED, TWIST_CONSTANT,
+    TWIST_UNLIMITED,
+};
+use crate::gpu::layout::{END_RECORDS, JointData, JointLimits, PIECE_RECORDS, SAMPLE_RECORDS, TwistSample};
+use glam::{Vec2, Vec3, Vec4, Vec4Swizzles};
 
 /// The shaders' bindings 0 to 2: what every function of the twin reads the limits from.
 pub struct Kernel<'a> {
     pub limits: &'a JointLimits,
-    pub swing_vertices: &'a [SwingVertex],
+    pub swing_data: &'a [[f32; 4]],
     pub twist_samples: &'a [TwistSample],
+}
+
+/// A curve piece's records: its cap, samples, and what curve it is.
+#[derive(Clone, Copy, Debug)]
+pub struct PieceRecord {
+    pub centre: Vec3,
+    pub cos_radius: f32,
+    pub sin_radius: f32,
+    pub first: u32,
+    pub count: u32,
+    /// 0 a segment (a, b in `shape`), 1 an ellipse arc (r₁, r₂, t₀, t₁).
+    pub kind: u32,
+    pub shape: Vec4,
+}
+
+/// A curve sample's records.
+#[derive(Clone, Copy, Debug)]
+pub struct SampleRecord {
+    pub t: f32,
+    pub b: Vec3,
+    pub b1: Vec3,
+    pub b2: Vec3,
+    pub slack: f32,
 }
 
 impl<'a> Kernel<'a> {
     pub fn new(data: &'a JointData) -> Self {
-        Kernel { limits: &data.limits, swing_vertices: &data.vertices, twist_samples: &data.samples }
+        Kernel { limits: &data.limits, swing_data: &data.swing_data, twist_samples: &data.samples }
     }
 
     #[inline]
     pub fn parametrization(&self) -> u32 {
         self.limits.kind[0]
+    }
+
+    #[inline]
+    pub fn record(&self, i: u32) -> Vec4 {
+        Vec4::from_array(self.swing_data[i as usize])
+    }
+
+    /// A parameter-plane polygon's vertex.
+    #[inline]
+    pub fn polygon_vertex(&self, i: u32) -> Vec2 {
+        self.record(self.limits.offsets[0] + i).xy()
+    }
+
+    /// A spherical polygon's vertex.
+    #[inline]
+    pub fn sphere_vertex(&self, i: u32) -> Vec3 {
+        self.record(self.limits.offsets[0] + 2 * i).xyz()
+    }
+
+    /// The unit normal of a spherical polygon's edge from vertex i, and the turning angle at i.
+    #[inline]
+    pub fn sphere_edge(&self, i: u32) -> Vec4 {
+        self.record(self.limits.offsets[0] + 2 * i + 1)
+    }
+
+    pub fn piece(&self, i: u32) -> PieceRecord {
+        let at = self.limits.offsets[1] + PIECE_RECORDS * i;
+        let (a, b) = (self.record(at), self.record(at + 1));
+        PieceRecord {
+            centre: a.xyz(),
+            cos_radius: a.w,
+            sin_radius: b.x,
+            first: b.y as u32,
+            count: b.z as u32,
+            kind: b.w as u32,
+            shape: self.record(at + 2),
+        }
+    }
+
+    #[inline]
+    pub fn sample(&self, i: u32) -> SampleRecord {
+        let at = self.limits.offsets[2] + SAMPLE_RECORDS * i;
+        let (b, b1) = (self.record(at), self.record(at + 1));
+        SampleRecord { t: b.w, b: b.xyz(), b1: b1.xyz(), b2: self.record(at + 2).xyz(), slack: b1.w }
+    }
+
+    /// The boxes B₂ (low, high) and B₃ (low, high) over the interval after sample i.
+    #[inline]
+    pub fn sample_boxes(&self, i: u32) -> [Vec3; 4] {
+        let at = self.limits.offsets[2] + SAMPLE_RECORDS * i + 3;
+        [self.record(at).xyz(), self.record(at + 1).xyz(), self.record(at + 2).xyz(), self.record(at + 3).xyz()]
+    }
+
+    /// An ellipse's end frame record k (b, b′, b″ at t = 0 for k < 3, at T for k ≥ 3).
+    #[inline]
+    pub fn ellipse_end(&self, k: u32) -> Vec3 {
+        self.record(self.limits.offsets[3] + k).xyz()
+    }
+
+    /// Entry i of an ellipse's start table.
+    #[inline]
+    pub fn start_table(&self, i: u32) -> f32 {
+        self.record(self.limits.offsets[3] + END_RECORDS + i / 4)[(i % 4) as usize]
     }
 }

@@ -5,7 +5,7 @@
 //! the twist test need no nearest-point search and, written on the quaternion's components,
 //! only the atan2 of the swing angle and of the twist.
 
-use super::joint::{Kernel, SWING_ELLIPSE, TWIST_CONSTANT, TWIST_UNLIMITED};
+use super::joint::{Kernel, SWING_ELLIPSE, SWING_UNLIMITED, TWIST_CONSTANT, TWIST_UNLIMITED};
 use super::math::{ATAN_PI, atan_unit};
 use super::swing_twist::{AXIS_ANGLE, HALF_PI, PI, TAU};
 
@@ -32,7 +32,7 @@ impl LaneLimits {
         let l = kernel.limits;
         let swing_limited = match l.kind[1] {
             SWING_ELLIPSE => true,
-            0 => false,
+            SWING_UNLIMITED => false,
             _ => return None,
         };
         let twist = match l.kind[2] {

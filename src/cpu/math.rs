@@ -1,9 +1,10 @@
-//! Twin of shaders/shared/math.wgsl: atan2 to about 1e-7 rad.
+//! Twin of shaders/shared/math.wgsl: atan2 and sin/cos to about 1e-7, without library calls
+//! or branches (every branch a select), so that the lane loops vectorize them.
 
 pub const ATAN_PI: f32 = std::f32::consts::PI;
 
 /// atan(z) for z in [0, 1]: shifted to |u| ≤ tan(π/8) about π/4 when large, then the Taylor
-/// series to u^15. Branch-free (the shift is a select), so lane loops vectorize it.
+/// series to u^15.
 #[inline(always)]
 pub fn atan_unit(z: f32) -> f32 {
     let large = z > 0.414_213_57;
@@ -36,4 +37,54 @@ pub fn atan2_accurate(y: f32, x: f32) -> f32 {
         a = ATAN_PI - a;
     }
     if y < 0.0 { -a } else { a }
+}
+
+/// 2/π.
+const FRAC_2_PI: f32 = std::f32::consts::FRAC_2_PI;
+/// π/2 in three parts (Cody & Waite): k·HI is exact for |k| < 2^16.
+const HALF_PI_HI: f32 = 1.570_312_5;
+const HALF_PI_MID: f32 = 4.837_512_969_970_703e-4;
+const HALF_PI_LO: f32 = 7.549_789_954_891_882e-8;
+
+/// x rounded to the nearest integer (ties to even), for |x| < 2^22: adding and subtracting
+/// 1.5·2²³ does it in two additions, where round() is a library call on baseline x86-64.
+#[inline(always)]
+pub fn round_to_integer(x: f32) -> f32 {
+    const SHIFT: f32 = 12_582_912.0;
+    (x + SHIFT) - SHIFT
+}
+
+/// (sin x, cos x) for |x| < 2^16: x = kπ/2 + r with |r| ≤ π/4, Taylor polynomials in r to r⁹
+/// and r¹⁰ (omitted terms below 2e-9), turned by k quarter turns.
+#[inline(always)]
+pub fn sin_cos(x: f32) -> (f32, f32) {
+    let k = round_to_integer(x * FRAC_2_PI);
+    let r = ((x - k * HALF_PI_HI) - k * HALF_PI_MID) - k * HALF_PI_LO;
+    let r2 = r * r;
+    let s = r + r * r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362_880.0))));
+    let c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40_320.0 - r2 / 3_628_800.0))));
+    let quarter = k as i32;
+    let odd = quarter & 1 != 0;
+    let (s, c) = (if odd { c } else { s }, if odd { -s } else { c });
+    let flip = if quarter & 2 != 0 { -1.0 } else { 1.0 };
+    (flip * s, flip * c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_is_accurate_over_its_range() {
+        let mut worst = 0.0f64;
+        let mut x = -40.0f32;
+        while x < 40.0 {
+            let (s, c) = sin_cos(x);
+            let (es, ec) = (x as f64).sin_cos();
+            worst = worst.max((s as f64 - es).abs()).max((c as f64 - ec).abs());
+            x += 0.000_731;
+        }
+        assert!(worst < 2.5e-7, "worst error {worst:e}");
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+    }
 }

@@ -6,10 +6,10 @@
 //! Batches are split into fixed blocks of rows, each written in place into the output: no
 //! allocation per orientation or per block, and the thread pool is rayon's, made once.
 
+mod curve;
 mod evaluate;
 mod joint;
 mod lanes;
-mod mapped_curve;
 mod math;
 mod quat;
 mod sampling;

@@ -1,5 +1,6 @@
 //! Twin of shaders/shared/quat.wgsl: quaternions as `Vec4(x, y, z, w)`, scalar last.
 
+use super::math::sin_cos;
 use glam::{Vec3, Vec4, Vec4Swizzles};
 
 #[inline]
@@ -20,19 +21,19 @@ pub fn quat_rotate(q: Vec4, v: Vec3) -> Vec3 {
 
 #[inline]
 pub fn quat_rotation_x(angle: f32) -> Vec4 {
-    let (s, c) = (0.5 * angle).sin_cos();
+    let (s, c) = sin_cos(0.5 * angle);
     Vec4::new(s, 0.0, 0.0, c)
 }
 
 #[inline]
 pub fn quat_rotation_y(angle: f32) -> Vec4 {
-    let (s, c) = (0.5 * angle).sin_cos();
+    let (s, c) = sin_cos(0.5 * angle);
     Vec4::new(0.0, s, 0.0, c)
 }
 
 #[inline]
 pub fn quat_rotation_z(angle: f32) -> Vec4 {
-    let (s, c) = (0.5 * angle).sin_cos();
+    let (s, c) = sin_cos(0.5 * angle);
     Vec4::new(0.0, 0.0, s, c)
 }
 

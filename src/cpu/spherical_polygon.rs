@@ -9,6 +9,8 @@ pub struct SphericalNearest {
     pub distance: f32,
     pub point: Vec3,
     pub inside: bool,
+    /// Edge i is 2i, vertex i is 2i + 1.
+    pub feature: u32,
 }
 
 #[inline]
@@ -17,21 +19,12 @@ fn on_arc(a: Vec3, b: Vec3, normal: Vec3, p: Vec3) -> bool {
 }
 
 impl Kernel<'_> {
-    fn vertex(&self, i: usize) -> Vec3 {
-        glam::Vec4::from_array(self.swing_vertices[i].point).xyz()
-    }
-
-    fn edge_normal(&self, i: usize) -> Vec3 {
-        glam::Vec4::from_array(self.swing_vertices[i].normal).xyz()
-    }
-
     pub fn spherical_polygon_nearest(&self, d: Vec3) -> SphericalNearest {
-        let n = self.limits.kind[3] as usize;
+        let n = self.limits.kind[3];
         let (mut best_distance, mut best_point) = (1e30_f32, d);
-        // Feature: edge i is 2i, vertex i is 2i + 1.
         let mut feature = 1;
         for i in 0..n {
-            let (a, b, normal) = (self.vertex(i), self.vertex((i + 1) % n), self.edge_normal(i));
+            let (a, b, normal) = (self.sphere_vertex(i), self.sphere_vertex((i + 1) % n), self.sphere_edge(i).xyz());
             let foot = d - normal * normal.dot(d);
             let (mut distance_here, mut point_here, mut feature_here) = (1e30_f32, a, 2 * i + 1);
             // Projected twice: near the pole the first projection leaves a large part along
@@ -57,12 +50,12 @@ impl Kernel<'_> {
             }
         }
         let index = feature / 2;
-        let mut inside = self.edge_normal(index).dot(d) >= 0.0;
+        let mut inside = self.sphere_edge(index).xyz().dot(d) >= 0.0;
         if feature % 2 == 1 {
-            let before = self.edge_normal((index + n - 1) % n).dot(d) >= 0.0;
+            let before = self.sphere_edge((index + n - 1) % n).xyz().dot(d) >= 0.0;
             let after = inside;
-            inside = if self.swing_vertices[index].normal[3] >= 0.0 { before && after } else { before || after };
+            inside = if self.sphere_edge(index).w >= 0.0 { before && after } else { before || after };
         }
-        SphericalNearest { distance: best_distance, point: best_point, inside }
+        SphericalNearest { distance: best_distance, point: best_point, inside, feature }
     }
 }

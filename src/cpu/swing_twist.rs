@@ -1,6 +1,6 @@
 //! Twin of shaders/shared/swing_twist.wgsl: the decomposition q = q_swing ⊗ q_twist in f32.
 
-use super::math::atan2_accurate;
+use super::math::{atan2_accurate, sin_cos};
 use super::quat::{quat_conj, quat_mul, quat_rotation_x, quat_rotation_y, quat_rotation_z};
 use glam::{Vec2, Vec3, Vec3Swizzles, Vec4, Vec4Swizzles};
 
@@ -30,23 +30,11 @@ pub fn great_circle_angle(a: Vec3, b: Vec3) -> f32 {
 pub fn swing_quat(swing: Vec2, param: u32) -> Vec4 {
     if param == AXIS_ANGLE {
         let theta = swing.length();
-        let k = if theta > 0.0 { (0.5 * theta).sin() / theta } else { 0.5 };
-        return (k * swing).extend(0.0).extend((0.5 * theta).cos());
+        let (s, c) = sin_cos(0.5 * theta);
+        let k = if theta > 0.0 { s / theta } else { 0.5 };
+        return (k * swing).extend(0.0).extend(c);
     }
     quat_mul(quat_rotation_x(swing.x), quat_rotation_y(swing.y))
-}
-
-/// β beyond ±π/2 is taken as ±π/2.
-#[inline]
-pub fn swing_direction(swing: Vec2, param: u32) -> Vec3 {
-    if param == AXIS_ANGLE {
-        let theta = swing.length();
-        let k = if theta > 0.0 { theta.sin() / theta } else { 1.0 };
-        return Vec3::new(k * swing.y, -k * swing.x, theta.cos());
-    }
-    let (sb, cb) = swing.y.clamp(-HALF_PI, HALF_PI).sin_cos();
-    let (sa, ca) = swing.x.sin_cos();
-    Vec3::new(sb, -sa * cb, ca * cb)
 }
 
 pub fn swing_from_direction(d: Vec3, param: u32) -> Vec2 {
@@ -79,7 +67,7 @@ pub fn decompose(q: Vec4, param: u32) -> SwingTwist {
         let half_twist = atan2_accurate(q.z, q.w);
         let theta = 2.0 * atan2_accurate(sin_half, cos_half);
         let psi = atan2_accurate(q.y, q.x) + half_twist;
-        let (s, c) = psi.sin_cos();
+        let (s, c) = sin_cos(psi);
         return SwingTwist { swing: theta * Vec2::new(c, s), twist: wrap_angle(2.0 * half_twist) };
     }
     let (a, b, c, d) = (q.w - q.y, q.z - q.x, q.y + q.w, -(q.x + q.z));

@@ -24,7 +24,7 @@ pub const DEFAULT_CHUNK_ROWS: usize = 1 << 20;
 const CHUNK_TIMEOUT: Duration = Duration::from_secs(300);
 
 /// A compute stage.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
     /// Status, singular flag and margins per orientation.
     Classify,
@@ -41,8 +41,6 @@ pub enum Stage {
 }
 
 impl Stage {
-    const ALL: [Stage; 6] = [Stage::Classify, Stage::Clamp, Stage::Volume, Stage::Sample, Stage::Mask, Stage::Status];
-
     fn name(self) -> &'static str {
         match self {
             Stage::Classify => "classify",
@@ -79,8 +77,8 @@ pub struct Gpu {
     info: wgpu::AdapterInfo,
     max_binding: u64,
     max_workgroups: u32,
-    /// Each stage's pipeline, built on first use and kept for the run.
-    pipelines: [std::sync::OnceLock<wgpu::ComputePipeline>; 6],
+    /// Each stage's pipeline per joint variant, built on first use and kept for the run.
+    pipelines: std::sync::Mutex<std::collections::HashMap<(Stage, layout::Variant), wgpu::ComputePipeline>>,
 }
 
 fn gpu_error(message: impl Into<String>) -> Error {
@@ -145,16 +143,15 @@ impl Gpu {
         })
     }
 
-    /// A stage's pipeline, compiled the first time it is asked for.
-    fn pipeline(&self, stage: Stage) -> Result<&wgpu::ComputePipeline> {
-        let slot = &self.pipelines[Stage::ALL.iter().position(|s| *s == stage).expect("every stage is listed")];
-        if let Some(pipeline) = slot.get() {
-            return Ok(pipeline);
+    /// A stage's pipeline for a joint variant, compiled the first time it is asked for.
+    fn pipeline(&self, stage: Stage, variant: layout::Variant) -> Result<wgpu::ComputePipeline> {
+        if let Some(pipeline) = self.pipelines.lock().expect("the pipeline cache").get(&(stage, variant)) {
+            return Ok(pipeline.clone());
         }
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(stage.name()),
-            source: wgpu::ShaderSource::Wgsl(shaders::assemble(stage.name())?.into()),
+            source: wgpu::ShaderSource::Wgsl(shaders::assemble(stage.name(), &variant)?.into()),
         });
         let pipeline = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(stage.name()),
@@ -167,7 +164,8 @@ impl Gpu {
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(gpu_error(format!("the {} stage failed to build: {e}", stage.name())));
         }
-        Ok(slot.get_or_init(|| pipeline))
+        self.pipelines.lock().expect("the pipeline cache").insert((stage, variant), pipeline.clone());
+        Ok(pipeline)
     }
 
     /// The adapter's name, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
@@ -225,9 +223,10 @@ impl Gpu {
         mut sink: impl FnMut(&[Out]) -> Result<()>,
         options: RunOptions,
     ) -> Result<Timings> {
-        let pipeline = self.pipeline(stage)?;
+        let data = JointData::new(joint);
+        let pipeline = &self.pipeline(stage, layout::Variant::of(&data.limits))?;
         let max_rows = options.chunk_rows.unwrap_or(DEFAULT_CHUNK_ROWS).min(self.max_chunk_rows()).max(1);
-        let [limits, vertices, samples] = self.joint_buffers(joint);
+        let [limits, vertices, samples] = self.joint_buffers(&data);
         let out_size = std::mem::size_of::<Out>() as u64;
         let slots: Vec<Slot> = (0..2).map(|_| Slot::new(&self.device, max_rows as u64, out_size)).collect();
         let layout = pipeline.get_bind_group_layout(0);
@@ -389,8 +388,9 @@ impl Gpu {
         output_bytes: impl Fn(u64) -> u64,
         mut read: impl FnMut(u64, u64, &[u32]),
     ) -> Result<()> {
-        let pipeline = self.pipeline(stage)?;
-        let [limits, vertices, samples] = self.joint_buffers(joint);
+        let data = JointData::new(joint);
+        let pipeline = &self.pipeline(stage, layout::Variant::of(&data.limits))?;
+        let [limits, vertices, samples] = self.joint_buffers(&data);
         let params = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("stream"),
             size: std::mem::size_of::<layout::StreamParams>() as u64,
@@ -436,7 +436,7 @@ impl Gpu {
 
     /// The quaternions of samples `first..first + n` of a stream, as the shaders draw them.
     pub fn samples(&self, sampler: crate::sampling::Sampler, seed: u64, first: u64, n: u32) -> Result<Vec<[f32; 4]>> {
-        let pipeline = self.pipeline(Stage::Sample)?;
+        let pipeline = &self.pipeline(Stage::Sample, layout::Variant::default())?;
         let stream = layout::StreamParams {
             first: [first as u32, (first >> 32) as u32, seed as u32, (seed >> 32) as u32],
             counts: [n, sampler.code(), sampler.grid_shape().0, sampler.grid_shape().1],
@@ -505,14 +505,13 @@ impl Gpu {
     }
 
     /// The joint's limits, vertices and twist samples on the device (bindings 0, 1, 2).
-    fn joint_buffers(&self, joint: &Joint) -> [wgpu::Buffer; 3] {
-        let data = JointData::new(joint);
+    fn joint_buffers(&self, data: &JointData) -> [wgpu::Buffer; 3] {
         let init = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
             self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
         };
         [
             init("limits", bytemuck::bytes_of(&data.limits), wgpu::BufferUsages::UNIFORM),
-            init("swing vertices", bytemuck::cast_slice(&data.vertices), wgpu::BufferUsages::STORAGE),
+            init("swing data", bytemuck::cast_slice(&data.swing_data), wgpu::BufferUsages::STORAGE),
             init("twist samples", bytemuck::cast_slice(&data.samples), wgpu::BufferUsages::STORAGE),
         ]
     }

@@ -2,8 +2,12 @@
 //!
 //! A line `#import NAME` stands for `shaders/shared/NAME.wgsl`. Each shared file is included
 //! once per stage, after the files it imports itself, so every stage is one self-contained
-//! WGSL module with no copy of shared code in the stage files.
+//! WGSL module with no copy of shared code in the stage files. The constants the host and the
+//! shaders share (shape codes, record sizes) come first, generated from src/gpu/layout.rs, and
+//! then the joint's variant (its parametrization, shape, twist kind, certificate) as constants,
+//! so that every branch on them is decided when the pipeline is built.
 
+use super::layout::Variant;
 use crate::{Error, Result};
 
 const SHARED: &[(&str, &str)] = &[
@@ -11,7 +15,7 @@ const SHARED: &[(&str, &str)] = &[
     ("quat", include_str!("../../shaders/shared/quat.wgsl")),
     ("swing_twist", include_str!("../../shaders/shared/swing_twist.wgsl")),
     ("joint", include_str!("../../shaders/shared/joint.wgsl")),
-    ("mapped_curve", include_str!("../../shaders/shared/mapped_curve.wgsl")),
+    ("curve", include_str!("../../shaders/shared/curve.wgsl")),
     ("spherical_polygon", include_str!("../../shaders/shared/spherical_polygon.wgsl")),
     ("twist", include_str!("../../shaders/shared/twist.wgsl")),
     ("evaluate", include_str!("../../shaders/shared/evaluate.wgsl")),
@@ -28,11 +32,15 @@ pub const STAGES: &[(&str, &str)] = &[
     ("status", include_str!("../../shaders/status.wgsl")),
 ];
 
-/// The assembled WGSL of a stage.
-pub fn assemble(stage: &str) -> Result<String> {
+/// The assembled WGSL of a stage, specialized for a joint's variant.
+pub fn assemble(stage: &str, variant: &Variant) -> Result<String> {
     let (_, source) =
         STAGES.iter().find(|s| s.0 == stage).ok_or_else(|| Error::Gpu(format!("no shader stage named `{stage}`")))?;
-    let mut out = String::new();
+    let mut out = format!(
+        "// ---- constants of src/gpu/layout.rs\n{}// ---- the joint's variant\n{}",
+        super::layout::wgsl_constants(),
+        variant.wgsl()
+    );
     let mut included = Vec::new();
     include(stage, source, &mut out, &mut included)?;
     Ok(out)

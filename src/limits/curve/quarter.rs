@@ -99,6 +99,11 @@ impl QuarterArc {
         self.radii
     }
 
+    /// b, b′, b″ at t = 0 and at T.
+    pub fn end_frames(&self) -> &[Frame; 2] {
+        &self.ends
+    }
+
     /// The start table, `[height][azimuth]` flattened.
     pub fn table(&self) -> &[f64] {
         &self.table

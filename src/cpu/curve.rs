@@ -1,0 +1,401 @@
+//! Twin of shaders/shared/curve.wgsl: the nearest point of an ellipse or parameter-plane
+//! polygon boundary, by the f64 reference's algorithm in f32 (src/limits/curve/): an
+//! ellipse's quarter arc by bracketed Newton where its single-root certificate holds, and the
+//! sampled search with its second-order bounds otherwise (polygon edges, uncertified arcs).
+
+use super::joint::{FLAG_SINGLE_ROOT, Kernel, PieceRecord, SWING_ELLIPSE};
+use super::math::sin_cos;
+use super::swing_twist::{AXIS_ANGLE, HALF_PI, PI};
+use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
+use glam::{Vec2, Vec3, Vec4Swizzles};
+
+/// Below this v = |s|², axis-angle's sinc(√v), cos(√v) and their v-derivatives come from
+/// their series (omitted terms below 1e-8 of the value; 5e-7 of the second derivative's).
+const SERIES_BELOW: f32 = 0.25;
+/// A Newton step this small, relative to the root's conditioning (|F′|/|b′|²), ends the
+/// iteration: the error after it is about its square, 1e-7.
+const NEWTON_DONE: f32 = 3e-4;
+/// A bracket this narrow ends it too.
+const BRACKET_DONE: f32 = 2.4e-7;
+const NEWTON_STEPS: u32 = 32;
+/// Points within this relative chord tolerance count as equally near.
+const TOLERANCE: f32 = 1e-6;
+/// Most frame evaluations a sampled search spends on bisection and Newton steps.
+const WORK_LIMIT: u32 = 48;
+/// Depth of the sampled search's bisection stack.
+const STACK: usize = crate::gpu::layout::CURVE_STACK as usize;
+
+/// b, b′, b″ of a mapped curve at one parameter.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Frame {
+    pub b: Vec3,
+    pub b1: Vec3,
+    pub b2: Vec3,
+}
+
+/// A nearest boundary point: where, and c = |d − b|²/2.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CurveHit {
+    pub point: Vec3,
+    pub chord: f32,
+    /// The piece (a polygon edge; 0 for an ellipse).
+    pub piece: u32,
+    /// Its parameter (t on the edge; the angle on the whole ellipse).
+    pub t: f32,
+    /// At a corner: a polygon vertex, or the singular point ending a clipped arc.
+    pub corner: bool,
+}
+
+/// b, b′, b″ of the image of p(t) with p′ = `p1`, p″ = `p2` (the reference's
+/// `swing_map::frame`).
+#[inline(always)]
+pub fn swing_frame(p: Vec2, p1: Vec2, p2: Vec2, param: u32) -> Frame {
+    if param == AXIS_ANGLE {
+        let v = p.dot(p);
+        let theta = v.sqrt();
+        let (s, c) = sin_cos(theta);
+        let small = v < SERIES_BELOW;
+        let k_closed = s / theta;
+        let k1_closed = (c - k_closed) / (2.0 * v);
+        let k = if small { 1.0 + v * (-1.0 / 6.0 + v * (1.0 / 120.0 + v * (-1.0 / 5040.0 + v / 362_880.0))) } else { k_closed };
+        let k1 = if small { -1.0 / 6.0 + v * (1.0 / 60.0 + v * (-1.0 / 1680.0 + v / 90_720.0)) } else { k1_closed };
+        let k2 = if small {
+            1.0 / 60.0 + v * (-1.0 / 840.0 + v / 30_240.0)
+        } else {
+            (-0.5 * k_closed - 3.0 * k1_closed) / (2.0 * v)
+        };
+        let cosine = if small { 1.0 + v * (-0.5 + v * (1.0 / 24.0 + v * (-1.0 / 720.0 + v / 40_320.0))) } else { c };
+        let (c1, c2) = (-0.5 * k, -0.5 * k1);
+        let (v1, v2) = (2.0 * p.dot(p1), 2.0 * (p1.dot(p1) + p.dot(p2)));
+        let (kt, ktt) = (k1 * v1, k2 * v1 * v1 + k1 * v2);
+        let (ct, ctt) = (c1 * v1, c2 * v1 * v1 + c1 * v2);
+        return Frame {
+            b: Vec3::new(k * p.y, -k * p.x, cosine),
+            b1: Vec3::new(kt * p.y + k * p1.y, -(kt * p.x + k * p1.x), ct),
+            b2: Vec3::new(ktt * p.y + 2.0 * kt * p1.y + k * p2.y, -(ktt * p.x + 2.0 * kt * p1.x + k * p2.x), ctt),
+        };
+    }
+    let (sa, ca) = sin_cos(p.x);
+    let (sb, cb) = sin_cos(p.y);
+    let d_a = Vec3::new(0.0, -ca * cb, -sa * cb);
+    let d_b = Vec3::new(cb, sa * sb, -ca * sb);
+    let d_aa = Vec3::new(0.0, sa * cb, -ca * cb);
+    let d_ab = Vec3::new(0.0, ca * sb, sa * sb);
+    let d_bb = Vec3::new(-sb, sa * cb, -ca * cb);
+    Frame {
+        b: Vec3::new(sb, -sa * cb, ca * cb),
+        b1: d_a * p1.x + d_b * p1.y,
+        b2: d_aa * (p1.x * p1.x) + d_ab * (2.0 * p1.x * p1.y) + d_bb * (p1.y * p1.y) + d_a * p2.x + d_b * p2.y,
+    }
+}
+
+/// p(t) = (r₁ cos t, r₂ sin t) and its derivatives.
+#[inline(always)]
+pub fn ellipse_point(radii: Vec2, t: f32) -> [Vec2; 3] {
+    let (s, c) = sin_cos(t);
+    let p = radii * Vec2::new(c, s);
+    [p, radii * Vec2::new(-s, c), -p]
+}
+
+/// One end of a sampled interval as the search sees it.
+#[derive(Clone, Copy, Debug, Default)]
+struct End {
+    t: f32,
+    chord: f32,
+    rate: f32,
+    slope: f32,
+    point: Vec3,
+}
+
+fn end_of(d: Vec3, t: f32, f: &Frame) -> End {
+    End { t, chord: 0.5 * (d - f.b).length_squared(), rate: d.dot(f.b1), slope: d.dot(f.b2), point: f.b }
+}
+
+/// max over the box [lo, hi] of |d·x|.
+fn max_abs_dot(d: Vec3, lo: Vec3, hi: Vec3) -> f32 {
+    let (a, b) = (d * lo, d * hi);
+    let (low, high) = (a.min(b).element_sum(), a.max(b).element_sum());
+    low.abs().max(high.abs()) * (1.0 + 1e-6) + 1e-30
+}
+
+impl Kernel<'_> {
+    fn ellipse_radii(&self) -> Vec2 {
+        Vec2::new(self.limits.swing[0], self.limits.swing[1])
+    }
+
+    /// The frame of the whole ellipse at angle t.
+    pub fn ellipse_frame(&self, t: f32) -> Frame {
+        let [p, p1, p2] = ellipse_point(self.ellipse_radii(), t);
+        swing_frame(p, p1, p2, self.parametrization())
+    }
+
+    /// The frame of a sampled piece at t.
+    pub fn piece_frame(&self, piece: &PieceRecord, t: f32) -> Frame {
+        if piece.kind == 1 {
+            let [p, p1, p2] = ellipse_point(piece.shape.xy(), t);
+            return swing_frame(p, p1, p2, self.parametrization());
+        }
+        let (a, b) = (piece.shape.xy(), piece.shape.zw());
+        swing_frame(a + t * (b - a), b - a, Vec2::ZERO, self.parametrization())
+    }
+
+    /// The nearest point of the ellipse or polygon boundary to the unit direction `d`.
+    pub fn nearest_on_curve(&self, d: Vec3) -> CurveHit {
+        if self.limits.kind[1] != SWING_ELLIPSE {
+            return self.sampled_nearest(d);
+        }
+        let (flip_x, flip_y) = (d.x < 0.0, d.y > 0.0);
+        let q = Vec3::new(d.x.abs(), -d.y.abs(), d.z);
+        let mut hit =
+            if self.limits.counts[3] & FLAG_SINGLE_ROOT != 0 { self.quarter_newton(q) } else { self.sampled_nearest(q) };
+        hit.point = Vec3::new(
+            if flip_x { -hit.point.x } else { hit.point.x },
+            if flip_y { -hit.point.y } else { hit.point.y },
+            hit.point.z,
+        );
+        hit.t = if flip_x { if flip_y { hit.t - PI } else { -hit.t } } else if flip_y { PI - hit.t } else { hit.t };
+        hit.chord = 0.5 * (d - hit.point).length_squared();
+        hit
+    }
+
+    /// The tabulated Newton start for a reflected query (bilinear in a = x/(x − y) and z).
+    pub fn quarter_start(&self, q: Vec3) -> f32 {
+        let across = q.x - q.y;
+        let a = if across > 0.0 { q.x / across } else { 0.5 };
+        let fa = a * (TABLE_AZIMUTHS - 1) as f32;
+        let fz = (q.z + 1.0) * 0.5 * (TABLE_HEIGHTS - 1) as f32;
+        let i = (fa.max(0.0) as u32).min(TABLE_AZIMUTHS as u32 - 2);
+        let j = (fz.max(0.0) as u32).min(TABLE_HEIGHTS as u32 - 2);
+        let (u, v) = (fa - i as f32, fz - j as f32);
+        let at = |i: u32, j: u32| self.start_table(j * TABLE_AZIMUTHS as u32 + i);
+        let low = at(i, j) + u * (at(i + 1, j) - at(i, j));
+        let high = at(i, j + 1) + u * (at(i + 1, j + 1) - at(i, j + 1));
+        low + v * (high - low)
+    }
+
+    /// The quarter arc's nearest point for a reflected query under the certificate (the
+    /// reference's `QuarterArc::newton`). A zero end counts as falling (start) or risen (end);
+    /// the cases the certificate rules out, where the reference turns to its sampled search,
+    /// take the nearer end, so that this path needs no sampled search at all.
+    pub fn quarter_newton(&self, q: Vec3) -> CurveHit {
+        let end = self.limits.swing[2];
+        let (f0, f1) = (q.dot(self.ellipse_end(1)), q.dot(self.ellipse_end(4)));
+        let falls_at_start = (if f0 != 0.0 { f0 } else { q.dot(self.ellipse_end(2)) }) >= 0.0;
+        let risen_at_end = (if f1 != 0.0 { f1 } else { -q.dot(self.ellipse_end(5)) }) <= 0.0;
+        if falls_at_start && risen_at_end {
+            let (t, point) = self.newton(q, 0.0, end, self.quarter_start(q), None);
+            return CurveHit { point, chord: 0.0, piece: 0, t, corner: false };
+        }
+        let (first, last) = (self.ellipse_end(0), self.ellipse_end(3));
+        let at_end = (falls_at_start && !risen_at_end)
+            || (falls_at_start == risen_at_end && (q - last).length_squared() < (q - first).length_squared());
+        if at_end {
+            return CurveHit { point: last, chord: 0.0, piece: 0, t: end, corner: end < HALF_PI };
+        }
+        CurveHit { point: first, chord: 0.0, piece: 0, t: 0.0, corner: false }
+    }
+
+    /// Safeguarded Newton for the root of F = d·b′ in (lo, hi) where F falls through zero (the
+    /// reference's `bracketed_root`): on the ellipse, or on a sampled piece when given.
+    fn newton(&self, d: Vec3, lo_in: f32, hi_in: f32, start: f32, piece: Option<&PieceRecord>) -> (f32, Vec3) {
+        let (mut lo, mut hi) = (lo_in, hi_in);
+        let mut t = if start > lo && start < hi { start } else { 0.5 * (lo + hi) };
+        let frame = |t: f32| match piece {
+            Some(p) => self.piece_frame(p, t),
+            None => self.ellipse_frame(t),
+        };
+        for _ in 0..NEWTON_STEPS {
+            let f = frame(t);
+            let (rate, slope) = (d.dot(f.b1), d.dot(f.b2));
+            if rate > 0.0 {
+                lo = t;
+            } else if rate < 0.0 {
+                hi = t;
+            } else {
+                return (t, f.b);
+            }
+            let step = -rate / slope;
+            let newton = t + step;
+            if slope < 0.0 && step.abs() <= NEWTON_DONE * (-slope / f.b1.length_squared()).min(1.0) {
+                let s = newton.clamp(lo, hi) - t;
+                return (t + s, (f.b + f.b1 * s + f.b2 * (0.5 * s * s)).normalize());
+            }
+            t = if slope < 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if hi - lo <= BRACKET_DONE * (1.0 + t.abs()) {
+                break;
+            }
+        }
+        (t, frame(t).b)
+    }
+
+    /// The sampled search over the curve pieces (the reference's `SampledCurve::nearest`).
+    pub fn sampled_nearest(&self, d: Vec3) -> CurveHit {
+        let pieces = self.limits.counts[1];
+        // The piece whose cap is nearest; its nearest sample.
+        let (mut first, mut lead) = (0, -2.0f32);
+        for i in 0..pieces {
+            let p = self.piece(i);
+            let here = d.dot(p.centre) * p.cos_radius + d.cross(p.centre).length() * p.sin_radius;
+            if here > lead {
+                (first, lead) = (i, here);
+            }
+        }
+        let p = self.piece(first);
+        let (mut nearest, mut nearest_chord) = (p.first, f32::INFINITY);
+        for s in p.first..p.first + p.count {
+            let chord = 0.5 * (d - self.sample(s).b).length_squared();
+            if chord < nearest_chord {
+                (nearest, nearest_chord) = (s, chord);
+            }
+        }
+        let mut search = Search { d, best: CurveHit { chord: 1e30, point: d, ..CurveHit::default() }, work: 0 };
+        search.offer(first, self.sample(nearest).t, self.sample(nearest).b);
+        // Its intervals around the nearest sample first.
+        let mut done = [u32::MAX; 3];
+        if p.count >= 2 {
+            let j = nearest.min(p.first + p.count - 2);
+            let around = [Some(j), j.checked_sub(1).filter(|&k| k >= p.first), Some(j + 1).filter(|&k| k + 2 <= p.first + p.count)];
+            for (slot, k) in around.into_iter().enumerate() {
+                if let Some(k) = k {
+                    self.interval(&mut search, first, &p, k);
+                    done[slot] = k;
+                }
+            }
+        }
+        for i in 0..pieces {
+            let p = self.piece(i);
+            let best = search.best.chord;
+            let (cos_g, sin_g) = (1.0 - best, (best * (2.0 - best)).max(0.0).sqrt());
+            let reach_cos = p.cos_radius * cos_g - p.sin_radius * sin_g;
+            let reach_sin = p.cos_radius * sin_g + p.sin_radius * cos_g;
+            let beyond = !(reach_sin < 0.0 && reach_cos < 0.0) && d.dot(p.centre) < reach_cos - 1e-6;
+            if i != first && beyond {
+                continue;
+            }
+            search.offer(i, self.sample(p.first).t, self.sample(p.first).b);
+            let mut before = 0.5 * (d - self.sample(p.first).b).length_squared();
+            for k in p.first..p.first + p.count - 1 {
+                let after = 0.5 * (d - self.sample(k + 1).b).length_squared();
+                let floor = before.min(after) - self.sample(k).slack;
+                before = after;
+                if floor >= search.best.chord * (1.0 - TOLERANCE) || done.contains(&k) {
+                    continue;
+                }
+                self.interval(&mut search, i, &p, k);
+            }
+        }
+        let mut hit = search.best;
+        let end = self.piece(hit.piece);
+        hit.corner = end.kind == 0 && (hit.t == 0.0 || hit.t == 1.0)
+            || end.kind == 1 && hit.t == end.shape.w && end.shape.w < HALF_PI;
+        hit
+    }
+
+    /// Searches the interval after sample k of piece `index`.
+    fn interval(&self, search: &mut Search, index: u32, piece: &PieceRecord, k: u32) {
+        let d = search.d;
+        let (s, next) = (self.sample(k), self.sample(k + 1));
+        let frame = |x: &super::joint::SampleRecord| Frame { b: x.b, b1: x.b1, b2: x.b2 };
+        let (a, b) = (end_of(d, s.t, &frame(&s)), end_of(d, next.t, &frame(&next)));
+        let [lo2, hi2, lo3, hi3] = self.sample_boxes(k);
+        let bounds = [max_abs_dot(d, lo2, hi2), max_abs_dot(d, lo3, hi3)];
+        let mut stack = [(End::default(), End::default()); STACK];
+        let mut depth = 0;
+        if !self.decide(search, index, piece, a, b, bounds) {
+            stack[0] = (a, b);
+            depth = 1;
+        }
+        while depth > 0 {
+            depth -= 1;
+            let (a, b) = stack[depth];
+            if search.work >= WORK_LIMIT {
+                return;
+            }
+            let t = 0.5 * (a.t + b.t);
+            search.work += 1;
+            let m = end_of(d, t, &self.piece_frame(piece, t));
+            for (x, y) in [(m, b), (a, m)] {
+                if !self.decide(search, index, piece, x, y, bounds) && depth < STACK {
+                    stack[depth] = (x, y);
+                    depth += 1;
+                }
+            }
+        }
+    }
+
+    /// The reference's `Search::decide`: ruled out, free of critical points, or holding one
+    /// minimum (searched here); false when the interval must be split.
+    fn decide(&self, search: &mut Search, index: u32, piece: &PieceRecord, a: End, b: End, [m2, m3]: [f32; 2]) -> bool {
+        search.offer_end(index, &a);
+        search.offer_end(index, &b);
+        let h = b.t - a.t;
+        let floor = a.chord.min(b.chord) - m2 * h * h / 8.0;
+        if floor >= search.best.chord * (1.0 - TOLERANCE) {
+            return true;
+        }
+        let inside_a = if a.rate != 0.0 { a.rate } else { a.slope };
+        let inside_b = if b.rate != 0.0 { b.rate } else { -b.slope };
+        let falling = a.slope + m3 * h < 0.0 || b.slope + m3 * h < 0.0;
+        let rising = a.slope - m3 * h > 0.0 || b.slope - m3 * h > 0.0;
+        if inside_a > 0.0 && inside_b < 0.0 {
+            if falling {
+                let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
+                let (t, point) = self.newton(search.d, a.t, b.t, start, Some(piece));
+                search.work += 3;
+                search.offer(index, t, point);
+                return true;
+            }
+            return false;
+        }
+        if inside_a < 0.0 && inside_b > 0.0 {
+            return rising;
+        }
+        inside_a * inside_b > 0.0 && (a.rate.abs() + b.rate.abs() > m2 * h || falling || rising)
+    }
+}
+
+/// One sampled query's state.
+struct Search {
+    d: Vec3,
+    best: CurveHit,
+    work: u32,
+}
+
+impl Search {
+    fn offer(&mut self, piece: u32, t: f32, point: Vec3) {
+        let chord = 0.5 * (self.d - point).length_squared();
+        if chord < self.best.chord {
+            self.best = CurveHit { point, chord, piece, t, corner: false };
+        }
+    }
+
+    fn offer_end(&mut self, piece: u32, e: &End) {
+        if e.chord < self.best.chord {
+            self.best = CurveHit { point: e.point, chord: e.chord, piece, t: e.t, corner: false };
+        }
+    }
+}
+
+impl Kernel<'_> {
+    #[inline]
+    pub fn ellipse_contains(&self, swing: Vec2) -> bool {
+        let u = swing / self.ellipse_radii();
+        u.dot(u) <= 1.0
+    }
+
+    /// Even-odd rule.
+    pub fn polygon_contains(&self, p: Vec2) -> bool {
+        let n = self.limits.kind[3];
+        let mut inside = false;
+        for i in 0..n {
+            let (a, b) = (self.polygon_vertex(i), self.polygon_vertex((i + 1) % n));
+            if (a.y > p.y) != (b.y > p.y) {
+                let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+                if p.x < x {
+                    inside = !inside;
+                }
+            }
+        }
+        inside
+    }
+}
