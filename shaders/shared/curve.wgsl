@@ -15,6 +15,8 @@ const NEWTON_STEPS: u32 = 32u;
 const CURVE_TOLERANCE: f32 = 1e-6;
 // Most frame evaluations a sampled search spends on bisection and Newton steps.
 const CURVE_WORK_LIMIT: u32 = 48u;
+// Deepest bisection of a sampled interval (1/2^20 of it).
+const BISECTION_LEVELS: u32 = 20u;
 
 // b, b′, b″ of a mapped curve at one parameter.
 struct Frame {
@@ -258,116 +260,155 @@ fn decide(s: ptr<function, Search>, index: u32, piece: PieceRecord, a: End, b: E
     return inside_a * inside_b > 0.0 && (abs(a.rate) + abs(b.rate) > bounds.x * h || falling || rising);
 }
 
-struct Span {
-    a: End,
-    b: End,
-}
-
 fn sample_end(d: vec3<f32>, k: u32) -> End {
     let r = sample_record(k);
     return end_of(d, r.t, Frame(r.b, r.b1, r.b2));
 }
 
-// Searches the interval after sample k of piece `index`.
-fn search_interval(s: ptr<function, Search>, index: u32, piece: PieceRecord, k: u32) {
-    let d = (*s).d;
-    let bounds = vec2<f32>(max_abs_dot(d, sample_box(k, 0u), sample_box(k, 1u)), max_abs_dot(d, sample_box(k, 2u), sample_box(k, 3u)));
-    let a = sample_end(d, k);
-    let b = sample_end(d, k + 1u);
-    if (decide(s, index, piece, a, b, bounds)) {
-        return;
-    }
-    var stack: array<Span, CURVE_STACK>;
-    stack[0] = Span(a, b);
-    var depth = 1u;
-    while (depth > 0u) {
-        depth -= 1u;
-        let span = stack[depth];
-        if ((*s).work >= CURVE_WORK_LIMIT) {
-            return;
-        }
-        let t = 0.5 * (span.a.t + span.b.t);
-        (*s).work += 1u;
-        let m = end_of(d, t, piece_frame(piece, t));
-        if (!decide(s, index, piece, m, span.b, bounds) && depth < CURVE_STACK) {
-            stack[depth] = Span(m, span.b);
-            depth += 1u;
-        }
-        if (!decide(s, index, piece, span.a, m, bounds) && depth < CURVE_STACK) {
-            stack[depth] = Span(span.a, m);
-            depth += 1u;
-        }
-    }
-}
-
 fn chord_to(d: vec3<f32>, k: u32) -> f32 {
-    let e = d - sample_record(k).b;
+    let e = d - sample_point(k).xyz;
     return 0.5 * dot(e, e);
 }
 
-// The sampled search over the curve pieces (the reference's SampledCurve::nearest).
-fn sampled_nearest(d: vec3<f32>) -> CurveHit {
-    let pieces = limits.counts.y;
-    // The piece whose cap is nearest; its nearest sample.
-    var first = 0u;
-    var lead = -2.0;
-    for (var i = 0u; i < pieces; i++) {
-        let p = piece_record(i);
-        let here = dot(d, p.centre) * p.cos_radius + length(cross(d, p.centre)) * p.sin_radius;
-        if (here > lead) {
-            first = i;
-            lead = here;
+// Whether no point of piece p can be nearer to d than c = best.
+fn piece_beyond(p: PieceRecord, d: vec3<f32>, best: f32) -> bool {
+    let cos_g = 1.0 - best;
+    let sin_g = sqrt(max(best * (2.0 - best), 0.0));
+    let reach_cos = p.cos_radius * cos_g - p.sin_radius * sin_g;
+    let reach_sin = p.cos_radius * sin_g + p.sin_radius * cos_g;
+    return !(reach_sin < 0.0 && reach_cos < 0.0) && dot(d, p.centre) < reach_cos - 1e-6;
+}
+
+// Bisects (a, b) depth first until every part is settled, without a stack: the part at
+// `level` with `index` covers 1/2^level of (a, b); its ends are evaluated afresh.
+fn bisect(s: ptr<function, Search>, i: u32, piece: PieceRecord, a: End, b: End, bounds: vec2<f32>) {
+    var level = 1u;
+    var index = 0u;
+    while (level > 0u && (*s).work < CURVE_WORK_LIMIT) {
+        let parts = 1u << level;
+        let width = (b.t - a.t) / f32(parts);
+        let lo = a.t + width * f32(index);
+        let last = index + 1u == parts;
+        let hi = select(lo + width, b.t, last);
+        var x = a;
+        if (index != 0u) {
+            x = end_of((*s).d, lo, piece_frame(piece, lo));
         }
-    }
-    let p = piece_record(first);
-    var nearest = p.first;
-    var nearest_chord = 1e30;
-    for (var k = p.first; k < p.first + p.count; k++) {
-        let c = chord_to(d, k);
-        if (c < nearest_chord) {
-            nearest = k;
-            nearest_chord = c;
+        var y = b;
+        if (!last) {
+            y = end_of((*s).d, hi, piece_frame(piece, hi));
         }
-    }
-    var s = Search(d, CurveHit(d, 1e30, 0u, 0.0, false), 0u);
-    offer(&s, first, sample_record(nearest).t, sample_record(nearest).b);
-    // Its intervals around the nearest sample first.
-    var done = array<u32, 3>(0xffffffffu, 0xffffffffu, 0xffffffffu);
-    if (p.count >= 2u) {
-        let j = min(nearest, p.first + p.count - 2u);
-        search_interval(&s, first, p, j);
-        done[0] = j;
-        if (j > p.first) {
-            search_interval(&s, first, p, j - 1u);
-            done[1] = j - 1u;
-        }
-        if (j + 2u < p.first + p.count) {
-            search_interval(&s, first, p, j + 1u);
-            done[2] = j + 1u;
-        }
-    }
-    for (var i = 0u; i < pieces; i++) {
-        let q = piece_record(i);
-        let best = s.best.chord;
-        let cos_g = 1.0 - best;
-        let sin_g = sqrt(max(best * (2.0 - best), 0.0));
-        let reach_cos = q.cos_radius * cos_g - q.sin_radius * sin_g;
-        let reach_sin = q.cos_radius * sin_g + q.sin_radius * cos_g;
-        let beyond = !(reach_sin < 0.0 && reach_cos < 0.0) && dot(d, q.centre) < reach_cos - 1e-6;
-        if (i != first && beyond) {
+        (*s).work += 2u;
+        if (!decide(s, i, piece, x, y, bounds) && level < BISECTION_LEVELS) {
+            level += 1u;
+            index *= 2u;
             continue;
         }
-        offer(&s, i, sample_record(q.first).t, sample_record(q.first).b);
-        var before = chord_to(d, q.first);
-        for (var k = q.first; k + 1u < q.first + q.count; k++) {
-            let after = chord_to(d, k + 1u);
-            let floor = min(before, after) - sample_record(k).slack;
-            before = after;
-            if (floor >= s.best.chord * (1.0 - CURVE_TOLERANCE) || k == done[0] || k == done[1] || k == done[2]) {
+        // The next part in depth-first order: up past the right children, then across.
+        while (index % 2u == 1u) {
+            level -= 1u;
+            index /= 2u;
+        }
+        index += 1u;
+        if (level == 0u) {
+            return;
+        }
+    }
+}
+
+// Settles the listed intervals (piece, sample).
+fn settle(s: ptr<function, Search>, pieces: ptr<function, array<u32, CURVE_CANDIDATES>>, samples: ptr<function, array<u32, CURVE_CANDIDATES>>, listed: u32) {
+    for (var n = 0u; n < listed; n++) {
+        let i = (*pieces)[n];
+        let k = (*samples)[n];
+        let piece = piece_record(i);
+        let d = (*s).d;
+        let bounds = vec2<f32>(max_abs_dot(d, sample_box(k, 0u), sample_box(k, 1u)), max_abs_dot(d, sample_box(k, 2u), sample_box(k, 3u)));
+        let a = sample_end(d, k);
+        let b = sample_end(d, k + 1u);
+        if (!decide(s, i, piece, a, b, bounds)) {
+            bisect(s, i, piece, a, b, bounds);
+        }
+    }
+}
+
+// The sampled search over the curve pieces: the reference's SampledCurve::nearest, in phases
+// that suit lanes running in lock step (and adapters that run every branch under a mask): the
+// nearest sample; Newton on the interval beside it that F points into, which is most often the
+// answer; then the intervals whose floor still lies below the best point, gathered
+// CURVE_CANDIDATES at a time (in sample order), each settled by Newton or bisection.
+fn sampled_nearest(d: vec3<f32>) -> CurveHit {
+    let count = limits.counts.y;
+    var best_chord = 1e30;
+    var best_sample = 0u;
+    var best_piece = 0u;
+    for (var i = 0u; i < count; i++) {
+        let p = piece_record(i);
+        if (piece_beyond(p, d, best_chord)) {
+            continue;
+        }
+        for (var k = p.first; k < p.first + p.count; k++) {
+            let c = chord_to(d, k);
+            if (c < best_chord) {
+                best_chord = c;
+                best_sample = k;
+                best_piece = i;
+            }
+        }
+    }
+    let nearest = sample_point(best_sample);
+    var s = Search(d, CurveHit(nearest.xyz, best_chord, best_piece, nearest.w, false), 0u);
+    // The interval F points into from the nearest sample, where the chord keeps shrinking.
+    let p = piece_record(best_piece);
+    let forward = dot(d, sample_record(best_sample).b1) > 0.0;
+    var first_interval = 0xffffffffu;
+    if (forward && best_sample + 1u < p.first + p.count) {
+        first_interval = best_sample;
+    } else if (!forward && best_sample > p.first) {
+        first_interval = best_sample - 1u;
+    }
+    if (first_interval != 0xffffffffu) {
+        let k = first_interval;
+        let bounds = vec2<f32>(max_abs_dot(d, sample_box(k, 0u), sample_box(k, 1u)), max_abs_dot(d, sample_box(k, 2u), sample_box(k, 3u)));
+        if (!decide(&s, best_piece, p, sample_end(d, k), sample_end(d, k + 1u), bounds)) {
+            first_interval = 0xffffffffu;
+        }
+    }
+    // Rounds of gathering and settling, so that no settling runs inside the scan (under a
+    // mask, it would run at every sample): a full list ends a round's gathering, and the next
+    // round resumes the scan where it stopped.
+    var pieces: array<u32, CURVE_CANDIDATES>;
+    var samples: array<u32, CURVE_CANDIDATES>;
+    var resume = 0u;
+    for (var round = 0u; round < 64u; round++) {
+        var listed = 0u;
+        var next = 0xffffffffu;
+        for (var i = 0u; i < count; i++) {
+            let q = piece_record(i);
+            if (q.first + q.count <= resume || piece_beyond(q, d, s.best.chord)) {
                 continue;
             }
-            search_interval(&s, i, q, k);
+            var before = chord_to(d, q.first);
+            for (var k = q.first; k + 1u < q.first + q.count; k++) {
+                let after = chord_to(d, k + 1u);
+                let floor = min(before, after) - sample_slack(k);
+                before = after;
+                if (k >= resume && floor < s.best.chord * (1.0 - CURVE_TOLERANCE) && k != first_interval) {
+                    if (listed < CURVE_CANDIDATES) {
+                        pieces[listed] = i;
+                        samples[listed] = k;
+                        listed += 1u;
+                    } else {
+                        next = min(next, k);
+                    }
+                }
+            }
         }
+        settle(&s, &pieces, &samples, listed);
+        if (next == 0xffffffffu) {
+            break;
+        }
+        resume = next;
     }
     var hit = s.best;
     let end = piece_record(hit.piece);

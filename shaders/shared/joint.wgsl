@@ -78,6 +78,16 @@ fn sample_record(i: u32) -> SampleRecord {
     return SampleRecord(b.w, b.xyz, b1.xyz, swing_data[at + 2u].xyz, b1.w);
 }
 
+// A sample's point b and parameter t (in w).
+fn sample_point(i: u32) -> vec4<f32> {
+    return swing_data[limits.offsets.z + SAMPLE_RECORDS * i];
+}
+
+// The floor slack of the interval after sample i.
+fn sample_slack(i: u32) -> f32 {
+    return swing_data[limits.offsets.z + SAMPLE_RECORDS * i + 1u].w;
+}
+
 // Box k of the interval after sample i: B₂ low, B₂ high, B₃ low, B₃ high.
 fn sample_box(i: u32, k: u32) -> vec3<f32> {
     return swing_data[limits.offsets.z + SAMPLE_RECORDS * i + 3u + k].xyz;

@@ -22,8 +22,10 @@ const NEWTON_STEPS: u32 = 32;
 const TOLERANCE: f32 = 1e-6;
 /// Most frame evaluations a sampled search spends on bisection and Newton steps.
 const WORK_LIMIT: u32 = 48;
-/// Depth of the sampled search's bisection stack.
-const STACK: usize = crate::gpu::layout::CURVE_STACK as usize;
+/// Intervals a sampled search gathers before settling them.
+const CANDIDATES: usize = crate::gpu::layout::CURVE_CANDIDATES as usize;
+/// Deepest bisection of a sampled interval (1/2^20 of it).
+const BISECTION_LEVELS: u32 = 20;
 
 /// b, b′, b″ of a mapped curve at one parameter.
 #[derive(Clone, Copy, Debug, Default)]
@@ -228,60 +230,85 @@ impl Kernel<'_> {
         (t, frame(t).b)
     }
 
-    /// The sampled search over the curve pieces (the reference's `SampledCurve::nearest`).
+    /// Whether no point of piece `p` can be nearer to d than c = `best` (its cap lies farther
+    /// than the distance c stands for).
+    fn piece_beyond(&self, p: &PieceRecord, d: Vec3, best: f32) -> bool {
+        let (cos_g, sin_g) = (1.0 - best, (best * (2.0 - best)).max(0.0).sqrt());
+        let reach_cos = p.cos_radius * cos_g - p.sin_radius * sin_g;
+        let reach_sin = p.cos_radius * sin_g + p.sin_radius * cos_g;
+        !(reach_sin < 0.0 && reach_cos < 0.0) && d.dot(p.centre) < reach_cos - 1e-6
+    }
+
+    /// The sampled search over the curve pieces: the reference's `SampledCurve::nearest`, in
+    /// phases that suit lanes running in lock step (and adapters that run every branch under a
+    /// mask): the nearest sample; Newton on the interval beside it that F points into, which is
+    /// most often the answer; then the intervals whose floor still lies below the best point,
+    /// gathered [`CANDIDATES`] at a time (in sample order), each settled by Newton or
+    /// bisection.
     pub fn sampled_nearest(&self, d: Vec3) -> CurveHit {
         let pieces = self.limits.counts[1];
-        // The piece whose cap is nearest; its nearest sample.
-        let (mut first, mut lead) = (0, -2.0f32);
+        let (mut best_chord, mut best_sample, mut best_piece) = (1e30f32, 0, 0);
         for i in 0..pieces {
             let p = self.piece(i);
-            let here = d.dot(p.centre) * p.cos_radius + d.cross(p.centre).length() * p.sin_radius;
-            if here > lead {
-                (first, lead) = (i, here);
-            }
-        }
-        let p = self.piece(first);
-        let (mut nearest, mut nearest_chord) = (p.first, f32::INFINITY);
-        for s in p.first..p.first + p.count {
-            let chord = 0.5 * (d - self.sample(s).b).length_squared();
-            if chord < nearest_chord {
-                (nearest, nearest_chord) = (s, chord);
-            }
-        }
-        let mut search = Search { d, best: CurveHit { chord: 1e30, point: d, ..CurveHit::default() }, work: 0 };
-        search.offer(first, self.sample(nearest).t, self.sample(nearest).b);
-        // Its intervals around the nearest sample first.
-        let mut done = [u32::MAX; 3];
-        if p.count >= 2 {
-            let j = nearest.min(p.first + p.count - 2);
-            let around = [Some(j), j.checked_sub(1).filter(|&k| k >= p.first), Some(j + 1).filter(|&k| k + 2 <= p.first + p.count)];
-            for (slot, k) in around.into_iter().enumerate() {
-                if let Some(k) = k {
-                    self.interval(&mut search, first, &p, k);
-                    done[slot] = k;
-                }
-            }
-        }
-        for i in 0..pieces {
-            let p = self.piece(i);
-            let best = search.best.chord;
-            let (cos_g, sin_g) = (1.0 - best, (best * (2.0 - best)).max(0.0).sqrt());
-            let reach_cos = p.cos_radius * cos_g - p.sin_radius * sin_g;
-            let reach_sin = p.cos_radius * sin_g + p.sin_radius * cos_g;
-            let beyond = !(reach_sin < 0.0 && reach_cos < 0.0) && d.dot(p.centre) < reach_cos - 1e-6;
-            if i != first && beyond {
+            if self.piece_beyond(&p, d, best_chord) {
                 continue;
             }
-            search.offer(i, self.sample(p.first).t, self.sample(p.first).b);
-            let mut before = 0.5 * (d - self.sample(p.first).b).length_squared();
-            for k in p.first..p.first + p.count - 1 {
-                let after = 0.5 * (d - self.sample(k + 1).b).length_squared();
-                let floor = before.min(after) - self.sample(k).slack;
-                before = after;
-                if floor >= search.best.chord * (1.0 - TOLERANCE) || done.contains(&k) {
+            for k in p.first..p.first + p.count {
+                let c = 0.5 * (d - self.sample(k).b).length_squared();
+                if c < best_chord {
+                    (best_chord, best_sample, best_piece) = (c, k, i);
+                }
+            }
+        }
+        let nearest = self.sample(best_sample);
+        let best = CurveHit { point: nearest.b, chord: best_chord, piece: best_piece, t: nearest.t, corner: false };
+        let mut search = Search { d, best, work: 0 };
+        // The interval F points into from the nearest sample, where the chord keeps shrinking.
+        let p = self.piece(best_piece);
+        let forward = d.dot(nearest.b1) > 0.0;
+        let mut first_interval = if forward && best_sample + 1 < p.first + p.count {
+            Some(best_sample)
+        } else if !forward && best_sample > p.first {
+            Some(best_sample - 1)
+        } else {
+            None
+        };
+        if let Some(k) = first_interval {
+            let (a, b, bounds) = self.interval_ends(d, k);
+            if !self.decide(&mut search, best_piece, &p, a, b, bounds) {
+                first_interval = None;
+            }
+        }
+        // Rounds of gathering and settling: a full list ends a round's gathering, and the next
+        // round resumes the scan where it stopped.
+        let mut list = [(0u32, 0u32); CANDIDATES];
+        let mut resume = 0;
+        loop {
+            let (mut listed, mut next) = (0, None::<u32>);
+            for i in 0..pieces {
+                let q = self.piece(i);
+                if q.first + q.count <= resume || self.piece_beyond(&q, d, search.best.chord) {
                     continue;
                 }
-                self.interval(&mut search, i, &p, k);
+                let mut before = 0.5 * (d - self.sample(q.first).b).length_squared();
+                for k in q.first..q.first + q.count - 1 {
+                    let after = 0.5 * (d - self.sample(k + 1).b).length_squared();
+                    let floor = before.min(after) - self.sample(k).slack;
+                    before = after;
+                    if k >= resume && floor < search.best.chord * (1.0 - TOLERANCE) && Some(k) != first_interval {
+                        if listed < CANDIDATES {
+                            list[listed] = (i, k);
+                            listed += 1;
+                        } else {
+                            next = Some(next.map_or(k, |n| n.min(k)));
+                        }
+                    }
+                }
+            }
+            self.settle(&mut search, &list, listed);
+            match next {
+                Some(k) => resume = k,
+                None => break,
             }
         }
         let mut hit = search.best;
@@ -291,34 +318,48 @@ impl Kernel<'_> {
         hit
     }
 
-    /// Searches the interval after sample k of piece `index`.
-    fn interval(&self, search: &mut Search, index: u32, piece: &PieceRecord, k: u32) {
-        let d = search.d;
-        let (s, next) = (self.sample(k), self.sample(k + 1));
-        let frame = |x: &super::joint::SampleRecord| Frame { b: x.b, b1: x.b1, b2: x.b2 };
-        let (a, b) = (end_of(d, s.t, &frame(&s)), end_of(d, next.t, &frame(&next)));
+    /// The ends of the interval after sample k, and its bounds [M₂, M₃] for d.
+    fn interval_ends(&self, d: Vec3, k: u32) -> (End, End, [f32; 2]) {
         let [lo2, hi2, lo3, hi3] = self.sample_boxes(k);
-        let bounds = [max_abs_dot(d, lo2, hi2), max_abs_dot(d, lo3, hi3)];
-        let mut stack = [(End::default(), End::default()); STACK];
-        let mut depth = 0;
-        if !self.decide(search, index, piece, a, b, bounds) {
-            stack[0] = (a, b);
-            depth = 1;
-        }
-        while depth > 0 {
-            depth -= 1;
-            let (a, b) = stack[depth];
-            if search.work >= WORK_LIMIT {
-                return;
+        let (s, next) = (self.sample(k), self.sample(k + 1));
+        let a = end_of(d, s.t, &Frame { b: s.b, b1: s.b1, b2: s.b2 });
+        let b = end_of(d, next.t, &Frame { b: next.b, b1: next.b1, b2: next.b2 });
+        (a, b, [max_abs_dot(d, lo2, hi2), max_abs_dot(d, lo3, hi3)])
+    }
+
+    /// Settles the listed intervals (piece, sample).
+    fn settle(&self, search: &mut Search, list: &[(u32, u32); CANDIDATES], listed: usize) {
+        for &(i, k) in &list[..listed] {
+            let piece = self.piece(i);
+            let (a, b, bounds) = self.interval_ends(search.d, k);
+            if !self.decide(search, i, &piece, a, b, bounds) {
+                self.bisect(search, i, &piece, a, b, bounds);
             }
-            let t = 0.5 * (a.t + b.t);
-            search.work += 1;
-            let m = end_of(d, t, &self.piece_frame(piece, t));
-            for (x, y) in [(m, b), (a, m)] {
-                if !self.decide(search, index, piece, x, y, bounds) && depth < STACK {
-                    stack[depth] = (x, y);
-                    depth += 1;
-                }
+        }
+    }
+
+    /// Bisects (a, b) depth first until every part is settled, without a stack: the part at
+    /// `level` with `index` covers 1/2^level of (a, b); its ends are evaluated afresh.
+    fn bisect(&self, search: &mut Search, i: u32, piece: &PieceRecord, a: End, b: End, bounds: [f32; 2]) {
+        let (mut level, mut index) = (1u32, 0u32);
+        while level > 0 && search.work < WORK_LIMIT {
+            let width = (b.t - a.t) / (1u32 << level) as f32;
+            let lo = a.t + width * index as f32;
+            let hi = if index + 1 == 1u32 << level { b.t } else { lo + width };
+            let x = if index == 0 { a } else { end_of(search.d, lo, &self.piece_frame(piece, lo)) };
+            let y = if index + 1 == 1u32 << level { b } else { end_of(search.d, hi, &self.piece_frame(piece, hi)) };
+            search.work += 2;
+            if !self.decide(search, i, piece, x, y, bounds) && level < BISECTION_LEVELS {
+                (level, index) = (level + 1, 2 * index);
+                continue;
+            }
+            // The next part in depth-first order: up past the right children, then across.
+            while index % 2 == 1 {
+                (level, index) = (level - 1, index / 2);
+            }
+            index += 1;
+            if level == 0 || index == 1u32 << level {
+                return;
             }
         }
     }

@@ -28,7 +28,7 @@ pub fn wgsl_constants() -> String {
         ("END_RECORDS", END_RECORDS),
         ("TABLE_AZIMUTHS", TABLE_AZIMUTHS as u32),
         ("TABLE_HEIGHTS", TABLE_HEIGHTS as u32),
-        ("CURVE_STACK", CURVE_STACK),
+        ("CURVE_CANDIDATES", CURVE_CANDIDATES),
     ];
     constants.iter().map(|(name, value)| format!("const {name}: u32 = {value}u;\n")).collect()
 }
@@ -87,8 +87,8 @@ impl Variant {
     }
 }
 
-/// Depth of the f32 sampled search's bisection stack (a fixed array in WGSL).
-pub const CURVE_STACK: u32 = 24;
+/// Intervals the f32 sampled search gathers before settling them (a fixed array in WGSL).
+pub const CURVE_CANDIDATES: u32 = 8;
 
 /// Swing shape codes (`JointLimits.kind[1]`).
 pub const SWING_UNLIMITED: u32 = 0;
