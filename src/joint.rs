@@ -6,9 +6,7 @@ use crate::{Error, Result};
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 
-/// A point this far outside a limit (radians) still counts as on its boundary, so that clamped
-/// outputs, which land on the boundary up to rounding, classify as valid.
-pub const BOUNDARY_TOLERANCE: f64 = 1e-12;
+pub use crate::limits::BOUNDARY_TOLERANCE;
 
 /// Orientations whose limb direction lies within this angle (radians) of a singular direction
 /// of the parametrization are flagged `singular`.
@@ -76,7 +74,8 @@ pub struct Classification {
 }
 
 impl Classification {
-    const INVALID: Classification = Classification {
+    /// What invalid input (zero, NaN, infinite) classifies as.
+    pub const INVALID: Classification = Classification {
         status: Status::InvalidInput,
         singular: false,
         swing_margin: f64::NAN,
@@ -85,12 +84,22 @@ impl Classification {
 }
 
 /// Everything the evaluation of one normalized orientation needs.
-struct Evaluation {
-    q: DQuat,
-    parts: SwingTwist,
-    direction: DVec3,
-    swing: Option<crate::limits::SwingQuery>,
-    classification: Classification,
+pub(crate) struct Evaluation {
+    pub(crate) q: DQuat,
+    pub(crate) parts: SwingTwist,
+    pub(crate) direction: DVec3,
+    pub(crate) swing: Option<crate::limits::SwingQuery>,
+    pub(crate) classification: Classification,
+}
+
+/// The status of swing and twist verdicts.
+fn status_of(swing_ok: bool, twist_ok: bool) -> Status {
+    match (swing_ok, twist_ok) {
+        (true, true) => Status::Valid,
+        (false, true) => Status::SwingOut,
+        (true, false) => Status::TwistOut,
+        (false, false) => Status::BothOut,
+    }
 }
 
 impl Joint {
@@ -128,20 +137,17 @@ impl Joint {
         Joint::from_toml(&source, name_or_path)
     }
 
-    fn evaluate(&self, raw: [f64; 4]) -> Option<Evaluation> {
+    /// The evaluation of a raw quaternion, the swing's nearest-point search started at `seed`
+    /// where one is given (see [`SwingLimit::query_from`]); `None` for invalid input.
+    pub(crate) fn evaluate(&self, raw: [f64; 4], seed: Option<crate::limits::Place>) -> Option<Evaluation> {
         let q = normalize_quat(raw)?;
         let param = self.parametrization;
         let parts = param.decompose(q);
         let direction = limb_direction(q);
-        let swing = self.swing.query(param, parts.swing, direction);
+        let swing = self.swing.query_from(param, parts.swing, direction, seed);
         let swing_margin = swing.map_or(f64::INFINITY, |s| s.margin);
         let twist_margin = self.twist.range_at(direction).map_or(f64::INFINITY, |r| r.margin(parts.twist));
-        let status = match (swing_margin >= -BOUNDARY_TOLERANCE, twist_margin >= -BOUNDARY_TOLERANCE) {
-            (true, true) => Status::Valid,
-            (false, true) => Status::SwingOut,
-            (true, false) => Status::TwistOut,
-            (false, false) => Status::BothOut,
-        };
+        let status = status_of(swing.is_none_or(|s| s.allowed), twist_margin >= -BOUNDARY_TOLERANCE);
         let singular = param.singularity_distance(direction) < SINGULAR_BAND;
         let classification = Classification { status, singular, swing_margin, twist_margin };
         Some(Evaluation { q, parts, direction, swing, classification })
@@ -149,13 +155,12 @@ impl Joint {
 
     /// Classifies one `[x, y, z, w]` quaternion (any nonzero scale).
     pub fn classify(&self, q: [f64; 4]) -> Classification {
-        self.evaluate(q).map_or(Classification::INVALID, |e| e.classification)
+        self.evaluate(q, None).map_or(Classification::INVALID, |e| e.classification)
     }
 
-    /// The status alone, without margins: the swing by its shape's direct inside test (no
-    /// nearest-point search), the twist by its range. It equals `classify(q).status` except
-    /// within [`BOUNDARY_TOLERANCE`] outside a swing boundary, where classify counts a point as
-    /// on the boundary.
+    /// The status alone, without margins: the swing by its shape's direct test (no
+    /// nearest-point search, except a spherical polygon's), the twist by its range. The same
+    /// tests as classify's, so the same status.
     pub fn status_only(&self, q: [f64; 4]) -> Status {
         let Some(q) = normalize_quat(q) else { return Status::InvalidInput };
         let param = self.parametrization;
@@ -163,12 +168,7 @@ impl Joint {
         let direction = limb_direction(q);
         let swing_in = self.swing.contains(parts.swing, direction);
         let twist_in = self.twist.range_at(direction).is_none_or(|r| r.margin(parts.twist) >= -BOUNDARY_TOLERANCE);
-        match (swing_in, twist_in) {
-            (true, true) => Status::Valid,
-            (false, true) => Status::SwingOut,
-            (true, false) => Status::TwistOut,
-            (false, false) => Status::BothOut,
-        }
+        status_of(swing_in, twist_in)
     }
 
     /// [`Self::status_only`] with the singular flag, margins NaN.
@@ -180,38 +180,6 @@ impl Joint {
         let d = limb_direction(normalize_quat(q).expect("a usable quaternion"));
         let singular = self.parametrization.singularity_distance(d) < SINGULAR_BAND;
         Classification { status, singular, swing_margin: f64::NAN, twist_margin: f64::NAN }
-    }
-
-    /// The nearest valid orientation in swing-twist space.
-    ///
-    /// A valid input comes back bit for bit. Otherwise the limb direction moves to the nearest
-    /// point of the allowed swing region in great-circle angle, the twist is kept relative to
-    /// the zero twist of the new swing and then set to the nearer bound if outside the range
-    /// in force there; the result is a unit quaternion in the input's hemisphere (q·result ≥ 0).
-    /// Invalid input (zero, NaN, infinite) gives `[NaN; 4]`.
-    ///
-    /// At a singular direction the twist is undefined: clamp keeps the twist that
-    /// [`Parametrization::decompose`] reports there. Within [`SINGULAR_BAND`] of one, the
-    /// reported twist changes quickly with q, and so does the clamped orientation.
-    pub fn clamp(&self, q: [f64; 4]) -> [f64; 4] {
-        self.classify_and_clamp(q).1
-    }
-
-    /// [`Self::classify`] and [`Self::clamp`] of one quaternion, sharing the work.
-    pub fn classify_and_clamp(&self, q: [f64; 4]) -> (Classification, [f64; 4]) {
-        let Some(e) = self.evaluate(q) else { return (Classification::INVALID, [f64::NAN; 4]) };
-        if e.classification.status == Status::Valid {
-            return (e.classification, q);
-        }
-        let param = self.parametrization;
-        let (swing, direction) = match e.swing {
-            Some(s) if s.margin < -BOUNDARY_TOLERANCE => (param.swing_from_direction(s.nearest.point), s.nearest.point),
-            _ => (e.parts.swing, e.direction),
-        };
-        let twist = self.twist.range_at(direction).map_or(e.parts.twist, |r| r.clamp(e.parts.twist));
-        let out = param.compose(SwingTwist { swing, twist });
-        let out = if out.dot(e.q) < 0.0 { -out } else { out };
-        (e.classification, out.to_array())
     }
 
     /// Classifies a slice of quaternions in parallel.

@@ -49,12 +49,14 @@
 //! # Ok::<(), swingtwist::Error>(())
 //! ```
 
+mod clamp;
 pub mod cpu;
 pub mod error;
 pub mod evaluator;
 #[doc(hidden)]
 pub mod fuzzing;
 pub mod gpu;
+pub mod gradient;
 pub mod io;
 pub mod joint;
 mod joint_file;
@@ -72,5 +74,6 @@ pub use error::{Error, Result};
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
+pub use gradient::Gradients;
 pub use joint::{BOUNDARY_TOLERANCE, Classification, Joint, SINGULAR_BAND, Status};
 pub use swing_twist::{Parametrization, SwingTwist};

@@ -49,9 +49,12 @@ impl Ellipse {
         self.radii
     }
 
-    /// Whether swing parameters lie inside or on the ellipse.
+    /// Whether swing parameters lie inside or on the ellipse, or within
+    /// [`BOUNDARY_TOLERANCE`](super::BOUNDARY_TOLERANCE) outside it (inside the ellipse whose
+    /// radii are that much larger).
     pub fn contains(&self, swing: [f64; 2]) -> bool {
-        let [u, v] = [swing[0] / self.radii[0], swing[1] / self.radii[1]];
+        let e = super::BOUNDARY_TOLERANCE;
+        let [u, v] = [swing[0] / (self.radii[0] + e), swing[1] / (self.radii[1] + e)];
         u * u + v * v <= 1.0
     }
 

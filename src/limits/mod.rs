@@ -17,6 +17,12 @@ use crate::swing_twist::Parametrization;
 use glam::DVec3;
 use std::f64::consts::PI;
 
+/// A point this little outside a limit (radians) still counts as on its boundary: in the swing
+/// parameters for parameter-plane limits, on the sphere for spherical polygons, in the twist.
+/// Statuses on every path use it (classify and status-only alike), so that boundary points
+/// computed in f64, which land on the boundary up to rounding, are valid.
+pub const BOUNDARY_TOLERANCE: f64 = 1e-12;
+
 /// The swing part of a joint's limits: the allowed region of limb directions.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SwingLimit {
@@ -33,24 +39,48 @@ pub enum SwingLimit {
 /// Where a limb direction stands against a swing limit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SwingQuery {
-    /// Great-circle angle to the boundary, radians: positive inside, negative outside.
+    /// Great-circle angle to the boundary, radians: positive where the swing is allowed (inside,
+    /// on the boundary, or within [`BOUNDARY_TOLERANCE`] of it), negative elsewhere.
     pub margin: f64,
     /// The nearest boundary point.
     pub nearest: BoundaryPoint,
+    /// Whether the swing is allowed: the margin's sign.
+    pub allowed: bool,
 }
 
 impl SwingLimit {
     /// Signed margin and nearest boundary point for a limb direction `d` whose swing parameters
     /// under `param` are `swing`; `None` when the swing is unlimited.
     pub fn query(&self, param: Parametrization, swing: [f64; 2], d: DVec3) -> Option<SwingQuery> {
+        self.query_from(param, swing, d, None)
+    }
+
+    /// [`Self::query`] with the search started at `seed`, a boundary point believed near the
+    /// answer (from an f32 device); the answer is the same, sooner.
+    pub fn query_from(&self, param: Parametrization, swing: [f64; 2], d: DVec3, seed: Option<Place>) -> Option<SwingQuery> {
         let (nearest, inside) = match self {
             SwingLimit::Unlimited => return None,
-            SwingLimit::Ellipse(e) => (e.nearest_boundary(param, d, None), e.contains(swing)),
-            SwingLimit::Polygon(p) => (p.nearest_boundary(param, d, None), p.contains(swing)),
-            SwingLimit::SphericalPolygon(p) => p.nearest_boundary(d),
+            SwingLimit::Ellipse(e) => {
+                let t = match seed {
+                    Some(Place::Curve { t, .. } | Place::Corner { t, .. }) => Some(t),
+                    _ => None,
+                };
+                (e.nearest_boundary(param, d, t), e.contains(swing))
+            }
+            SwingLimit::Polygon(p) => {
+                let at = match seed {
+                    Some(Place::Curve { piece, t } | Place::Corner { piece, t }) => Some((piece, t)),
+                    _ => None,
+                };
+                (p.nearest_boundary(param, d, at), p.contains(swing))
+            }
+            SwingLimit::SphericalPolygon(p) => {
+                let (nearest, inside) = p.nearest_boundary(d);
+                (nearest, inside || nearest.distance <= BOUNDARY_TOLERANCE)
+            }
         };
         let margin = if inside { nearest.distance } else { -nearest.distance };
-        Some(SwingQuery { margin, nearest })
+        Some(SwingQuery { margin, nearest, allowed: inside })
     }
 
     /// Prepares the nearest-point search under `param` (sampling and bounding the boundary,
@@ -64,14 +94,32 @@ impl SwingLimit {
     }
 
     /// Whether the unit limb direction `d`, with swing parameters `swing`, is allowed (on the
-    /// boundary counts as inside), without the nearest-point search of [`Self::query`] where
-    /// the shape has a direct test.
+    /// boundary and within [`BOUNDARY_TOLERANCE`] of it counts as inside): the sign of
+    /// [`Self::query`]'s margin, without its nearest-point search where the shape has a
+    /// direct test.
     pub fn contains(&self, swing: [f64; 2], d: DVec3) -> bool {
         match self {
             SwingLimit::Unlimited => true,
             SwingLimit::Ellipse(e) => e.contains(swing),
             SwingLimit::Polygon(p) => p.contains(swing),
-            SwingLimit::SphericalPolygon(p) => p.nearest_boundary(d).1,
+            SwingLimit::SphericalPolygon(p) => {
+                let (nearest, inside) = p.nearest_boundary(d);
+                inside || nearest.distance <= BOUNDARY_TOLERANCE
+            }
+        }
+    }
+
+    /// The boundary's tangent (not normalized) at a place [`Self::query`] returned, or `None`
+    /// at a corner or vertex, where it has none.
+    pub fn tangent(&self, param: Parametrization, place: Place) -> Option<DVec3> {
+        match (self, place) {
+            (SwingLimit::Ellipse(e), Place::Curve { t, .. }) => Some(e.tangent(param, t)),
+            (SwingLimit::Polygon(p), Place::Curve { piece, t }) => Some(p.tangent(param, piece, t)),
+            (SwingLimit::SphericalPolygon(p), Place::Edge(i)) => {
+                let v = p.vertices();
+                Some(v[(i + 1) % v.len()] - v[i])
+            }
+            _ => None,
         }
     }
 

@@ -95,7 +95,8 @@ impl ParamPolygon {
         (0..n).map(move |i| (self.vertices[i], self.vertices[(i + 1) % n]))
     }
 
-    /// Whether swing parameters lie inside the polygon (even-odd rule).
+    /// Whether swing parameters lie inside the polygon (even-odd rule), on it, or within
+    /// [`BOUNDARY_TOLERANCE`](super::BOUNDARY_TOLERANCE) of an edge.
     pub fn contains(&self, swing: [f64; 2]) -> bool {
         let p = DVec2::from_array(swing);
         let mut inside = false;
@@ -107,7 +108,7 @@ impl ParamPolygon {
                 }
             }
         }
-        inside
+        inside || self.edges().any(|(a, b)| segment_distance(p, a, b) <= super::BOUNDARY_TOLERANCE)
     }
 
     /// The edges as curve pieces, t ∈ [0, 1] each.
@@ -144,6 +145,13 @@ impl ParamPolygon {
         let chords = AREA_PIECES / self.vertices.len() + 64;
         self.pieces().iter().map(|piece| area_integral(param, piece, chords)).sum::<f64>().abs()
     }
+}
+
+/// Distance from p to the segment ab.
+fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+    p.distance(a + ab * t)
 }
 
 fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {

@@ -125,6 +125,29 @@ impl VaryingTwist {
     }
 }
 
+impl VaryingTwist {
+    /// The gradients on the sphere of the interpolated min and max at the unit limb direction
+    /// `d`: zero at a sample (where inverse-distance weights of power 2 are stationary).
+    pub fn range_gradient(&self, d: DVec3) -> [DVec3; 2] {
+        let range = self.range_at(d);
+        let (mut wsum, mut dmin, mut dmax) = (0.0, DVec3::ZERO, DVec3::ZERO);
+        for s in &self.samples {
+            let angle = great_circle_angle(d, s.direction);
+            if angle < SAMPLE_SNAP {
+                return [DVec3::ZERO; 2];
+            }
+            // ∇w = −2 angle⁻³ ∇angle, ∇angle = (d (d·s) − s) / sin(angle).
+            let w = 1.0 / (angle * angle);
+            let grad_angle = (d * d.dot(s.direction) - s.direction) / angle.sin();
+            let grad_w = grad_angle * (-2.0 * w / angle);
+            wsum += w;
+            dmin += grad_w * (s.range.min - range.min);
+            dmax += grad_w * (s.range.max - range.max);
+        }
+        [dmin / wsum, dmax / wsum]
+    }
+}
+
 /// The twist part of a joint's limits.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TwistLimit {

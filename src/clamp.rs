@@ -1,0 +1,165 @@
+//! Clamping on the f64 reference: the nearest valid orientation in swing-twist space, as f64 or
+//! as f32 values, every result valid by the reference's own test.
+//!
+//! The limb moves to the nearest point of the allowed swing region in great-circle angle, the
+//! twist (kept relative to the zero twist of the new swing) to the nearer bound of the range in
+//! force there. That target lies on the boundary up to rounding; where rounding leaves it
+//! outside (in f64, rarely, near an euler-xy singularity; in f32, about half the time), it is
+//! moved inward, the limb along the geodesic it arrived by and the twist off its bound, by the
+//! least step of a doubling sequence (from 1e-15 rad in f64, 2^-27 rad ≈ 7.5e-9 in f32) whose
+//! result classifies valid.
+
+use crate::joint::{Classification, Evaluation, Joint, Status};
+use crate::limits::{BoundaryPoint, Place};
+use crate::swing_twist::{SwingTwist, wrap_angle};
+use glam::{DQuat, DVec3};
+
+/// First inward step of an f64 output, radians.
+const F64_STEP: f64 = 1e-15;
+/// First inward step of an f32 output: 2^-27 rad, below f32's resolution of a unit vector.
+const F32_STEP: f64 = 7.450_580_596_923_828e-9;
+/// No inward step is larger (a result needing more is not expected: the loop returns the
+/// last candidate).
+const LARGEST_STEP: f64 = 1e-2;
+
+/// Where a clamp goes, and how to move it inward.
+struct Target {
+    /// The input, normalized (its hemisphere is the output's).
+    input: DQuat,
+    /// The new limb direction.
+    direction: DVec3,
+    /// Its swing parameters (the input's, when the swing was allowed).
+    swing: [f64; 2],
+    /// Unit tangent at `direction` pointing into the swing region, when the swing was moved.
+    inward: Option<DVec3>,
+    /// The input's twist.
+    twist: f64,
+}
+
+impl Joint {
+    /// The nearest valid orientation in swing-twist space.
+    ///
+    /// A valid input comes back bit for bit. Otherwise the limb direction moves to the nearest
+    /// point of the allowed swing region in great-circle angle, the twist is kept relative to
+    /// the zero twist of the new swing and then set to the nearer bound if outside the range
+    /// in force there; the result is a unit quaternion in the input's hemisphere (q·result ≥ 0)
+    /// that classifies valid, and clamping it again returns it unchanged. Invalid input (zero,
+    /// NaN, infinite) gives `[NaN; 4]`.
+    ///
+    /// At a singular direction the twist is undefined: clamp keeps the twist that
+    /// [`crate::Parametrization::decompose`] reports there. Within [`crate::SINGULAR_BAND`] of
+    /// one, the reported twist changes quickly with q, and so does the clamped orientation.
+    pub fn clamp(&self, q: [f64; 4]) -> [f64; 4] {
+        self.classify_and_clamp(q).1
+    }
+
+    /// [`Self::classify`] and [`Self::clamp`] of one quaternion, sharing the work.
+    pub fn classify_and_clamp(&self, q: [f64; 4]) -> (Classification, [f64; 4]) {
+        self.clamp_from(q, None)
+    }
+
+    /// [`Self::classify_and_clamp`] with the nearest-point search started at `seed` (the
+    /// boundary point an f32 device found): the same result, from an almost exact start.
+    pub fn clamp_from(&self, q: [f64; 4], seed: Option<Place>) -> (Classification, [f64; 4]) {
+        let Some(e) = self.evaluate(q, seed) else { return (Classification::INVALID, [f64::NAN; 4]) };
+        if e.classification.status == Status::Valid {
+            return (e.classification, q);
+        }
+        let target = self.target(&e);
+        (e.classification, self.settle(&target, F64_STEP, |out| (self.status_only(out) == Status::Valid).then_some(out)))
+    }
+
+    /// The clamp of `q` as f32 values (the input is usually the f32 values themselves): the
+    /// f64 clamp rounded to f32 and, where the rounding lands outside, moved inward by the least
+    /// step that makes the f32 values classify valid. A valid input comes back as its own f32
+    /// values; invalid input gives NaN. `seed` as in [`Self::clamp_from`].
+    pub fn clamp_f32(&self, q: [f64; 4], seed: Option<Place>) -> (Classification, [f32; 4]) {
+        let Some(e) = self.evaluate(q, seed) else { return (Classification::INVALID, [f32::NAN; 4]) };
+        let rounded = q.map(|c| c as f32);
+        if e.classification.status == Status::Valid && self.status_only(rounded.map(f64::from)) == Status::Valid {
+            return (e.classification, rounded);
+        }
+        let target = self.target(&e);
+        let out = self.settle(&target, F32_STEP, |out| {
+            let r = out.map(|c| c as f32);
+            (self.status_only(r.map(f64::from)) == Status::Valid).then_some(r)
+        });
+        (e.classification, out)
+    }
+
+    /// The clamp target of an invalid (or, for f32 output, rounded-invalid) evaluation.
+    fn target(&self, e: &Evaluation) -> Target {
+        let param = self.parametrization;
+        let (direction, swing, inward) = match e.swing {
+            Some(s) if !s.allowed => {
+                let b = s.nearest.point;
+                (b, param.swing_from_direction(b), Some(self.inward_at(&s.nearest, e.direction)))
+            }
+            _ => (e.direction, e.parts.swing, None),
+        };
+        Target { input: e.q, direction, swing, inward, twist: e.parts.twist }
+    }
+
+    /// The unit tangent at the boundary point `b` pointing into the region, for a limb `from`
+    /// outside it: the geodesic from `from` continued past `b` (along the boundary's normal at
+    /// a smooth point), or where `from` is too near to tell, the normal itself.
+    fn inward_at(&self, b: &BoundaryPoint, from: DVec3) -> DVec3 {
+        let p = b.point;
+        let onward = p * from.dot(p) - from;
+        if onward.length() > 1e-9 {
+            return onward.normalize();
+        }
+        let param = self.parametrization;
+        let Some(normal) = self.swing.tangent(param, b.place).and_then(|t| p.cross(t).try_normalize()) else {
+            return onward.try_normalize().unwrap_or(DVec3::ZERO);
+        };
+        let probe = (p + normal * 1e-7).normalize();
+        if self.swing.contains(param.swing_from_direction(probe), probe) { normal } else { -normal }
+    }
+
+    /// The target moved inward by `step` radians, in the input's hemisphere.
+    fn moved_inward(&self, t: &Target, step: f64) -> [f64; 4] {
+        let param = self.parametrization;
+        let (swing, direction) = match t.inward {
+            Some(v) if step > 0.0 => {
+                let d = (t.direction * step.cos() + v * step.sin()).normalize();
+                (param.swing_from_direction(d), d)
+            }
+            _ => (t.swing, t.direction),
+        };
+        let twist = match self.twist.range_at(direction) {
+            None => t.twist,
+            Some(r) if r.margin(t.twist) >= 0.0 => t.twist,
+            Some(r) => {
+                let bound = r.clamp(t.twist);
+                let room = 0.5 * (r.max - r.min);
+                let inward = if bound == r.min { step.min(room) } else { -step.min(room) };
+                wrap_angle(bound + inward)
+            }
+        };
+        let out = param.compose(SwingTwist { swing, twist });
+        let out = if out.dot(t.input) < 0.0 { -out } else { out };
+        out.to_array()
+    }
+
+    /// The first of the target, then the target moved inward by `first`, 2·`first`, 4·`first`,
+    /// … that `accept` takes.
+    fn settle<T>(&self, target: &Target, first: f64, accept: impl Fn([f64; 4]) -> Option<T>) -> T {
+        let mut step = 0.0;
+        loop {
+            let candidate = self.moved_inward(target, step);
+            if let Some(out) = accept(candidate) {
+                return out;
+            }
+            step = if step == 0.0 { first } else { 2.0 * step };
+            if step > LARGEST_STEP {
+                // Not expected: a target this far from valid would be a defect. Take the
+                // candidate as it is rather than loop.
+                let fallback = self.moved_inward(target, LARGEST_STEP);
+                return accept(fallback).unwrap_or_else(|| {
+                    accept(self.moved_inward(target, 0.0)).unwrap_or_else(|| panic!("clamp of {:?} found no valid result", target.input))
+                });
+            }
+        }
+    }
+}
