@@ -1,30 +1,43 @@
-// Stage: clamp a chunk of orientations to the nearest valid ones; the twin of Joint::clamp.
+// Stage: clamp a chunk of orientations to the nearest valid ones in f32 (the twin of the CPU
+// twin's clamp_one): the clamped quaternion, the input's status word, and where the limb's new
+// direction lies on the boundary, which the host polishes from (src/finish.rs).
 #import evaluate
 
-@group(0) @binding(3) var<storage, read> orientations: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read_write> clamped: array<vec4<f32>>;
+struct ClampRow {
+    q: vec4<f32>,
+    t: f32,
+    piece: u32,
+    word: u32,
+    unused: u32,
+}
 
-fn clamp_one(raw: vec4<f32>) -> vec4<f32> {
+@group(0) @binding(3) var<storage, read> orientations: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> clamped: array<ClampRow>;
+
+fn clamp_one(raw: vec4<f32>) -> ClampRow {
     let e = evaluate(raw);
-    if (e.status == STATUS_VALID) {
-        return raw;
-    }
     if (e.status == STATUS_INVALID) {
-        return vec4<f32>(not_a_number());
+        return ClampRow(vec4<f32>(not_a_number()), 0.0, 0u, STATUS_INVALID, 0u);
+    }
+    let word = e.status | select(0u, WORD_UNCERTAIN, uncertain(e)) | select(0u, WORD_SINGULAR, e.singular);
+    if (e.status == STATUS_VALID) {
+        return ClampRow(raw, 0.0, 0u, word, 0u);
     }
     let param = parametrization();
     var swing = e.parts.swing;
     var direction = e.direction;
-    if (e.swing_margin < -BOUNDARY_TOLERANCE) {
+    var moved = 0u;
+    if (!e.swing_ok) {
         direction = e.nearest;
         swing = swing_from_direction(direction, param);
+        moved = WORD_SWING_MOVED;
     }
     var twist = e.parts.twist;
     if (JOINT_TWIST != TWIST_UNLIMITED) {
         twist = twist_clamp(twist, twist_range_at(direction));
     }
     let out = compose(SwingTwist(swing, twist), param);
-    return select(out, -out, dot(out, e.q) < 0.0);
+    return ClampRow(select(out, -out, dot(out, e.q) < 0.0), e.t, e.piece, word | moved, 0u);
 }
 
 @compute @workgroup_size(64)

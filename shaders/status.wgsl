@@ -1,5 +1,5 @@
-// Stage: the status of each orientation of a chunk, without margins, and its singular flag:
-// status | singular << 8.
+// Stage: the status word of each orientation of a chunk (status, singular and uncertain bits),
+// without margins.
 #import evaluate
 
 @group(0) @binding(3) var<storage, read> orientations: array<vec4<f32>>;
@@ -11,12 +11,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if (i >= arrayLength(&orientations)) {
         return;
     }
-    let raw = orientations[i];
-    let status = evaluate_status(raw);
-    var singular = 0u;
-    if (status != STATUS_INVALID) {
-        let q = normalize(quat_prescale(raw));
-        singular = select(0u, 1u, singularity_distance(quat_rotate(q, vec3<f32>(0.0, 0.0, 1.0)), parametrization()) < SINGULAR_BAND);
-    }
-    statuses[i] = status | (singular << 8u);
+    statuses[i] = status_word(orientations[i]);
 }

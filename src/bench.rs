@@ -191,7 +191,7 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
         if quick { Budget { min_s: 0.2, max_rows: 1 << 20 } } else { Budget { min_s: 1.0, max_rows: 1 << 22 } };
     let gpu = Gpu::new(adapter);
     let qs = haar(budget.max_rows);
-    let qs32 = swingtwist::evaluator::to_f32(qs.clone());
+    let qs32 = swingtwist::evaluator::to_f32(&qs);
     let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     if !as_json {
         println!(

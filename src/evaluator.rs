@@ -1,12 +1,15 @@
 //! Where batches run (the GPU, the fast f32 CPU path, or the f64 reference, both on all CPU
 //! threads) and running them chunk by chunk from a reader to a sink.
 
-use crate::Result;
 use crate::cpu::CpuTwin;
-use crate::gpu::layout::ClassifyRow;
+use crate::finish::{self, Clamped, Precision};
+use crate::gpu::layout::{ClampRow, ClassifyRow, GradientRow};
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
+use crate::gradient::Gradients;
 use crate::io::OrientationReader;
 use crate::joint::{Classification, Joint};
+use crate::Result;
+use rayon::prelude::*;
 
 /// Which device to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,6 +61,14 @@ impl Evaluator {
         Evaluator { backend: Backend::Gpu(Box::new(gpu)), fallback: None, options }
     }
 
+    /// The GPU, when the batches run on one.
+    pub fn gpu(&self) -> Option<&Gpu> {
+        match &self.backend {
+            Backend::Gpu(gpu) => Some(gpu),
+            _ => None,
+        }
+    }
+
     /// Why `Device::Auto` fell back to the CPU, if it did.
     pub fn fallback_reason(&self) -> Option<&str> {
         self.fallback.as_deref()
@@ -96,17 +107,29 @@ impl Evaluator {
         reader: &mut OrientationReader,
         mut sink: impl FnMut(&[Classification]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run::<ClassifyOp>(joint, reader, |rows| sink(&rows))
+        self.run::<ClassifyOp>(joint, reader, Precision::F64, |rows| sink(&rows))
     }
 
-    /// Clamps every quaternion of `reader`, handing results to `sink` chunk by chunk.
+    /// Classifies every quaternion of `reader` with the margins' gradients.
+    pub fn classify_with_gradients(
+        &self,
+        joint: &Joint,
+        reader: &mut OrientationReader,
+        mut sink: impl FnMut(&[(Classification, Gradients)]) -> Result<()>,
+    ) -> Result<Timings> {
+        self.run::<GradientOp>(joint, reader, Precision::F64, |rows| sink(&rows))
+    }
+
+    /// Clamps every quaternion of `reader` to `precision`, handing each input's status and
+    /// clamped orientation to `sink` chunk by chunk.
     pub fn clamp(
         &self,
         joint: &Joint,
         reader: &mut OrientationReader,
-        mut sink: impl FnMut(&[[f64; 4]]) -> Result<()>,
+        precision: Precision,
+        mut sink: impl FnMut(&[Clamped]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run::<ClampOp>(joint, reader, |rows| sink(&rows))
+        self.run::<ClampOp>(joint, reader, precision, |rows| sink(&rows))
     }
 
     /// The status and singular flag of every quaternion of `reader`, no margins (NaN in the
@@ -117,23 +140,33 @@ impl Evaluator {
         reader: &mut OrientationReader,
         mut sink: impl FnMut(&[Classification]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run::<StatusOp>(joint, reader, |rows| sink(&rows))
+        self.run::<StatusOp>(joint, reader, Precision::F64, |rows| sink(&rows))
     }
 
     /// Classifies the quaternions of a slice.
     pub fn classify_slice(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<Classification>> {
-        self.run_slice::<ClassifyOp>(joint, qs)
+        self.run_slice::<ClassifyOp>(joint, qs, Precision::F64)
     }
 
-    /// Clamps the quaternions of a slice.
-    pub fn clamp_slice(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<[f64; 4]>> {
-        self.run_slice::<ClampOp>(joint, qs)
+    /// Classifies the quaternions of a slice with the margins' gradients.
+    pub fn gradients_slice(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<(Classification, Gradients)>> {
+        self.run_slice::<GradientOp>(joint, qs, Precision::F64)
     }
 
-    fn run_slice<O: Op>(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<O::Host>> {
+    /// Clamps the quaternions of a slice to `precision`.
+    pub fn clamp_slice(&self, joint: &Joint, qs: &[[f64; 4]], precision: Precision) -> Result<Vec<[f64; 4]>> {
+        Ok(self.run_slice::<ClampOp>(joint, qs, precision)?.into_iter().map(|(_, _, q)| q).collect())
+    }
+
+    /// The statuses (and singular flags) of the quaternions of a slice.
+    pub fn status_slice(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<Classification>> {
+        self.run_slice::<StatusOp>(joint, qs, Precision::F64)
+    }
+
+    fn run_slice<O: Op>(&self, joint: &Joint, qs: &[[f64; 4]], precision: Precision) -> Result<Vec<O::Host>> {
         let mut out = Vec::with_capacity(qs.len());
         let chunks = qs.chunks(self.chunk_rows()).map(|c| Ok(c.to_vec()));
-        self.run_chunks::<O>(joint, chunks, |rows| {
+        self.run_chunks::<O>(joint, chunks, precision, |rows| {
             out.extend(rows);
             Ok(())
         })?;
@@ -144,36 +177,55 @@ impl Evaluator {
         &self,
         joint: &Joint,
         reader: &mut OrientationReader,
+        precision: Precision,
         sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
         let rows = self.chunk_rows();
-        self.run_chunks::<O>(joint, std::iter::from_fn(|| reader.next_chunk(rows).transpose()), sink)
+        self.run_chunks::<O>(joint, std::iter::from_fn(|| reader.next_chunk(rows).transpose()), precision, sink)
     }
 
     fn run_chunks<O: Op>(
         &self,
         joint: &Joint,
         chunks: impl Iterator<Item = Result<Vec<[f64; 4]>>>,
+        precision: Precision,
         mut sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
+        let finish = |raw: &[[f64; 4]], rows: &[O::Device]| -> Vec<O::Host> {
+            raw.par_iter().zip(rows).with_min_len(256).map(|(q, row)| O::finish(joint, *q, row, precision)).collect()
+        };
         match &self.backend {
             Backend::Reference => {
                 for chunk in chunks {
-                    sink(O::on_reference(joint, &chunk?))?;
+                    let chunk = chunk?;
+                    sink(chunk.par_iter().with_min_len(256).map(|q| O::reference(joint, *q, precision)).collect())?;
                 }
                 Ok(Timings::default())
             }
             Backend::Twin => {
                 let twin = CpuTwin::new(joint);
                 for chunk in chunks {
-                    let out = O::on_twin(&twin, &to_f32(chunk?));
-                    sink(out.iter().map(O::to_host).collect::<Result<Vec<_>>>()?)?;
+                    let chunk = chunk?;
+                    let rows = O::on_twin(&twin, &to_f32(&chunk));
+                    sink(finish(&chunk, &rows))?;
                 }
                 Ok(Timings::default())
             }
             Backend::Gpu(gpu) => {
-                let sink = |out: &[O::Gpu]| sink(out.iter().map(O::to_host).collect::<Result<Vec<_>>>()?);
-                gpu.run(O::STAGE, joint, chunks.map(|c| c.map(to_f32)), sink, self.options)
+                // The f64 rows of the chunks in flight, in order, for finishing the device's.
+                let raw = std::cell::RefCell::new(std::collections::VecDeque::new());
+                let device_chunks = chunks.map(|c| {
+                    c.map(|chunk| {
+                        let device = to_f32(&chunk);
+                        raw.borrow_mut().extend(chunk);
+                        device
+                    })
+                });
+                let sink = |rows: &[O::Device]| {
+                    let taken: Vec<[f64; 4]> = raw.borrow_mut().drain(..rows.len()).collect();
+                    sink(finish(&taken, rows))
+                };
+                gpu.run(O::STAGE, joint, device_chunks, sink, self.options)
             }
         }
     }
@@ -232,31 +284,48 @@ impl Evaluator {
     }
 }
 
-/// An operation as every backend does it: the GPU stage and output element, the CPU twin's
-/// (the same element) and the reference's.
+/// An operation as every backend does it: the reference's, and the f32 devices' stage, row
+/// and host finishing (see [`crate::finish`]).
 trait Op {
     const STAGE: Stage;
-    type Gpu: bytemuck::Pod;
-    type Host;
-    fn on_reference(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Self::Host>;
-    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Gpu>;
-    fn to_host(out: &Self::Gpu) -> Result<Self::Host>;
+    type Device: bytemuck::Pod + Send + Sync;
+    type Host: Send;
+    fn reference(joint: &Joint, q: [f64; 4], precision: Precision) -> Self::Host;
+    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Device>;
+    fn finish(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Self::Host;
 }
 
 struct ClassifyOp;
 
 impl Op for ClassifyOp {
     const STAGE: Stage = Stage::Classify;
-    type Gpu = ClassifyRow;
+    type Device = ClassifyRow;
     type Host = Classification;
-    fn on_reference(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Classification> {
-        joint.classify_all(chunk)
+    fn reference(joint: &Joint, q: [f64; 4], _: Precision) -> Classification {
+        joint.classify(q)
     }
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<ClassifyRow> {
         twin.classify(chunk)
     }
-    fn to_host(out: &ClassifyRow) -> Result<Classification> {
-        out.to_classification()
+    fn finish(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Classification {
+        finish::classify(joint, q, row)
+    }
+}
+
+struct GradientOp;
+
+impl Op for GradientOp {
+    const STAGE: Stage = Stage::Gradient;
+    type Device = GradientRow;
+    type Host = (Classification, Gradients);
+    fn reference(joint: &Joint, q: [f64; 4], _: Precision) -> (Classification, Gradients) {
+        joint.classify_with_gradients(q)
+    }
+    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<GradientRow> {
+        twin.gradients(chunk)
+    }
+    fn finish(joint: &Joint, q: [f64; 4], row: &GradientRow, _: Precision) -> (Classification, Gradients) {
+        finish::gradient(joint, q, row)
     }
 }
 
@@ -264,16 +333,16 @@ struct ClampOp;
 
 impl Op for ClampOp {
     const STAGE: Stage = Stage::Clamp;
-    type Gpu = [f32; 4];
-    type Host = [f64; 4];
-    fn on_reference(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<[f64; 4]> {
-        joint.clamp_all(chunk)
+    type Device = ClampRow;
+    type Host = Clamped;
+    fn reference(joint: &Joint, q: [f64; 4], precision: Precision) -> Clamped {
+        finish::reference_clamp(joint, q, precision, None)
     }
-    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<[f32; 4]> {
+    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<ClampRow> {
         twin.clamp(chunk)
     }
-    fn to_host(out: &[f32; 4]) -> Result<[f64; 4]> {
-        Ok(out.map(f64::from))
+    fn finish(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
+        finish::clamp(joint, q, row, precision)
     }
 }
 
@@ -281,38 +350,44 @@ struct StatusOp;
 
 impl Op for StatusOp {
     const STAGE: Stage = Stage::Status;
-    type Gpu = u32;
+    type Device = u32;
     type Host = Classification;
-    fn on_reference(joint: &Joint, chunk: &[[f64; 4]]) -> Vec<Classification> {
-        use rayon::prelude::*;
-        chunk.par_iter().with_min_len(256).map(|&q| joint.status_classification(q)).collect()
+    fn reference(joint: &Joint, q: [f64; 4], _: Precision) -> Classification {
+        joint.status_classification(q)
     }
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<u32> {
         twin.status(chunk)
     }
-    fn to_host(out: &u32) -> Result<Classification> {
-        ClassifyRow { status: out & 0xff, singular: out >> 8, swing_margin: f32::NAN, twist_margin: f32::NAN }
-            .to_classification()
+    fn finish(joint: &Joint, q: [f64; 4], word: &u32, _: Precision) -> Classification {
+        finish::status_word(joint, q, *word)
     }
 }
 
-/// The f32 quaternions the GPU evaluates. A quaternion whose largest component lies outside
-/// [2^-60, 2^60] is normalized in f64 first, so that scales f32 cannot hold (float64 inputs of
-/// 1e300 or 1e-300, denormals that a GPU may flush to zero) keep their orientation; others are
-/// rounded as they are (the shader is scale-invariant), so f32-exact inputs reach it bit for
-/// bit. Zero, NaN and infinite quaternions pass unchanged and stay invalid.
-pub fn to_f32(chunk: Vec<[f64; 4]>) -> Vec<[f32; 4]> {
-    const SAFE: std::ops::RangeInclusive<f64> = 8.673617379884035e-19..=1.152921504606847e18;
-    chunk
-        .into_iter()
-        .map(|q| {
-            let largest = q.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
-            let q = if SAFE.contains(&largest) {
-                q
-            } else {
-                crate::swing_twist::normalize_quat(q).map_or(q, |u| u.to_array())
-            };
-            q.map(|c| c as f32)
-        })
-        .collect()
+/// The f32 quaternions the f32 devices evaluate: each scaled by the power of two that brings
+/// its largest component into [1, 2) (exact), then rounded to f32. So every finite nonzero f64
+/// quaternion keeps its orientation (f32 cannot hold 1e300 or 1e-300, and a GPU may flush its
+/// denormals), and one whose mantissas fit f32, at any scale, reaches the device exactly
+/// (rounding it would move the twist by about 6e-8/δ at δ rad from an euler-xy singularity).
+/// Zero, NaN and infinite quaternions pass unchanged and stay invalid.
+pub fn to_f32(chunk: &[[f64; 4]]) -> Vec<[f32; 4]> {
+    chunk.iter().map(|q| scaled_to_unit_exponent(*q).map(|c| c as f32)).collect()
+}
+
+/// q times 2^−e, 2^e ≤ its largest component < 2^(e+1); unchanged when zero or not finite.
+fn scaled_to_unit_exponent(q: [f64; 4]) -> [f64; 4] {
+    let largest = q.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+    if !(largest.is_finite() && largest > 0.0) {
+        return q;
+    }
+    // Subnormals first brought up (exactly) so that the exponent can be read off the bits.
+    let (q, largest) = if largest < f64::MIN_POSITIVE {
+        let up = 2f64.powi(600);
+        (q.map(|c| c * up), largest * up)
+    } else {
+        (q, largest)
+    };
+    let e = ((largest.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    // In two factors, each a normal power of two, whatever e.
+    let (first, second) = (-e / 2, -e - (-e / 2));
+    q.map(|c| c * 2f64.powi(first) * 2f64.powi(second))
 }

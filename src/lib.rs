@@ -53,6 +53,7 @@ mod clamp;
 pub mod cpu;
 pub mod error;
 pub mod evaluator;
+pub mod finish;
 #[doc(hidden)]
 pub mod fuzzing;
 pub mod gpu;

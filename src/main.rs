@@ -9,7 +9,8 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use swingtwist::evaluator::{Device, Evaluator};
-use swingtwist::io::{ClassificationWriter, OrientationReader, QuatWriter, SourceFormat, npy::Dtype};
+use swingtwist::finish::Precision;
+use swingtwist::io::{ArchiveContents, ClassificationWriter, OrientationReader, QuatWriter, SourceFormat, npy::Dtype};
 use swingtwist::limits::{SwingLimit, TwistLimit};
 use swingtwist::sampling::Sampler;
 use swingtwist::volume::VolumeCounts;
@@ -42,10 +43,14 @@ enum Command {
         /// The .npz to write.
         #[arg(long)]
         output: PathBuf,
-        /// Write only `status` and `singular`, skipping the margins (much faster for
-        /// ellipse and parameter-plane polygon limits, whose margins need a curve search).
-        #[arg(long)]
+        /// Write only `status` and `singular`, skipping the margins (faster: no nearest-point
+        /// search for ellipse and parameter-plane polygon limits).
+        #[arg(long, conflicts_with = "gradients")]
         status_only: bool,
+        /// Also write `swing_gradient` and `twist_gradient` (N, 3): each margin's derivative
+        /// with respect to a small rotation in the joint's local frame (q' = q ⊗ exp(δ/2)).
+        #[arg(long)]
+        gradients: bool,
     },
     /// Orientations per second for classify and clamp: the f64 reference on one thread and
     /// the GPU (upload, compute and readback apart).
@@ -241,7 +246,14 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Classify { batch, output, status_only } => classify(&batch, &output, status_only),
+        Command::Classify { batch, output, status_only, gradients } => {
+            let contents = match (status_only, gradients) {
+                (true, _) => ArchiveContents::StatusOnly,
+                (_, true) => ArchiveContents::Gradients,
+                _ => ArchiveContents::Margins,
+            };
+            classify(&batch, &output, contents)
+        }
         Command::Clamp { batch, output } => clamp(&batch, &output),
         Command::Bench { quick, json, adapter } => bench::run(quick, json, adapter.as_deref()),
         Command::Volume { joint, stream, shard, device } => volume(&joint, &stream, shard.as_deref(), &device),
@@ -291,10 +303,10 @@ struct Counts {
 }
 
 impl Counts {
-    fn add(&mut self, results: &[Classification]) {
-        for c in results {
-            self.statuses[c.status as usize] += 1;
-            self.singular += c.singular as usize;
+    fn add(&mut self, results: impl Iterator<Item = (Status, bool)>) {
+        for (status, singular) in results {
+            self.statuses[status as usize] += 1;
+            self.singular += singular as usize;
         }
     }
 
@@ -356,41 +368,30 @@ fn print_summary(mut summary: Value, joint: &Joint, evaluator: &Evaluator, start
     println!("{summary}");
 }
 
-/// Classifies the whole input (with margins, or status only), counting statuses, with `also`
-/// seeing each chunk.
-fn count_statuses(
-    evaluator: &Evaluator,
-    joint: &Joint,
-    input: &Path,
-    status_only: bool,
-    mut also: impl FnMut(&[Classification]) -> swingtwist::Result<()>,
-) -> Result<Counts> {
-    let mut reader = OrientationReader::open(input)?;
-    let mut progress = Progress::new("classify", reader.rows());
-    let mut counts = Counts::default();
-    let sink = |chunk: &[Classification]| {
-        counts.add(chunk);
-        progress.advance(chunk.len());
-        also(chunk)
-    };
-    if status_only {
-        evaluator.status(joint, &mut reader, sink)?;
-    } else {
-        evaluator.classify(joint, &mut reader, sink)?;
-    }
-    Ok(counts)
-}
-
-fn classify(batch: &BatchArgs, output: &Path, status_only: bool) -> Result<()> {
+fn classify(batch: &BatchArgs, output: &Path, contents: ArchiveContents) -> Result<()> {
     let started = Instant::now();
     if extension(output) != "npz" {
         bail!("--output {}: classify writes an .npz archive; give a path ending in .npz", output.display());
     }
     let joint = Joint::load(&batch.joint)?;
-    let rows = OrientationReader::open(&batch.input)?.rows();
+    let mut reader = OrientationReader::open(&batch.input)?;
     let evaluator = evaluator(&batch.device)?;
-    let mut writer = ClassificationWriter::create(output, rows, !status_only)?;
-    let counts = count_statuses(&evaluator, &joint, &batch.input, status_only, |chunk| writer.write(chunk))?;
+    let mut writer = ClassificationWriter::create(output, reader.rows(), contents)?;
+    let mut progress = Progress::new("classify", reader.rows());
+    let mut counts = Counts::default();
+    let mut take = |chunk: &[Classification], gradients: Option<&[swingtwist::Gradients]>| {
+        counts.add(chunk.iter().map(|c| (c.status, c.singular)));
+        progress.advance(chunk.len());
+        writer.write(chunk, gradients)
+    };
+    match contents {
+        ArchiveContents::StatusOnly => evaluator.status(&joint, &mut reader, |chunk| take(chunk, None))?,
+        ArchiveContents::Margins => evaluator.classify(&joint, &mut reader, |chunk| take(chunk, None))?,
+        ArchiveContents::Gradients => evaluator.classify_with_gradients(&joint, &mut reader, |rows| {
+            let (classes, gradients): (Vec<Classification>, Vec<swingtwist::Gradients>) = rows.iter().copied().unzip();
+            take(&classes, Some(&gradients))
+        })?,
+    };
     writer.commit()?;
     print_summary(counts.json(), &joint, &evaluator, started);
     Ok(())
@@ -405,17 +406,24 @@ fn clamp(batch: &BatchArgs, output: &Path) -> Result<()> {
     let joint = Joint::load(&batch.joint)?;
     let mut reader = OrientationReader::open(&batch.input)?;
     let evaluator = evaluator(&batch.device)?;
+    // float32 input gets float32 output, valid as float32 values; everything else float64.
+    let precision = match reader.format() {
+        SourceFormat::Npy(Dtype::F32) => Precision::F32,
+        _ => Precision::F64,
+    };
     let mut writer = match (ext.as_str(), reader.format()) {
         ("csv", _) => QuatWriter::csv(output)?,
         (_, SourceFormat::Npy(dtype)) => QuatWriter::npy(output, dtype, reader.rows())?,
         (_, SourceFormat::Csv) => QuatWriter::npy(output, Dtype::F64, reader.rows())?,
     };
-    // The summary counts the input's statuses: a status pass, then the clamp pass.
-    let counts = count_statuses(&evaluator, &joint, &batch.input, true, |_| Ok(()))?;
     let mut progress = Progress::new("clamp", reader.rows());
-    evaluator.clamp(&joint, &mut reader, |chunk| {
-        progress.advance(chunk.len());
-        writer.write(chunk)
+    let mut counts = Counts::default();
+    evaluator.clamp(&joint, &mut reader, precision, |rows| {
+        progress.advance(rows.len());
+        // The summary counts the input's statuses.
+        counts.add(rows.iter().map(|(status, singular, _)| (*status, *singular)));
+        let quats: Vec<[f64; 4]> = rows.iter().map(|(_, _, q)| *q).collect();
+        writer.write(&quats)
     })?;
     writer.commit()?;
     print_summary(counts.json(), &joint, &evaluator, started);
@@ -668,7 +676,7 @@ fn stress(joint: &str, samples: usize, seed: u64, json_out: bool, device: &Devic
     for family in families(&joint, samples, seed) {
         let started = Instant::now();
         let classified = evaluator.classify_slice(&joint, &family.quats)?;
-        let clamped = evaluator.clamp_slice(&joint, &family.quats)?;
+        let clamped = evaluator.clamp_slice(&joint, &family.quats, Precision::F64)?;
         let device_s = started.elapsed().as_secs_f64();
         let a = swingtwist::stress::compare(&joint, &family.quats, &classified, Some(&clamped));
         failures += a.failures;

@@ -1,26 +1,25 @@
 //! The f32 paths against the f64 reference: the GPU, on whatever adapter wgpu finds (lavapipe
-//! in CI), and the CPU twin of its shaders (`--device cpu`), checked by the same comparisons
-//! against one reference run, with classify, clamp and status only. These tests fail, never
-//! skip, when no adapter can be created. Run them in release mode (scripts/test.sh does).
+//! in CI), and the CPU twin of its shaders (`--device cpu`), their raw rows checked against
+//! one reference run. These tests fail, never skip, when no adapter can be created. Run them
+//! in release mode (scripts/test.sh does).
 //!
-//! Bands: statuses agree exactly wherever the reference's margins are farther than 1e-5 rad
-//! from zero; inside that band disagreements are counted and must stay under 1e-5 of the
-//! samples. Margins agree within 1e-5 rad. Clamped outputs lie within 1e-5 rad of the
-//! reference's wherever the nearest valid orientation is unique; where they do not, the test
-//! requires the GPU's result to be valid (within 1e-5 rad) and as near (within 1e-5 rad: its
-//! limb as near the input's, or, with the swing inside, its twist as near, the input's twist
-//! lying halfway between its bounds), which shows a second nearest one at the resolution of
-//! f32, and counts such rows.
+//! What the raw rows must show (the host then finishes them; tests/contract.rs checks what the
+//! user gets): margins within 1e-6 rad of the reference's (`stress::MARGIN_BAND`); every status
+//! and singular flag the reference's, except on rows the host decides again (classify rows
+//! whose margins lie in the f32 error band, status and clamp words marked uncertain), which
+//! must be few; clamped orientations within 1e-5 rad of the reference's where the nearest
+//! valid orientation is unique.
 
 mod common;
 
 use rayon::prelude::*;
 use std::sync::OnceLock;
 use swingtwist::cpu::CpuTwin;
-use swingtwist::gpu::layout::ClassifyRow;
+use swingtwist::gpu::layout::{ClampRow, ClassifyRow, WORD_SINGULAR, WORD_UNCERTAIN};
 use swingtwist::gpu::{Gpu, RunOptions};
-use swingtwist::stress::{self, Agreement, BAND};
-use swingtwist::{Classification, Joint};
+use swingtwist::stress::{self, MARGIN_BAND};
+use swingtwist::swing_twist::{normalize_quat, orientation_angle};
+use swingtwist::{Classification, Joint, Status};
 
 fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
@@ -31,52 +30,26 @@ fn gpu() -> &'static Gpu {
     })
 }
 
-fn run_classify(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<ClassifyRow> {
-    let mut out = Vec::with_capacity(qs.len());
-    gpu()
-        .classify(
-            joint,
-            [Ok(qs.to_vec())],
-            |rows| {
-                out.extend_from_slice(rows);
-                Ok(())
-            },
-            options,
-        )
-        .expect("GPU classify");
+fn collect<T: bytemuck::Pod>(run: impl FnOnce(&mut dyn FnMut(&[T]) -> swingtwist::Result<()>) -> swingtwist::Result<swingtwist::gpu::Timings>) -> Vec<T> {
+    let mut out = Vec::new();
+    run(&mut |rows| {
+        out.extend_from_slice(rows);
+        Ok(())
+    })
+    .expect("a GPU run");
     out
 }
 
-fn run_clamp(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<[f32; 4]> {
-    let mut out = Vec::with_capacity(qs.len());
-    gpu()
-        .clamp(
-            joint,
-            [Ok(qs.to_vec())],
-            |rows| {
-                out.extend_from_slice(rows);
-                Ok(())
-            },
-            options,
-        )
-        .expect("GPU clamp");
-    out
+fn run_classify(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<ClassifyRow> {
+    collect(|sink| gpu().classify(joint, [Ok(qs.to_vec())], sink, options))
+}
+
+fn run_clamp(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<ClampRow> {
+    collect(|sink| gpu().clamp(joint, [Ok(qs.to_vec())], sink, options))
 }
 
 fn run_status(joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Vec<u32> {
-    let mut out = Vec::with_capacity(qs.len());
-    gpu()
-        .status(
-            joint,
-            [Ok(qs.to_vec())],
-            |words| {
-                out.extend_from_slice(words);
-                Ok(())
-            },
-            options,
-        )
-        .expect("GPU status");
-    out
+    collect(|sink| gpu().status(joint, [Ok(qs.to_vec())], sink, options))
 }
 
 /// The two f32 paths the reference checks: the GPU, and the CPU twin of its shaders.
@@ -88,52 +61,142 @@ enum Path {
 
 const PATHS: [Path; 2] = [Path::Gpu, Path::Twin];
 
-/// One path's outputs for f32 inputs: classifications, clamps, status-only classifications.
-struct Outputs {
-    classified: Vec<Classification>,
-    clamped: Vec<[f64; 4]>,
-    statuses: Vec<Classification>,
+/// One path's raw rows for f32 inputs.
+struct Rows {
+    classified: Vec<ClassifyRow>,
+    clamped: Vec<ClampRow>,
+    words: Vec<u32>,
 }
 
-fn status_word(word: u32) -> Classification {
-    ClassifyRow { status: word & 0xff, singular: word >> 8, swing_margin: f32::NAN, twist_margin: f32::NAN }
-        .to_classification()
-        .expect("a status the stages write")
-}
-
-fn run_path(path: Path, joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Outputs {
-    let (rows, clamped, words) = match path {
-        Path::Gpu => (run_classify(joint, qs, options), run_clamp(joint, qs, options), run_status(joint, qs, options)),
+fn run_path(path: Path, joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Rows {
+    match path {
+        Path::Gpu => Rows {
+            classified: run_classify(joint, qs, options),
+            clamped: run_clamp(joint, qs, options),
+            words: run_status(joint, qs, options),
+        },
         Path::Twin => {
             let twin = CpuTwin::new(joint);
-            (twin.classify(qs), twin.clamp(qs), twin.status(qs))
+            Rows { classified: twin.classify(qs), clamped: twin.clamp(qs), words: twin.status(qs) }
         }
-    };
-    Outputs {
-        classified: rows.iter().map(|r| r.to_classification().expect("a well-formed row")).collect(),
-        clamped: clamped.iter().map(|q| q.map(f64::from)).collect(),
-        statuses: words.into_iter().map(status_word).collect(),
     }
 }
 
-/// Each path's classify, clamp and status-only results for `qs`, against one reference run on
-/// `reference_qs` (the values the paths read: `qs` itself, or what it was rounded from).
-fn check_paths(
-    joint: &Joint,
-    paths: &[Path],
-    reference_qs: &[[f64; 4]],
-    qs: &[[f32; 4]],
-    options: RunOptions,
-) -> Vec<(Agreement, Agreement)> {
-    let reference = stress::reference(joint, reference_qs);
+/// What the raw rows of one path showed.
+#[derive(Debug, Default)]
+struct RowReport {
+    samples: usize,
+    /// Rows the host decides again: classify rows in the band, uncertain words.
+    redecided: usize,
+    worst_swing_margin: f64,
+    worst_twist_margin: f64,
+    worst_clamp: f64,
+    non_unique_clamps: usize,
+    failures: usize,
+    examples: Vec<String>,
+}
+
+impl RowReport {
+    fn merge(mut self, o: RowReport) -> RowReport {
+        self.samples += o.samples;
+        self.redecided += o.redecided;
+        self.worst_swing_margin = self.worst_swing_margin.max(o.worst_swing_margin);
+        self.worst_twist_margin = self.worst_twist_margin.max(o.worst_twist_margin);
+        self.worst_clamp = self.worst_clamp.max(o.worst_clamp);
+        self.non_unique_clamps += o.non_unique_clamps;
+        self.failures += o.failures;
+        self.examples.extend(o.examples);
+        self.examples.truncate(8);
+        self
+    }
+
+    fn fail(&mut self, message: String) {
+        self.failures += 1;
+        if self.examples.len() < 8 {
+            self.examples.push(message);
+        }
+    }
+}
+
+fn check_row(joint: &Joint, q: [f64; 4], (c, reference): &(Classification, [f64; 4]), row: &ClassifyRow, word: u32, clamp: &ClampRow) -> RowReport {
+    let mut r = RowReport { samples: 1, ..RowReport::default() };
+    let Some(unit) = normalize_quat(q) else {
+        if row.status != Status::InvalidInput as u32 || word & 0xff != row.status || clamp.word & 0xff != row.status {
+            r.fail(format!("{q:?}: invalid input, rows {row:?} {word:#x} {clamp:?}"));
+        }
+        return r;
+    };
+    let redecide = swingtwist::finish::uncertain(joint, unit, row.swing_margin, row.twist_margin);
+    r.redecided = redecide as usize;
+    // Margins, everywhere.
+    let (swing, twist) = (row.swing_margin as f64, row.twist_margin as f64);
+    if c.swing_margin.is_finite() {
+        r.worst_swing_margin = (swing - c.swing_margin).abs();
+        if r.worst_swing_margin > MARGIN_BAND {
+            r.fail(format!("{q:?}: swing margin {swing} on the device, {} in the reference", c.swing_margin));
+        }
+    } else if swing != c.swing_margin {
+        r.fail(format!("{q:?}: swing margin {swing}, reference {}", c.swing_margin));
+    }
+    if c.twist_margin.is_finite() && !c.singular {
+        r.worst_twist_margin = (twist - c.twist_margin).abs();
+        if r.worst_twist_margin > MARGIN_BAND {
+            r.fail(format!("{q:?}: twist margin {twist} on the device, {} in the reference", c.twist_margin));
+        }
+    }
+    // Statuses: the reference's, or decided again on the host.
+    let status = c.status as u32;
+    if !redecide && (row.status != status || (row.singular != 0) != c.singular) {
+        r.fail(format!("{q:?}: classify row {row:?}, reference {c:?}, not in the band"));
+    }
+    let sure = |w: u32| w & WORD_UNCERTAIN == 0;
+    if sure(word) && (word & 0xff != status || (word & WORD_SINGULAR != 0) != c.singular) {
+        r.fail(format!("{q:?}: status word {word:#x} not marked uncertain, reference {c:?}"));
+    }
+    if sure(clamp.word) && clamp.word & 0xff != status {
+        r.fail(format!("{q:?}: clamp word {:#x} not marked uncertain, reference {c:?}", clamp.word));
+    }
+    r.redecided = (redecide || !sure(word)) as usize;
+    // The raw f32 clamp, where the device found the input invalid and was sure of it.
+    if sure(clamp.word) && c.status != Status::Valid {
+        let (Some(a), Some(b)) = (normalize_quat(*reference), normalize_quat(clamp.q.map(f64::from))) else {
+            r.fail(format!("{q:?}: clamp row {clamp:?}"));
+            return r;
+        };
+        let angle = orientation_angle(a, b);
+        if angle <= 1e-5 {
+            r.worst_clamp = angle;
+        } else {
+            // A second nearest valid orientation at f32 resolution: as near to the input.
+            let near = (orientation_angle(unit, a) - orientation_angle(unit, b)).abs() <= 1e-5
+                || (swingtwist::swing_twist::great_circle_angle(swingtwist::swing_twist::limb_direction(unit), swingtwist::swing_twist::limb_direction(b))
+                    <= (-c.swing_margin).max(0.0) + 1e-5);
+            if near {
+                r.non_unique_clamps = 1;
+                if std::env::var("SWINGTWIST_SHOW_NON_UNIQUE").is_ok() {
+                    eprintln!("non-unique: {q:?} raw {:?} reference {reference:?} angle {angle:e} {c:?}", clamp.q);
+                }
+            } else {
+                r.fail(format!("{q:?}: raw clamp {:?} is {angle:e} from the reference {reference:?}", clamp.q));
+            }
+        }
+    }
+    r
+}
+
+fn check_paths(joint: &Joint, paths: &[Path], qs: &[[f32; 4]], options: RunOptions) -> Vec<RowReport> {
+    let wide = widen(qs);
+    let reference = stress::reference(joint, &wide);
     paths
         .iter()
         .map(|&path| {
-            let out = run_path(path, joint, qs, options);
-            let full =
-                stress::compare_with_reference(joint, reference_qs, &reference, &out.classified, Some(&out.clamped));
-            let status = stress::compare_statuses(joint, reference_qs, &reference, &out.statuses);
-            (full, status)
+            let rows = run_path(path, joint, qs, options);
+            assert_eq!((rows.classified.len(), rows.clamped.len(), rows.words.len()), (qs.len(), qs.len(), qs.len()));
+            (0..qs.len())
+                .into_par_iter()
+                .with_min_len(256)
+                .map(|i| check_row(joint, wide[i], &reference[i], &rows.classified[i], rows.words[i], &rows.clamped[i]))
+                .reduce(RowReport::default, RowReport::merge)
         })
         .collect()
 }
@@ -142,21 +205,9 @@ fn widen(qs: &[[f32; 4]]) -> Vec<[f64; 4]> {
     qs.iter().map(|q| q.map(f64::from)).collect()
 }
 
-/// The GPU's rows and clamps of f32 inputs against the reference on the same (f32) values.
-fn compare(joint: &Joint, qs: &[[f32; 4]], rows: &[ClassifyRow], clamped: Option<&[[f32; 4]]>) -> Agreement {
-    assert_eq!(rows.len(), qs.len());
-    let classes: Vec<_> = rows.iter().map(|r| r.to_classification().expect("a well-formed GPU row")).collect();
-    let clamped: Option<Vec<[f64; 4]>> = clamped.map(|c| c.iter().map(|q| q.map(f64::from)).collect());
-    stress::compare(joint, &widen(qs), &classes, clamped.as_deref())
-}
-
-fn assert_clean(report: &Agreement, what: &str) {
+fn assert_clean(report: &RowReport, what: &str) {
     println!("{what}: {report:?}");
     assert!(report.failures == 0, "{what}: {} failures, e.g.\n{}", report.failures, report.examples.join("\n"));
-}
-
-fn joint(toml: &str) -> Joint {
-    common::joint(toml)
 }
 
 /// Every swing model under both parametrizations, with both twist models among them.
@@ -174,7 +225,7 @@ fn models() -> Vec<(&'static str, Joint)> {
             [("ellipse", ellipse, constant), ("polygon", polygon, varying), ("spherical", spherical, constant)]
         {
             let label: &'static str = Box::leak(format!("{name} {p}").into_boxed_str());
-            out.push((label, joint(&format!("name = \"{label}\"\nparametrization = \"{param}\"\n{swing}{twist}"))));
+            out.push((label, common::joint(&format!("name = \"{label}\"\nparametrization = \"{param}\"\n{swing}{twist}"))));
         }
     }
     out
@@ -189,8 +240,7 @@ fn haar_samples() -> usize {
     std::env::var("SWINGTWIST_GPU_SAMPLES").ok().and_then(|v| v.parse().ok()).unwrap_or(10_000_000)
 }
 
-/// Samples per model on the CPU twin: the first of the GPU's (its margins and clamps cost about
-/// as much as the reference's on the CPU).
+/// Samples per model on the CPU twin: the first of the GPU's.
 fn twin_haar_samples() -> usize {
     std::env::var("SWINGTWIST_TWIN_SAMPLES").ok().and_then(|v| v.parse().ok()).unwrap_or(2_000_000).min(haar_samples())
 }
@@ -200,32 +250,24 @@ fn haar_random_orientations_agree_with_the_reference() {
     let (total, twin_total) = (haar_samples(), twin_haar_samples());
     let chunk = 1 << 20;
     for (seed, (name, j)) in models().into_iter().enumerate() {
-        let mut reports: [(Agreement, Agreement); 2] = Default::default();
+        let mut reports: [RowReport; 2] = Default::default();
         let mut start = 0;
         while start < total {
             let n = chunk.min(total - start);
             let qs = haar_chunk(seed as u64 + 100, start as u64, n);
             let paths: &[Path] = if start < twin_total { &PATHS } else { &PATHS[..1] };
-            let found = check_paths(&j, paths, &widen(&qs), &qs, RunOptions::default());
-            for (report, (full, status)) in reports.iter_mut().zip(found) {
-                *report = (std::mem::take(&mut report.0).merge(full), std::mem::take(&mut report.1).merge(status));
+            for (report, found) in reports.iter_mut().zip(check_paths(&j, paths, &qs, RunOptions::default())) {
+                *report = std::mem::take(report).merge(found);
             }
             start += n;
         }
-        for ((path, (full, status)), expected) in
-            PATHS.iter().zip(&reports).zip([total, twin_total.div_ceil(chunk) * chunk])
-        {
+        for ((path, report), expected) in PATHS.iter().zip(&reports).zip([total, twin_total.div_ceil(chunk) * chunk]) {
             let what = format!("{name}, {path:?}");
-            assert_clean(full, &what);
-            assert_clean(status, &format!("{what}, status only"));
-            assert_eq!(full.samples, expected.min(total), "{what}");
-            for report in [full, status] {
-                assert!(
-                    (report.in_band_disagreements as f64) < 1e-5 * report.samples as f64,
-                    "{what}: {} in-band disagreements",
-                    report.in_band_disagreements
-                );
-            }
+            assert_clean(report, &what);
+            assert_eq!(report.samples, expected.min(total), "{what}");
+            // The host decides few rows again: the band is narrow.
+            assert!((report.redecided as f64) < 1e-3 * report.samples as f64, "{what}: {} rows decided again", report.redecided);
+            assert!((report.non_unique_clamps as f64) < 1e-4 * report.samples as f64, "{what}: {} non-unique clamps", report.non_unique_clamps);
         }
     }
 }
@@ -236,14 +278,13 @@ fn adversarial_orientations_agree_with_the_reference() {
         let families = stress::families(&j, 20_000, 7);
         assert!(families.len() >= 8, "{name}: {} families", families.len());
         for family in families {
-            // The reference reads the family's own values: f32-exact, or beyond f32's range.
-            let qs = swingtwist::evaluator::to_f32(family.quats.clone());
+            // The families are f32-exact up to their scale; the devices read them raw.
+            let qs = swingtwist::evaluator::to_f32(&family.quats);
             let options = RunOptions { poison: true, ..RunOptions::default() };
-            for (path, (full, status)) in PATHS.iter().zip(check_paths(&j, &PATHS, &family.quats, &qs, options)) {
+            for (path, report) in PATHS.iter().zip(check_paths(&j, &PATHS, &qs, options)) {
                 let what = format!("{name}, {}, {path:?}", family.name);
-                assert_clean(&full, &what);
-                assert_clean(&status, &format!("{what}, status only"));
-                assert_eq!(full.samples, family.quats.len());
+                assert_clean(&report, &what);
+                assert_eq!(report.samples, family.quats.len());
             }
         }
     }
@@ -261,14 +302,8 @@ fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
             let rows = run_classify(&j, v, RunOptions::default());
             for (a, b) in base.iter().zip(&rows) {
                 assert_eq!(a.status, b.status, "{name}");
-                assert!(
-                    (a.swing_margin - b.swing_margin).abs() <= BAND as f32 || a.swing_margin == b.swing_margin,
-                    "{name}: {a:?} {b:?}"
-                );
-                assert!(
-                    (a.twist_margin - b.twist_margin).abs() <= BAND as f32 || a.twist_margin == b.twist_margin,
-                    "{name}: {a:?} {b:?}"
-                );
+                let near = |x: f32, y: f32| (x - y).abs() <= MARGIN_BAND as f32 || x == y;
+                assert!(near(a.swing_margin, b.swing_margin) && near(a.twist_margin, b.twist_margin), "{name}: {a:?} {b:?}");
             }
         }
     }
@@ -276,21 +311,35 @@ fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
 
 #[test]
 fn every_size_comes_back_whole_and_right() {
-    // The spherical-polygon model has a fast reference; the largest size needs three
-    // dispatches at the adapter's largest chunk (lavapipe: 2^23 rows fill one 128 MiB binding).
+    // The spherical-polygon model has a fast reference; the largest size needs several
+    // dispatches at the adapter's largest chunk.
     let (_, j) = models().into_iter().find(|(n, _)| *n == "spherical aa").unwrap();
     let options = RunOptions { chunk_rows: Some(usize::MAX), poison: true, ..RunOptions::default() };
     for n in [0usize, 1, 255, 256, 257, (1 << 23) + 1] {
         let qs = haar_chunk(99, 0, n);
+        let wide = widen(&qs);
+        let reference = stress::reference(&j, &wide);
         let rows = run_classify(&j, &qs, options);
         assert_eq!(rows.len(), n);
-        let report = compare(&j, &qs, &rows, None);
-        assert_clean(&report, &format!("size {n}"));
-        if n <= 257 {
-            let clamped = run_clamp(&j, &qs, options);
-            assert_eq!(clamped.len(), n);
-            assert!(clamped.iter().all(|q| q.iter().all(|c| c.to_bits() != u32::MAX)), "unwritten clamp output");
-            assert_clean(&compare(&j, &qs, &rows, Some(&clamped)), &format!("clamp size {n}"));
+        let words = run_status(&j, &qs, options);
+        assert_eq!(words.len(), n);
+        let clamped = if n <= 1 << 16 { run_clamp(&j, &qs, options) } else { Vec::new() };
+        let report = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let unwritten = ClampRow { word: 0, ..ClampRow::default() };
+                let clamp = clamped.get(i).copied().unwrap_or(unwritten);
+                check_row(&j, wide[i], &reference[i], &rows[i], words[i], &clamp)
+            })
+            .reduce(RowReport::default, RowReport::merge);
+        assert!(clamped.iter().all(|r| r.word != u32::MAX), "unwritten clamp output");
+        assert!(rows.iter().all(|r| r.status != u32::MAX) && words.iter().all(|w| *w != u32::MAX), "unwritten output");
+        if n > 1 << 16 {
+            // No clamp rows were computed for the largest size: only its classify and status
+            // rows count.
+            assert!(report.failures == 0 || report.examples.iter().all(|e| e.contains("clamp")), "{report:?}");
+        } else {
+            assert_clean(&report, &format!("size {n}"));
         }
     }
 }

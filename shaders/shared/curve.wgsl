@@ -224,6 +224,19 @@ fn offer(s: ptr<function, Search>, piece: u32, t: f32, point: vec3<f32>) {
     }
 }
 
+// A root found in (lo, hi): it replaces the best point when nearer, and also when the best is
+// an end of the same interval and the root's chord is as small within rounding (f32 cannot
+// tell such a root from a sample beside it by its chord, but it is the better point).
+fn offer_root(s: ptr<function, Search>, piece: u32, root: Root, lo: f32, hi: f32) {
+    let e = (*s).d - root.point;
+    let chord = 0.5 * dot(e, e);
+    let best = (*s).best;
+    let beside = best.piece == piece && best.t >= lo && best.t <= hi;
+    if (chord < best.chord || (beside && chord <= best.chord * (1.0 + CURVE_TOLERANCE))) {
+        (*s).best = CurveHit(root.point, chord, piece, root.t, false);
+    }
+}
+
 fn offer_end(s: ptr<function, Search>, piece: u32, e: End) {
     if (e.chord < (*s).best.chord) {
         (*s).best = CurveHit(e.point, e.chord, piece, e.t, false);
@@ -236,12 +249,16 @@ fn decide(s: ptr<function, Search>, index: u32, piece: PieceRecord, a: End, b: E
     offer_end(s, index, a);
     offer_end(s, index, b);
     let h = b.t - a.t;
-    let floor = min(a.chord, b.chord) - bounds.x * h * h / 8.0;
-    if (floor >= (*s).best.chord * (1.0 - CURVE_TOLERANCE)) {
-        return true;
-    }
     let inside_a = select(a.slope, a.rate, a.rate != 0.0);
     let inside_b = select(-b.slope, b.rate, b.rate != 0.0);
+    // The value bound rules the interval out, unless the best point so far is an end and the
+    // chord shrinks from there into it.
+    let best = (*s).best.chord;
+    let leads_in = (a.chord <= best && inside_a > 0.0) || (b.chord <= best && inside_b < 0.0);
+    let floor = min(a.chord, b.chord) - bounds.x * h * h / 8.0;
+    if (floor >= best * (1.0 - CURVE_TOLERANCE) && !leads_in) {
+        return true;
+    }
     let falling = a.slope + bounds.y * h < 0.0 || b.slope + bounds.y * h < 0.0;
     let rising = a.slope - bounds.y * h > 0.0 || b.slope - bounds.y * h > 0.0;
     if (inside_a > 0.0 && inside_b < 0.0) {
@@ -249,7 +266,7 @@ fn decide(s: ptr<function, Search>, index: u32, piece: PieceRecord, a: End, b: E
             let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
             let root = curve_newton((*s).d, a.t, b.t, start, piece, true);
             (*s).work += 3u;
-            offer(s, index, root.t, root.point);
+            offer_root(s, index, root, a.t, b.t);
             return true;
         }
         return false;
@@ -266,7 +283,7 @@ fn sample_end(d: vec3<f32>, k: u32) -> End {
 }
 
 fn chord_to(d: vec3<f32>, k: u32) -> f32 {
-    let e = d - sample_point(k).xyz;
+    let e = d - curve_sample_point(k).xyz;
     return 0.5 * dot(e, e);
 }
 
@@ -356,7 +373,7 @@ fn sampled_nearest(d: vec3<f32>) -> CurveHit {
             }
         }
     }
-    let nearest = sample_point(best_sample);
+    let nearest = curve_sample_point(best_sample);
     var s = Search(d, CurveHit(nearest.xyz, best_chord, best_piece, nearest.w, false), 0u);
     // The interval F points into from the nearest sample, where the chord keeps shrinking.
     let p = piece_record(best_piece);
@@ -370,8 +387,10 @@ fn sampled_nearest(d: vec3<f32>) -> CurveHit {
     if (first_interval != 0xffffffffu) {
         let k = first_interval;
         let bounds = vec2<f32>(max_abs_dot(d, sample_box(k, 0u), sample_box(k, 1u)), max_abs_dot(d, sample_box(k, 2u), sample_box(k, 3u)));
-        if (!decide(&s, best_piece, p, sample_end(d, k), sample_end(d, k + 1u), bounds)) {
-            first_interval = 0xffffffffu;
+        let a = sample_end(d, k);
+        let b = sample_end(d, k + 1u);
+        if (!decide(&s, best_piece, p, a, b, bounds)) {
+            bisect(&s, best_piece, p, a, b, bounds);
         }
     }
     // Rounds of gathering and settling, so that no settling runs inside the scan (under a
@@ -444,6 +463,24 @@ fn nearest_on_curve(d: vec3<f32>) -> CurveHit {
 fn ellipse_contains(swing: vec2<f32>) -> bool {
     let u = swing / limits.swing.xy;
     return dot(u, u) <= 1.0;
+}
+
+// Distance in the parameter plane from p to the polygon's edges.
+fn polygon_distance(p: vec2<f32>) -> f32 {
+    let n = limits.kind.w;
+    var nearest = infinity_curve();
+    for (var i = 0u; i < n; i++) {
+        let a = polygon_vertex(i);
+        let b = polygon_vertex((i + 1u) % n);
+        let ab = b - a;
+        let t = clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+        nearest = min(nearest, distance(p, a + ab * t));
+    }
+    return nearest;
+}
+
+fn infinity_curve() -> f32 {
+    return bitcast<f32>(0x7f800000u);
 }
 
 // Even-odd rule.

@@ -1,4 +1,5 @@
-// Classification of one orientation; the twin of Joint::evaluate in src/joint.rs.
+// Classification of one orientation, and the status words the host finishes (see
+// src/finish.rs); the twin of src/cpu/evaluate.rs.
 #import quat
 #import swing_twist
 #import joint
@@ -6,24 +7,24 @@
 #import spherical_polygon
 #import twist
 
-const BOUNDARY_TOLERANCE: f32 = 1e-12;
-const SINGULAR_BAND: f32 = 1e-6;
-const STATUS_VALID: u32 = 0u;
-const STATUS_SWING_OUT: u32 = 1u;
-const STATUS_TWIST_OUT: u32 = 2u;
-const STATUS_BOTH_OUT: u32 = 3u;
-const STATUS_INVALID: u32 = 4u;
-
 struct Evaluation {
     status: u32,
+    swing_ok: bool,
     singular: bool,
     swing_margin: f32,
     twist_margin: f32,
-    // For clamp: the unit quaternion, its parts, limb direction, nearest swing boundary point.
+    // For clamp and gradients: the unit quaternion, its parts, limb direction, the nearest
+    // swing boundary point, where it lies (piece and parameter; a spherical polygon's feature
+    // in piece: edge i is 2i, vertex i is 2i + 1), whether it is a corner, and the limb's
+    // distance to a singular direction.
     q: vec4<f32>,
     parts: SwingTwist,
     direction: vec3<f32>,
     nearest: vec3<f32>,
+    piece: u32,
+    t: f32,
+    corner: bool,
+    singularity: f32,
 }
 
 fn infinity() -> f32 {
@@ -32,6 +33,20 @@ fn infinity() -> f32 {
 
 fn not_a_number() -> f32 {
     return bitcast<f32>(0x7fc00000u);
+}
+
+fn status_of(swing_ok: bool, twist_ok: bool) -> u32 {
+    return select(select(STATUS_BOTH_OUT, STATUS_SWING_OUT, twist_ok), select(STATUS_TWIST_OUT, STATUS_VALID, twist_ok), swing_ok);
+}
+
+// The error band of an f32 margin at `singularity` rad from a singular direction.
+fn uncertain_band(singularity: f32) -> f32 {
+    return UNCERTAIN_MARGIN + UNCERTAIN_ROUNDING / max(singularity, 1e-30);
+}
+
+// Whether the singular flag's test is within the f32 error of its threshold.
+fn singular_edge(singularity: f32) -> bool {
+    return abs(singularity - SINGULAR_BAND) < 0.25 * SINGULAR_BAND;
 }
 
 fn evaluate(raw: vec4<f32>) -> Evaluation {
@@ -50,33 +65,49 @@ fn evaluate(raw: vec4<f32>) -> Evaluation {
     e.direction = normalize(quat_rotate(e.q, vec3<f32>(0.0, 0.0, 1.0)));
     e.nearest = e.direction;
     e.swing_margin = infinity();
-    let shape = JOINT_SHAPE;
-    if (shape == SWING_ELLIPSE || shape == SWING_POLYGON) {
+    e.swing_ok = true;
+    if (JOINT_SHAPE == SWING_ELLIPSE || JOINT_SHAPE == SWING_POLYGON) {
         let found = nearest_on_curve(e.direction);
         e.nearest = found.point;
+        e.piece = found.piece;
+        e.t = found.t;
+        e.corner = found.corner;
         let distance = great_circle_angle(e.direction, found.point);
-        let inside = select(polygon_contains(e.parts.swing), ellipse_contains(e.parts.swing), shape == SWING_ELLIPSE);
+        var inside: bool;
+        if (JOINT_SHAPE == SWING_ELLIPSE) {
+            inside = ellipse_contains(e.parts.swing);
+        } else {
+            inside = polygon_contains(e.parts.swing);
+        }
         e.swing_margin = select(-distance, distance, inside);
-    } else if (shape == SWING_SPHERICAL_POLYGON) {
+        e.swing_ok = inside;
+    } else if (JOINT_SHAPE == SWING_SPHERICAL_POLYGON) {
         let found = spherical_polygon_nearest(e.direction);
         e.nearest = found.point;
+        e.piece = found.feature;
+        e.corner = found.feature % 2u == 1u;
         e.swing_margin = select(-found.distance, found.distance, found.inside);
+        e.swing_ok = found.inside;
     }
     e.twist_margin = infinity();
     if (JOINT_TWIST != TWIST_UNLIMITED) {
         e.twist_margin = twist_margin(e.parts.twist, twist_range_at(e.direction), infinity());
     }
-    let swing_ok = e.swing_margin >= -BOUNDARY_TOLERANCE;
-    let twist_ok = e.twist_margin >= -BOUNDARY_TOLERANCE;
-    e.status = select(select(STATUS_BOTH_OUT, STATUS_SWING_OUT, twist_ok), select(STATUS_TWIST_OUT, STATUS_VALID, twist_ok), swing_ok);
-    e.singular = singularity_distance(e.direction, param) < SINGULAR_BAND;
+    e.status = status_of(e.swing_ok, e.twist_margin >= 0.0);
+    e.singularity = singularity_distance(e.direction, param);
+    e.singular = e.singularity < SINGULAR_BAND;
     return e;
 }
 
-// The status alone, the twin of Joint::status_only: the swing by its shape's direct test, no
-// nearest-point search. It equals evaluate's status except within BOUNDARY_TOLERANCE outside
-// a parameter-plane boundary.
-fn evaluate_status(raw: vec4<f32>) -> u32 {
+// Whether the evaluation's status (or singular flag) is within the f32 error of flipping.
+fn uncertain(e: Evaluation) -> bool {
+    let band = uncertain_band(e.singularity);
+    return abs(e.swing_margin) < band || abs(e.twist_margin) < band || singular_edge(e.singularity);
+}
+
+// The status word: status, singular and uncertain bits, the swing by its shape's direct test
+// (no nearest-point search) and the uncertainty judged in the parameter plane.
+fn status_word(raw: vec4<f32>) -> u32 {
     if (!quat_is_usable(raw)) {
         return STATUS_INVALID;
     }
@@ -84,18 +115,32 @@ fn evaluate_status(raw: vec4<f32>) -> u32 {
     let param = parametrization();
     let parts = decompose(scaled, param);
     let direction = normalize(quat_rotate(normalize(scaled), vec3<f32>(0.0, 0.0, 1.0)));
+    let singularity = singularity_distance(direction, param);
+    let band = uncertain_band(singularity);
     var swing_ok = true;
-    let shape = JOINT_SHAPE;
-    if (shape == SWING_ELLIPSE) {
-        swing_ok = ellipse_contains(parts.swing);
-    } else if (shape == SWING_POLYGON) {
+    var unsure = singular_edge(singularity);
+    if (JOINT_SHAPE == SWING_ELLIPSE) {
+        let u = parts.swing / limits.swing.xy;
+        let e = dot(u, u);
+        swing_ok = e <= 1.0;
+        unsure = unsure || abs(e - 1.0) < 2.0 * band / min(limits.swing.x, limits.swing.y);
+    } else if (JOINT_SHAPE == SWING_POLYGON) {
         swing_ok = polygon_contains(parts.swing);
-    } else if (shape == SWING_SPHERICAL_POLYGON) {
-        swing_ok = spherical_polygon_nearest(direction).inside;
+        unsure = unsure || polygon_distance(parts.swing) < band;
+    } else if (JOINT_SHAPE == SWING_SPHERICAL_POLYGON) {
+        let found = spherical_polygon_nearest(direction);
+        swing_ok = found.inside;
+        unsure = unsure || found.distance < band;
     }
-    var twist_ok = true;
+    var margin = infinity();
     if (JOINT_TWIST != TWIST_UNLIMITED) {
-        twist_ok = twist_margin(parts.twist, twist_range_at(direction), infinity()) >= -BOUNDARY_TOLERANCE;
+        margin = twist_margin(parts.twist, twist_range_at(direction), infinity());
     }
-    return select(select(STATUS_BOTH_OUT, STATUS_SWING_OUT, twist_ok), select(STATUS_TWIST_OUT, STATUS_VALID, twist_ok), swing_ok);
+    unsure = unsure || abs(margin) < band;
+    return status_of(swing_ok, margin >= 0.0) | select(0u, WORD_SINGULAR, singularity < SINGULAR_BAND) | select(0u, WORD_UNCERTAIN, unsure);
+}
+
+// The status alone, for sampling (volumes, masks).
+fn evaluate_status(raw: vec4<f32>) -> u32 {
+    return status_word(raw) & 0xffu;
 }

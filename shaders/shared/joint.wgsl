@@ -79,7 +79,7 @@ fn sample_record(i: u32) -> SampleRecord {
 }
 
 // A sample's point b and parameter t (in w).
-fn sample_point(i: u32) -> vec4<f32> {
+fn curve_sample_point(i: u32) -> vec4<f32> {
     return swing_data[limits.offsets.z + SAMPLE_RECORDS * i];
 }
 

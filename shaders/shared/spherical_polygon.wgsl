@@ -3,10 +3,12 @@
 #import swing_twist
 #import joint
 
+// feature: edge i is 2i, vertex i is 2i + 1.
 struct SphericalNearest {
     distance: f32,
     point: vec3<f32>,
     inside: bool,
+    feature: u32,
 }
 
 fn on_arc(a: vec3<f32>, b: vec3<f32>, normal: vec3<f32>, p: vec3<f32>) -> bool {
@@ -58,5 +60,5 @@ fn spherical_polygon_nearest(d: vec3<f32>) -> SphericalNearest {
         let after = inside;
         inside = select(before || after, before && after, sphere_edge(index).w >= 0.0);
     }
-    return SphericalNearest(best_distance, best_point, inside);
+    return SphericalNearest(best_distance, best_point, inside, feature);
 }

@@ -266,7 +266,7 @@ impl Kernel<'_> {
         // The interval F points into from the nearest sample, where the chord keeps shrinking.
         let p = self.piece(best_piece);
         let forward = d.dot(nearest.b1) > 0.0;
-        let mut first_interval = if forward && best_sample + 1 < p.first + p.count {
+        let first_interval = if forward && best_sample + 1 < p.first + p.count {
             Some(best_sample)
         } else if !forward && best_sample > p.first {
             Some(best_sample - 1)
@@ -276,7 +276,7 @@ impl Kernel<'_> {
         if let Some(k) = first_interval {
             let (a, b, bounds) = self.interval_ends(d, k);
             if !self.decide(&mut search, best_piece, &p, a, b, bounds) {
-                first_interval = None;
+                self.bisect(&mut search, best_piece, &p, a, b, bounds);
             }
         }
         // Rounds of gathering and settling: a full list ends a round's gathering, and the next
@@ -370,12 +370,16 @@ impl Kernel<'_> {
         search.offer_end(index, &a);
         search.offer_end(index, &b);
         let h = b.t - a.t;
-        let floor = a.chord.min(b.chord) - m2 * h * h / 8.0;
-        if floor >= search.best.chord * (1.0 - TOLERANCE) {
-            return true;
-        }
         let inside_a = if a.rate != 0.0 { a.rate } else { a.slope };
         let inside_b = if b.rate != 0.0 { b.rate } else { -b.slope };
+        // The value bound rules the interval out, unless the best point so far is an end and
+        // the chord shrinks from there into it.
+        let best = search.best.chord;
+        let leads_in = (a.chord <= best && inside_a > 0.0) || (b.chord <= best && inside_b < 0.0);
+        let floor = a.chord.min(b.chord) - m2 * h * h / 8.0;
+        if floor >= best * (1.0 - TOLERANCE) && !leads_in {
+            return true;
+        }
         let falling = a.slope + m3 * h < 0.0 || b.slope + m3 * h < 0.0;
         let rising = a.slope - m3 * h > 0.0 || b.slope - m3 * h > 0.0;
         if inside_a > 0.0 && inside_b < 0.0 {
@@ -383,7 +387,7 @@ impl Kernel<'_> {
                 let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
                 let (t, point) = self.newton(search.d, a.t, b.t, start, Some(piece));
                 search.work += 3;
-                search.offer(index, t, point);
+                search.offer_root(index, t, point, a.t, b.t);
                 return true;
             }
             return false;
@@ -410,6 +414,18 @@ impl Search {
         }
     }
 
+    /// A root found in (lo, hi): the interval's minimum, which replaces the best point when
+    /// nearer, and also when the best is an end of the same interval and the root's chord is
+    /// as small within rounding (f32 cannot tell such a root from a sample beside it by its
+    /// chord, but it is the better point).
+    fn offer_root(&mut self, piece: u32, t: f32, point: Vec3, lo: f32, hi: f32) {
+        let chord = 0.5 * (self.d - point).length_squared();
+        let beside = self.best.piece == piece && self.best.t >= lo && self.best.t <= hi;
+        if chord < self.best.chord || (beside && chord <= self.best.chord * (1.0 + TOLERANCE)) {
+            self.best = CurveHit { point, chord, piece, t, corner: false };
+        }
+    }
+
     fn offer_end(&mut self, piece: u32, e: &End) {
         if e.chord < self.best.chord {
             self.best = CurveHit { point: e.point, chord: e.chord, piece, t: e.t, corner: false };
@@ -422,6 +438,19 @@ impl Kernel<'_> {
     pub fn ellipse_contains(&self, swing: Vec2) -> bool {
         let u = swing / self.ellipse_radii();
         u.dot(u) <= 1.0
+    }
+
+    /// Distance in the parameter plane from p to the polygon's edges.
+    pub fn polygon_distance(&self, p: Vec2) -> f32 {
+        let n = self.limits.kind[3];
+        let mut nearest = f32::INFINITY;
+        for i in 0..n {
+            let (a, b) = (self.polygon_vertex(i), self.polygon_vertex((i + 1) % n));
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.dot(ab)).clamp(0.0, 1.0);
+            nearest = nearest.min(p.distance(a + ab * t));
+        }
+        nearest
     }
 
     /// Even-odd rule.

@@ -1,4 +1,7 @@
-//! Twin of shaders/shared/evaluate.wgsl and of the classify, clamp and status stages.
+//! Twin of shaders/shared/evaluate.wgsl and of the classify, clamp, status and gradient
+//! stages: each row with what the host needs to finish it (see `evaluator`): the status word's
+//! uncertain bit where the f32 arithmetic cannot vouch for the status, and a clamp's boundary
+//! point as a seed for the host's f64 polish.
 
 use super::joint::{Kernel, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON, TWIST_CONSTANT, TWIST_UNLIMITED};
 use super::quat::{quat_is_usable, quat_prescale, quat_rotate};
@@ -6,26 +9,36 @@ use super::swing_twist::{
     SwingTwist, compose, decompose, great_circle_angle, singularity_distance, swing_from_direction,
 };
 use super::twist::{TwistRange, twist_clamp, twist_margin};
-use crate::gpu::layout::ClassifyRow;
-use glam::{Vec3, Vec4};
+use crate::gpu::layout::{
+    ClampRow, ClassifyRow, GradientRow, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT,
+    STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_CORNER, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+};
+use glam::{Vec2, Vec3, Vec4};
 
-const BOUNDARY_TOLERANCE: f32 = 1e-12;
-const SINGULAR_BAND: f32 = 1e-6;
-pub const STATUS_VALID: u32 = 0;
-const STATUS_SWING_OUT: u32 = 1;
-const STATUS_TWIST_OUT: u32 = 2;
-const STATUS_BOTH_OUT: u32 = 3;
-const STATUS_INVALID: u32 = 4;
+const SINGULAR_BAND: f32 = crate::SINGULAR_BAND as f32;
 
-struct Evaluation {
-    status: u32,
-    singular: bool,
-    swing_margin: f32,
-    twist_margin: f32,
-    q: Vec4,
-    parts: SwingTwist,
-    direction: Vec3,
-    nearest: Vec3,
+/// Where on the boundary the nearest point lies: the piece and its parameter (curves), or the
+/// feature (spherical polygons: edge i is 2i, vertex i is 2i + 1); at a corner.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Place {
+    pub piece: u32,
+    pub t: f32,
+    pub corner: bool,
+}
+
+pub struct Evaluation {
+    pub status: u32,
+    pub swing_ok: bool,
+    pub singular: bool,
+    pub swing_margin: f32,
+    pub twist_margin: f32,
+    pub q: Vec4,
+    pub parts: SwingTwist,
+    pub direction: Vec3,
+    pub nearest: Vec3,
+    pub place: Place,
+    /// The limb's distance to a singular direction.
+    pub singularity: f32,
 }
 
 #[inline]
@@ -38,8 +51,20 @@ fn status_of(swing_ok: bool, twist_ok: bool) -> u32 {
     }
 }
 
+/// The error band of a margin at `singularity` rad from a singular direction.
+#[inline]
+pub fn uncertain_band(singularity: f32) -> f32 {
+    UNCERTAIN_MARGIN as f32 + UNCERTAIN_ROUNDING as f32 / singularity.max(1e-30)
+}
+
+/// Whether the singular flag's test is within the f32 error of its threshold.
+#[inline]
+fn singular_edge(singularity: f32) -> bool {
+    (singularity - SINGULAR_BAND).abs() < 0.25 * SINGULAR_BAND
+}
+
 impl Kernel<'_> {
-    fn evaluate(&self, raw: Vec4) -> Option<Evaluation> {
+    pub fn evaluate(&self, raw: Vec4) -> Option<Evaluation> {
         if !quat_is_usable(raw) {
             return None;
         }
@@ -48,11 +73,12 @@ impl Kernel<'_> {
         let q = scaled.normalize();
         let parts = decompose(scaled, param);
         let direction = quat_rotate(q, Vec3::Z).normalize();
-        let (mut nearest, mut swing_margin) = (direction, f32::INFINITY);
+        let (mut nearest, mut swing_margin, mut place, mut swing_ok) = (direction, f32::INFINITY, Place::default(), true);
         let shape = self.limits.kind[1];
         if shape == SWING_ELLIPSE || shape == SWING_POLYGON {
             let found = self.nearest_on_curve(direction);
             nearest = found.point;
+            place = Place { piece: found.piece, t: found.t, corner: found.corner };
             let distance = great_circle_angle(direction, found.point);
             let inside = if shape == SWING_ELLIPSE {
                 self.ellipse_contains(parts.swing)
@@ -60,27 +86,39 @@ impl Kernel<'_> {
                 self.polygon_contains(parts.swing)
             };
             swing_margin = if inside { distance } else { -distance };
+            swing_ok = inside;
         } else if shape == SWING_SPHERICAL_POLYGON {
             let found = self.spherical_polygon_nearest(direction);
             nearest = found.point;
+            place = Place { piece: found.feature, t: 0.0, corner: found.feature % 2 == 1 };
             swing_margin = if found.inside { found.distance } else { -found.distance };
+            swing_ok = found.inside;
         }
         let mut twist_margin_here = f32::INFINITY;
         if self.limits.kind[2] != TWIST_UNLIMITED {
             twist_margin_here = twist_margin(parts.twist, self.twist_range_at(direction), f32::INFINITY);
         }
-        let status = status_of(swing_margin >= -BOUNDARY_TOLERANCE, twist_margin_here >= -BOUNDARY_TOLERANCE);
-        let singular = singularity_distance(direction, param) < SINGULAR_BAND;
+        let status = status_of(swing_ok, twist_margin_here >= 0.0);
+        let singularity = singularity_distance(direction, param);
         Some(Evaluation {
             status,
-            singular,
+            swing_ok,
+            singular: singularity < SINGULAR_BAND,
             swing_margin,
             twist_margin: twist_margin_here,
             q,
             parts,
             direction,
             nearest,
+            place,
+            singularity,
         })
+    }
+
+    /// Whether the row's status (or singular flag) is within the f32 error of flipping.
+    fn uncertain(e: &Evaluation) -> bool {
+        let band = uncertain_band(e.singularity);
+        e.swing_margin.abs() < band || e.twist_margin.abs() < band || singular_edge(e.singularity)
     }
 
     /// The classify stage's row.
@@ -96,58 +134,88 @@ impl Kernel<'_> {
         }
     }
 
-    /// The clamp stage's output.
-    pub fn clamp_one(&self, raw: Vec4) -> Vec4 {
-        let Some(e) = self.evaluate(raw) else { return Vec4::NAN };
+    /// The clamp stage's row.
+    pub fn clamp_one(&self, raw: Vec4) -> ClampRow {
+        let Some(e) = self.evaluate(raw) else {
+            return ClampRow { q: [f32::NAN; 4], word: STATUS_INVALID, ..ClampRow::default() };
+        };
+        let word = e.status | if Self::uncertain(&e) { WORD_UNCERTAIN } else { 0 } | if e.singular { WORD_SINGULAR } else { 0 };
         if e.status == STATUS_VALID {
-            return raw;
+            return ClampRow { q: raw.to_array(), word, ..ClampRow::default() };
         }
         let param = self.parametrization();
-        let (mut swing, mut direction) = (e.parts.swing, e.direction);
-        if e.swing_margin < -BOUNDARY_TOLERANCE {
+        let (mut swing, mut direction, mut moved) = (e.parts.swing, e.direction, 0);
+        if !e.swing_ok {
             direction = e.nearest;
             swing = swing_from_direction(direction, param);
+            moved = WORD_SWING_MOVED;
         }
         let mut twist = e.parts.twist;
         if self.limits.kind[2] != TWIST_UNLIMITED {
             twist = twist_clamp(twist, self.twist_range_at(direction));
         }
         let out = compose(SwingTwist { swing, twist }, param);
-        if out.dot(e.q) < 0.0 { -out } else { out }
+        let out = if out.dot(e.q) < 0.0 { -out } else { out };
+        ClampRow { q: out.to_array(), t: e.place.t, piece: e.place.piece, word: word | moved, unused: 0 }
     }
 
-    /// The status alone: the swing by its shape's direct test.
+    /// The status alone, for sampling (volumes, masks): the swing by its shape's direct test.
     #[inline]
     pub fn evaluate_status(&self, raw: Vec4) -> u32 {
+        self.status_word(raw) & 0xff
+    }
+
+    /// The status stage's word: status, singular and uncertain bits, the swing by its shape's
+    /// direct test (no nearest-point search) and the uncertainty judged in the parameter plane.
+    pub fn status_word(&self, raw: Vec4) -> u32 {
         if !quat_is_usable(raw) {
             return STATUS_INVALID;
         }
         let scaled = quat_prescale(raw);
         let param = self.parametrization();
         let parts = decompose(scaled, param);
-        let direction = || quat_rotate(scaled.normalize(), Vec3::Z).normalize();
-        let swing_ok = match self.limits.kind[1] {
-            SWING_ELLIPSE => self.ellipse_contains(parts.swing),
-            SWING_POLYGON => self.polygon_contains(parts.swing),
-            SWING_SPHERICAL_POLYGON => self.spherical_polygon_nearest(direction()).inside,
-            _ => true,
+        let direction = quat_rotate(scaled.normalize(), Vec3::Z).normalize();
+        let singularity = singularity_distance(direction, param);
+        let band = uncertain_band(singularity);
+        let (swing_ok, swing_unsure) = match self.limits.kind[1] {
+            SWING_ELLIPSE => {
+                let u = parts.swing / Vec2::new(self.limits.swing[0], self.limits.swing[1]);
+                let smaller = self.limits.swing[0].min(self.limits.swing[1]);
+                let e = u.dot(u);
+                (e <= 1.0, (e - 1.0).abs() < 2.0 * band / smaller)
+            }
+            SWING_POLYGON => (self.polygon_contains(parts.swing), self.polygon_distance(parts.swing) < band),
+            SWING_SPHERICAL_POLYGON => {
+                let found = self.spherical_polygon_nearest(direction);
+                (found.inside, found.distance < band)
+            }
+            _ => (true, false),
         };
-        let range = match self.limits.kind[2] {
+        let twist = match self.limits.kind[2] {
             TWIST_UNLIMITED => None,
             TWIST_CONSTANT => Some(TwistRange { min: self.limits.twist[0], max: self.limits.twist[1] }),
-            _ => Some(self.twist_range_at(direction())),
+            _ => Some(self.twist_range_at(direction)),
         };
-        let twist_ok = range.is_none_or(|r| twist_margin(parts.twist, r, f32::INFINITY) >= -BOUNDARY_TOLERANCE);
-        status_of(swing_ok, twist_ok)
+        let margin = twist.map_or(f32::INFINITY, |r| twist_margin(parts.twist, r, f32::INFINITY));
+        let unsure = swing_unsure || margin.abs() < band || singular_edge(singularity);
+        status_of(swing_ok, margin >= 0.0)
+            | if singularity < SINGULAR_BAND { WORD_SINGULAR } else { 0 }
+            | if unsure { WORD_UNCERTAIN } else { 0 }
     }
 
-    /// The status stage's word: status | singular << 8.
-    pub fn status_one(&self, raw: Vec4) -> u32 {
-        let status = self.evaluate_status(raw);
-        if status == STATUS_INVALID {
-            return status;
+    /// The gradient stage's row (the reference's `gradient` module in f32).
+    pub fn gradient_one(&self, raw: Vec4) -> GradientRow {
+        let Some(e) = self.evaluate(raw) else {
+            let nan = [f32::NAN; 4];
+            return GradientRow { word: STATUS_INVALID, unused: 0, swing_margin: f32::NAN, twist_margin: f32::NAN, swing_gradient: nan, twist_gradient: nan };
+        };
+        GradientRow {
+            word: e.status | if e.singular { WORD_SINGULAR } else { 0 } | if e.place.corner { WORD_CORNER } else { 0 },
+            unused: 0,
+            swing_margin: e.swing_margin,
+            twist_margin: e.twist_margin,
+            swing_gradient: self.swing_gradient(&e).extend(0.0).to_array(),
+            twist_gradient: self.twist_gradient(&e).extend(0.0).to_array(),
         }
-        let d = quat_rotate(quat_prescale(raw).normalize(), Vec3::Z);
-        status | ((singularity_distance(d, self.parametrization()) < SINGULAR_BAND) as u32) << 8
     }
 }

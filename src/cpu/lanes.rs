@@ -8,6 +8,7 @@
 use super::joint::{Kernel, SWING_ELLIPSE, SWING_UNLIMITED, TWIST_CONSTANT, TWIST_UNLIMITED};
 use super::math::{ATAN_PI, atan_unit};
 use super::swing_twist::{AXIS_ANGLE, HALF_PI, PI, TAU};
+use crate::gpu::layout::{UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_UNCERTAIN};
 
 /// Orientations per group.
 pub const LANES: usize = 8;
@@ -24,6 +25,7 @@ pub struct LaneLimits {
     inverse_radii2: [f32; 2],
     /// Smaller radius (axis-angle: decides the directions where the swing axis is undefined).
     min_radius: f32,
+    swing_limited: bool,
     twist: Option<[f32; 2]>,
 }
 
@@ -46,6 +48,7 @@ impl LaneLimits {
             axis_angle: kernel.parametrization() == AXIS_ANGLE,
             inverse_radii2: if swing_limited { [1.0 / (r1 * r1), 1.0 / (r2 * r2)] } else { [0.0; 2] },
             min_radius: if swing_limited { r1.min(r2) } else { f32::INFINITY },
+            swing_limited,
             twist,
         })
     }
@@ -80,13 +83,21 @@ pub fn group_fits(qs: &[[f32; 4]; LANES]) -> bool {
     })
 }
 
-/// The status words (`status | singular << 8`) of a group that [`group_fits`].
+/// The status words (status | `WORD_SINGULAR` | `WORD_UNCERTAIN`) of a group that
+/// [`group_fits`]: the uncertain bit where the ellipse function or the twist lies within the
+/// f32 error band of its bound, or the limb near the singular band's edge (the scalar
+/// `status_word`'s tests, on the quantities the lanes have).
 #[inline]
 pub fn status_group(limits: &LaneLimits, qs: &[[f32; 4]; LANES], out: &mut [u32; LANES]) {
     let [k1, k2] = limits.inverse_radii2;
+    let (margin, rounding) = (UNCERTAIN_MARGIN as f32, UNCERTAIN_ROUNDING as f32);
+    let singular_band = crate::SINGULAR_BAND as f32;
     for l in 0..LANES {
         let [x, y, z, w] = qs[l];
-        let (swing_ok, tau, singular) = if limits.axis_angle {
+        // Each branch gives the swing verdict, the twist, tan(δ/2) for δ the limb's distance to
+        // a singular direction, and the ellipse function's distance from 1 relative to its
+        // scale (e − 1 as a fraction of the right side).
+        let (swing_ok, tau, tan_half, ellipse_excess) = if limits.axis_angle {
             // θ = 2·atan2(|(x, y)|, |(z, w)|); with C + iS = (x + iy)(w + iz)·e^{0}, the swing
             // s = θ·(C, S)/|C + iS|, so the ellipse test θ²(C²/r1² + S²/r2²) ≤ C² + S².
             let (sin2, cos2) = (x * x + y * y, z * z + w * w);
@@ -98,10 +109,11 @@ pub fn status_group(limits: &LaneLimits, qs: &[[f32; 4]; LANES], out: &mut [u32;
             let (c, s) = (x * w - y * z, y * w + x * z);
             let (c2, s2) = (c * c, s * s);
             let norm2 = c2 + s2;
-            let inside = theta * theta * (c2 * k1 + s2 * k2) <= norm2 && (norm2 > 0.0 || theta <= limits.min_radius);
-            let singular = cos_half < SINGULAR_TAN * sin_half;
+            let lhs = theta * theta * (c2 * k1 + s2 * k2);
+            let inside = lhs <= norm2 && (norm2 > 0.0 || theta <= limits.min_radius);
             let tau = if at_singularity { 2.0 * atan2_lane(-y, x) } else { 2.0 * atan2_lane(z, w) };
-            (inside, wrap(tau), singular)
+            let excess = if norm2 > 0.0 { (lhs - norm2).abs() / norm2 } else { f32::INFINITY };
+            (inside, wrap(tau), cos_half / sin_half, excess)
         } else {
             // Bernardes–Viollet, as decompose: β + π/2 = 2·atan2(|(c, d)|, |(a, b)|).
             let (a, b, c, d) = (w - y, z - x, y + w, -(x + z));
@@ -112,14 +124,22 @@ pub fn status_group(limits: &LaneLimits, qs: &[[f32; 4]; LANES], out: &mut [u32;
             let at_singularity = ab.min(cd) < 5e-15 * ab.max(cd);
             let alpha = if at_singularity { 0.0 } else { wrap(-(plus + minus)) };
             let twist = if at_singularity { if cd < ab { 2.0 * plus } else { -2.0 * minus } } else { plus - minus };
-            let inside = alpha * alpha * k1 + beta * beta * k2 <= 1.0;
-            (inside, wrap(twist), ab.min(cd) < SINGULAR_TAN * ab.max(cd))
+            let e = alpha * alpha * k1 + beta * beta * k2;
+            (e <= 1.0, wrap(twist), ab.min(cd) / ab.max(cd), (e - 1.0).abs())
         };
-        let twist_ok = match limits.twist {
-            Some([lo, hi]) => tau >= lo && tau <= hi,
-            None => true,
+        // δ ≥ sin δ = 2 tan(δ/2)/(1 + tan²(δ/2)): a lower bound, so the band only widens.
+        let singularity = 2.0 * tan_half / (1.0 + tan_half * tan_half);
+        let band = margin + rounding / singularity.max(1e-30);
+        let swing_unsure = limits.swing_limited && ellipse_excess < 2.0 * band / limits.min_radius;
+        let (twist_ok, twist_unsure) = match limits.twist {
+            Some([lo, hi]) => (tau >= lo && tau <= hi, wrap(tau - lo).abs() < band || wrap(tau - hi).abs() < band),
+            None => (true, false),
         };
+        let singular = tan_half < SINGULAR_TAN;
+        let edge = (2.0 * tan_half - singular_band).abs() < 0.25 * singular_band;
         let status = (!swing_ok) as u32 | ((!twist_ok) as u32) << 1;
-        out[l] = status | (singular as u32) << 8;
+        out[l] = status
+            | if singular { WORD_SINGULAR } else { 0 }
+            | if swing_unsure || twist_unsure || edge { WORD_UNCERTAIN } else { 0 };
     }
 }

@@ -8,6 +8,7 @@
 
 mod curve;
 mod evaluate;
+mod gradient;
 mod joint;
 mod lanes;
 mod math;
@@ -18,7 +19,7 @@ mod swing_twist;
 mod twist;
 
 use crate::gpu::Tallies;
-use crate::gpu::layout::{ClassifyRow, JointData};
+use crate::gpu::layout::{ClampRow, ClassifyRow, GradientRow, JointData, STATUS_VALID};
 use crate::sampling::Sampler;
 use crate::volume::Comparison;
 use glam::Vec4;
@@ -61,15 +62,20 @@ impl CpuTwin {
     }
 
     /// The clamp stage.
-    pub fn clamp(&self, qs: &[[f32; 4]]) -> Vec<[f32; 4]> {
-        self.map(qs, |k, q| k.clamp_one(q).to_array())
+    pub fn clamp(&self, qs: &[[f32; 4]]) -> Vec<ClampRow> {
+        self.map(qs, |k, q| k.clamp_one(q))
     }
 
-    /// The status stage: `status | singular << 8` per orientation; eight at a time where the
-    /// model and the group allow (see `lanes`).
+    /// The gradient stage.
+    pub fn gradients(&self, qs: &[[f32; 4]]) -> Vec<GradientRow> {
+        self.map(qs, |k, q| k.gradient_one(q))
+    }
+
+    /// The status stage: a status word per orientation (see `gpu::layout::WORD_*`); eight at
+    /// a time where the model and the group allow (see `lanes`).
     pub fn status(&self, qs: &[[f32; 4]]) -> Vec<u32> {
         let Some(limits) = lanes::LaneLimits::new(&self.kernel()) else {
-            return self.map(qs, |k, q| k.status_one(q));
+            return self.map(qs, |k, q| k.status_word(q));
         };
         let mut out = vec![0u32; qs.len()];
         out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| {
@@ -82,13 +88,13 @@ impl CpuTwin {
                     lanes::status_group(&limits, group, out);
                 } else {
                     for (o, q) in out.iter_mut().zip(group) {
-                        *o = kernel.status_one(Vec4::from_array(*q));
+                        *o = kernel.status_word(Vec4::from_array(*q));
                     }
                 }
             }
             let tail = qs.len() / lanes::LANES * lanes::LANES;
             for (o, q) in out[tail..].iter_mut().zip(&qs[tail..]) {
-                *o = kernel.status_one(Vec4::from_array(*q));
+                *o = kernel.status_word(Vec4::from_array(*q));
             }
         });
         out
@@ -119,7 +125,7 @@ impl CpuTwin {
                             lanes::status_group(limits, &group, &mut words);
                         } else {
                             for (w, q) in words.iter_mut().zip(&group) {
-                                *w = kernel.evaluate_status(Vec4::from_array(*q));
+                                *w = kernel.status_word(Vec4::from_array(*q));
                             }
                         }
                         for (l, w) in words.iter().enumerate() {
@@ -149,8 +155,8 @@ impl CpuTwin {
                 for i in start..(start + BLOCK as u64).min(range.end) {
                     let q = sample_f32(sampler, seed, i);
                     c.add(
-                        ka.evaluate_status(q) == evaluate::STATUS_VALID,
-                        kb.evaluate_status(q) == evaluate::STATUS_VALID,
+                        ka.evaluate_status(q) == STATUS_VALID,
+                        kb.evaluate_status(q) == STATUS_VALID,
                     );
                 }
                 c

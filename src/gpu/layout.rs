@@ -14,7 +14,16 @@ use bytemuck::{Pod, Zeroable};
 /// stage: one definition for the host, the twin and the shaders.
 pub fn wgsl_constants() -> String {
     use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
-    let constants: [(&str, u32); 14] = [
+    let constants: [(&str, u32); 23] = [
+        ("WORD_CORNER", WORD_CORNER),
+        ("STATUS_VALID", STATUS_VALID),
+        ("STATUS_SWING_OUT", STATUS_SWING_OUT),
+        ("STATUS_TWIST_OUT", STATUS_TWIST_OUT),
+        ("STATUS_BOTH_OUT", STATUS_BOTH_OUT),
+        ("STATUS_INVALID", STATUS_INVALID),
+        ("WORD_SINGULAR", WORD_SINGULAR),
+        ("WORD_UNCERTAIN", WORD_UNCERTAIN),
+        ("WORD_SWING_MOVED", WORD_SWING_MOVED),
         ("SWING_UNLIMITED", SWING_UNLIMITED),
         ("SWING_ELLIPSE", SWING_ELLIPSE),
         ("SWING_POLYGON", SWING_POLYGON),
@@ -30,8 +39,47 @@ pub fn wgsl_constants() -> String {
         ("TABLE_HEIGHTS", TABLE_HEIGHTS as u32),
         ("CURVE_CANDIDATES", CURVE_CANDIDATES),
     ];
-    constants.iter().map(|(name, value)| format!("const {name}: u32 = {value}u;\n")).collect()
+    let reals: [(&str, f32); 3] = [
+        ("SINGULAR_BAND", crate::SINGULAR_BAND as f32),
+        ("UNCERTAIN_MARGIN", UNCERTAIN_MARGIN as f32),
+        ("UNCERTAIN_ROUNDING", UNCERTAIN_ROUNDING as f32),
+    ];
+    let whole = constants.iter().map(|(name, value)| format!("const {name}: u32 = {value}u;\n"));
+    let real = reals.iter().map(|(name, value)| format!("const {name}: f32 = {value:e};\n"));
+    whole.chain(real).collect()
 }
+
+/// Status codes as the stages write them ([`crate::Status`]'s).
+pub const STATUS_VALID: u32 = crate::Status::Valid as u32;
+/// Swing outside.
+pub const STATUS_SWING_OUT: u32 = crate::Status::SwingOut as u32;
+/// Twist outside.
+pub const STATUS_TWIST_OUT: u32 = crate::Status::TwistOut as u32;
+/// Both outside.
+pub const STATUS_BOTH_OUT: u32 = crate::Status::BothOut as u32;
+/// Invalid input.
+pub const STATUS_INVALID: u32 = crate::Status::InvalidInput as u32;
+
+/// Status words (status stage, [`ClampRow::word`]): the status code in the low byte, and these
+/// bits. Singular: the limb lies within [`crate::SINGULAR_BAND`] of a singular direction.
+pub const WORD_SINGULAR: u32 = 1 << 8;
+/// The f32 arithmetic cannot vouch for the status (or the singular flag): a margin lies within
+/// its error band (see [`UNCERTAIN_MARGIN`]); the host decides such rows with the reference.
+pub const WORD_UNCERTAIN: u32 = 1 << 9;
+/// Clamp: the limb was moved to the swing boundary ([`ClampRow::t`] and `piece` say where).
+pub const WORD_SWING_MOVED: u32 = 1 << 10;
+/// Gradients: the nearest boundary point is a corner (a vertex), from which the direction is
+/// ill-conditioned in f32 close by.
+pub const WORD_CORNER: u32 = 1 << 11;
+
+/// Where the f32 paths' status may differ from the reference's, so that the host decides
+/// instead: a margin within UNCERTAIN_MARGIN + UNCERTAIN_ROUNDING/δ of zero (radians; δ the
+/// limb's distance to a singular direction, where rounding an f64 input to f32 moves the twist
+/// and the euler-xy α by up to about 6e-8/δ), or a singularity distance within a quarter of
+/// the singular band of it. The f32 margins err by under 1e-6 (tests/gpu.rs measures them).
+pub const UNCERTAIN_MARGIN: f64 = 2e-6;
+/// See [`UNCERTAIN_MARGIN`].
+pub const UNCERTAIN_ROUNDING: f64 = 2e-7;
 
 /// What a compiled stage is specialized for: the joint's parametrization, swing shape, twist
 /// kind and certificate, given to the WGSL as constants so that a pipeline holds only the code
@@ -173,6 +221,43 @@ impl ClassifyRow {
             twist_margin: self.twist_margin as f64,
         })
     }
+}
+
+/// `ClampRow` (storage, output of the clamp stage): the clamped orientation in f32, the input's
+/// status word, and where the limb's new direction lies on the boundary (a seed for the
+/// host's f64 polish).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ClampRow {
+    /// The clamped quaternion (the input itself where the device found it valid).
+    pub q: [f32; 4],
+    /// The boundary point's parameter on its piece (see [`crate::limits::Place`]).
+    pub t: f32,
+    /// Its piece (a polygon edge; 0 for an ellipse).
+    pub piece: u32,
+    /// The input's status word: status | `WORD_*` bits.
+    pub word: u32,
+    /// Unused.
+    pub unused: u32,
+}
+
+/// `GradientRow` (storage, output of the gradient stage): status word, margins and the margins'
+/// gradients (see [`crate::gradient`]).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GradientRow {
+    /// Status | `WORD_SINGULAR` | `WORD_CORNER`.
+    pub word: u32,
+    /// Unused.
+    pub unused: u32,
+    /// Swing margin, radians.
+    pub swing_margin: f32,
+    /// Twist margin, radians.
+    pub twist_margin: f32,
+    /// ∂(swing margin)/∂δ in x, y, z.
+    pub swing_gradient: [f32; 4],
+    /// ∂(twist margin)/∂δ in x, y, z.
+    pub twist_gradient: [f32; 4],
 }
 
 /// `StreamParams` (uniform): which part of which sample stream a dispatch draws.

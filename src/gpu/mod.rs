@@ -8,7 +8,7 @@ pub mod shaders;
 use crate::joint::Joint;
 use crate::{Error, Result};
 use bytemuck::Pod;
-use layout::{ClassifyRow, JointData};
+use layout::{ClampRow, ClassifyRow, GradientRow, JointData};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 use wgpu::util::DeviceExt;
@@ -38,6 +38,8 @@ pub enum Stage {
     Mask,
     /// Status and singular flag per orientation, no margins.
     Status,
+    /// Classify with the margins' gradients.
+    Gradient,
 }
 
 impl Stage {
@@ -49,6 +51,7 @@ impl Stage {
             Stage::Sample => "sample",
             Stage::Mask => "mask",
             Stage::Status => "status",
+            Stage::Gradient => "gradient",
         }
     }
 }
@@ -174,7 +177,7 @@ impl Gpu {
     }
 
     /// The most rows one dispatch takes: bounded by the storage binding size (16 bytes a row
-    /// each way) and by the workgroups a dimension allows.
+    /// of input; stages with larger rows take fewer) and by the workgroups a dimension allows.
     pub fn max_chunk_rows(&self) -> usize {
         chunk_rows(self.max_binding, self.max_workgroups, 16)
     }
@@ -190,19 +193,29 @@ impl Gpu {
         self.run(Stage::Classify, joint, chunks, sink, options)
     }
 
-    /// Clamps chunks of orientations, handing each chunk's results to `sink` in order.
+    /// Clamps chunks of orientations, handing each chunk's rows to `sink` in order.
     pub fn clamp(
         &self,
         joint: &Joint,
         chunks: impl IntoIterator<Item = Result<Vec<[f32; 4]>>>,
-        sink: impl FnMut(&[[f32; 4]]) -> Result<()>,
+        sink: impl FnMut(&[ClampRow]) -> Result<()>,
         options: RunOptions,
     ) -> Result<Timings> {
         self.run(Stage::Clamp, joint, chunks, sink, options)
     }
 
-    /// The status and singular flag of chunks of orientations, no margins: each output word is
-    /// `status | singular << 8`.
+    /// Classifies chunks of orientations with the margins' gradients.
+    pub fn gradients(
+        &self,
+        joint: &Joint,
+        chunks: impl IntoIterator<Item = Result<Vec<[f32; 4]>>>,
+        sink: impl FnMut(&[GradientRow]) -> Result<()>,
+        options: RunOptions,
+    ) -> Result<Timings> {
+        self.run(Stage::Gradient, joint, chunks, sink, options)
+    }
+
+    /// The status words of chunks of orientations, no margins (see `layout::WORD_*`).
     pub fn status(
         &self,
         joint: &Joint,
@@ -225,9 +238,10 @@ impl Gpu {
     ) -> Result<Timings> {
         let data = JointData::new(joint);
         let pipeline = &self.pipeline(stage, layout::Variant::of(&data.limits))?;
-        let max_rows = options.chunk_rows.unwrap_or(DEFAULT_CHUNK_ROWS).min(self.max_chunk_rows()).max(1);
-        let [limits, vertices, samples] = self.joint_buffers(&data);
         let out_size = std::mem::size_of::<Out>() as u64;
+        let largest = chunk_rows(self.max_binding, self.max_workgroups, out_size.max(16));
+        let max_rows = options.chunk_rows.unwrap_or(DEFAULT_CHUNK_ROWS).min(largest).max(1);
+        let [limits, vertices, samples] = self.joint_buffers(&data);
         let slots: Vec<Slot> = (0..2).map(|_| Slot::new(&self.device, max_rows as u64, out_size)).collect();
         let layout = pipeline.get_bind_group_layout(0);
         let mut timings = Timings::default();

@@ -197,41 +197,74 @@ impl AtomicOutput {
     }
 }
 
-/// The arrays of a classification archive, in order.
-const CLASSIFICATION_ARRAYS: [(&str, Dtype); 4] =
-    [("status", Dtype::U8), ("swing_margin", Dtype::F64), ("twist_margin", Dtype::F64), ("singular", Dtype::Bool)];
+/// What a classification archive holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ArchiveContents {
+    /// `status` and `singular`.
+    StatusOnly,
+    /// Those and `swing_margin`, `twist_margin`.
+    Margins,
+    /// Those and `swing_gradient`, `twist_gradient` (N, 3).
+    Gradients,
+}
 
-/// The arrays of a status-only archive.
-const STATUS_ARRAYS: [(&str, Dtype); 2] = [("status", Dtype::U8), ("singular", Dtype::Bool)];
+impl ArchiveContents {
+    fn arrays(self) -> &'static [(&'static str, Dtype, usize)] {
+        match self {
+            ArchiveContents::StatusOnly => &[("status", Dtype::U8, 1), ("singular", Dtype::Bool, 1)],
+            ArchiveContents::Margins => &[
+                ("status", Dtype::U8, 1),
+                ("swing_margin", Dtype::F64, 1),
+                ("twist_margin", Dtype::F64, 1),
+                ("singular", Dtype::Bool, 1),
+            ],
+            ArchiveContents::Gradients => &[
+                ("status", Dtype::U8, 1),
+                ("swing_margin", Dtype::F64, 1),
+                ("twist_margin", Dtype::F64, 1),
+                ("singular", Dtype::Bool, 1),
+                ("swing_gradient", Dtype::F64, 3),
+                ("twist_gradient", Dtype::F64, 3),
+            ],
+        }
+    }
+}
 
 /// Writes classifications, chunk by chunk, as an .npz with `status` (uint8), `swing_margin`
-/// and `twist_margin` (float64, radians) and `singular` (bool), each of shape (N,); without
-/// margins, only `status` and `singular`.
+/// and `twist_margin` (float64, radians) and `singular` (bool), each of shape (N,), and the
+/// gradients (float64, (N, 3)) when asked for; without margins, only `status` and `singular`.
 pub struct ClassificationWriter {
     out: AtomicOutput,
     npz: npz::NpzWriter,
-    margins: bool,
+    contents: ArchiveContents,
 }
 
 impl ClassificationWriter {
-    /// Starts an archive of `rows` rows at `dest`, with or without the margin arrays.
-    pub fn create(dest: &Path, rows: usize, margins: bool) -> Result<Self> {
+    /// Starts an archive of `rows` rows at `dest`.
+    pub fn create(dest: &Path, rows: usize, contents: ArchiveContents) -> Result<Self> {
         let out = AtomicOutput::create(dest)?;
-        let arrays: &[(&str, Dtype)] = if margins { &CLASSIFICATION_ARRAYS } else { &STATUS_ARRAYS };
-        let npz = npz::NpzWriter::new(out.file()?, arrays, rows).map_err(|e| out.error(e))?;
-        Ok(ClassificationWriter { out, npz, margins })
+        let npz = npz::NpzWriter::new(out.file()?, contents.arrays(), rows).map_err(|e| out.error(e))?;
+        Ok(ClassificationWriter { out, npz, contents })
     }
 
-    /// Appends the next rows.
-    pub fn write(&mut self, rows: &[Classification]) -> Result<()> {
+    /// Appends the next rows (gradients: one per row when the archive holds them).
+    pub fn write(&mut self, rows: &[Classification], gradients: Option<&[crate::Gradients]>) -> Result<()> {
         let status: Vec<u8> = rows.iter().map(|c| c.status as u8).collect();
         let singular: Vec<u8> = rows.iter().map(|c| c.singular as u8).collect();
-        let arrays = if self.margins {
-            let swing: Vec<u8> = rows.iter().flat_map(|c| c.swing_margin.to_le_bytes()).collect();
-            let twist: Vec<u8> = rows.iter().flat_map(|c| c.twist_margin.to_le_bytes()).collect();
-            vec![status, swing, twist, singular]
-        } else {
-            vec![status, singular]
+        let floats = |values: &mut dyn Iterator<Item = f64>| -> Vec<u8> { values.flat_map(f64::to_le_bytes).collect() };
+        let arrays = match self.contents {
+            ArchiveContents::StatusOnly => vec![status, singular],
+            ArchiveContents::Margins | ArchiveContents::Gradients => {
+                let swing = floats(&mut rows.iter().map(|c| c.swing_margin));
+                let twist = floats(&mut rows.iter().map(|c| c.twist_margin));
+                let mut arrays = vec![status, swing, twist, singular];
+                if self.contents == ArchiveContents::Gradients {
+                    let g = gradients.expect("gradients for an archive that holds them");
+                    arrays.push(floats(&mut g.iter().flat_map(|g| g.swing)));
+                    arrays.push(floats(&mut g.iter().flat_map(|g| g.twist)));
+                }
+                arrays
+            }
         };
         for (index, bytes) in arrays.iter().enumerate() {
             self.npz.append(index, bytes).map_err(|e| self.out.error(e))?;

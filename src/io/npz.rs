@@ -23,7 +23,7 @@ struct Entry {
     crc: crc32fast::Hasher,
 }
 
-/// Writes arrays of shape (N,) into `file`, which must be empty.
+/// Writes arrays of shape (N,) or (N, k) into `file`, which must be empty.
 pub struct NpzWriter {
     file: File,
     entries: Vec<Entry>,
@@ -36,19 +36,21 @@ const ZIP64_LOCAL_EXTRA: u64 = 20;
 const DOS_DATE: u16 = (1 << 5) | 1;
 
 impl NpzWriter {
-    /// Lays out `arrays` (name without `.npy`, element type), each of `rows` elements.
-    pub fn new(file: File, arrays: &[(&str, Dtype)], rows: usize) -> io::Result<Self> {
+    /// Lays out `arrays` (name without `.npy`, element type, columns: 1 for shape (N,), k for
+    /// (N, k)), each of `rows` rows.
+    pub fn new(file: File, arrays: &[(&str, Dtype, usize)], rows: usize) -> io::Result<Self> {
         let mut entries = Vec::new();
         let mut offset = 0;
-        for &(name, dtype) in arrays {
+        for &(name, dtype, columns) in arrays {
             let mut header = Vec::new();
-            npy::write_header(&mut header, dtype, &[rows])?;
+            let shape: &[usize] = if columns == 1 { &[rows] } else { &[rows, columns] };
+            npy::write_header(&mut header, dtype, shape)?;
             let name = format!("{name}.npy");
             let content = offset + LOCAL_HEADER + name.len() as u64 + ZIP64_LOCAL_EXTRA;
             file.write_all_at(&header, content)?;
             let mut crc = crc32fast::Hasher::new();
             crc.update(&header);
-            let data_size = (rows * dtype.size()) as u64;
+            let data_size = (rows * columns * dtype.size()) as u64;
             let size = header.len() as u64 + data_size;
             entries.push(Entry { name, offset, data: content + header.len() as u64, size, data_size, written: 0, crc });
             offset = content + size;

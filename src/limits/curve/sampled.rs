@@ -375,13 +375,18 @@ impl Search<'_> {
         self.offer_end(piece, a);
         self.offer_end(piece, b);
         let h = b.t - a.t;
-        let floor = a.chord.min(b.chord) - m2 * h * h / 8.0;
-        if floor >= self.best_chord() * (1.0 - TOLERANCE) {
-            return true;
-        }
         // F's sign just inside each end (a zero end takes the side F′ gives it).
         let inside_a = if a.rate != 0.0 { a.rate } else { a.slope };
         let inside_b = if b.rate != 0.0 { b.rate } else { -b.slope };
+        // The value bound rules the interval out, unless the best point so far is one of its
+        // ends and the chord shrinks from there into it: then its minimum is searched however
+        // little it gains, so that the point found is the minimum, not a sample beside it.
+        let best = self.best_chord();
+        let leads_in = (a.chord <= best && inside_a > 0.0) || (b.chord <= best && inside_b < 0.0);
+        let floor = a.chord.min(b.chord) - m2 * h * h / 8.0;
+        if floor >= best * (1.0 - TOLERANCE) && !leads_in {
+            return true;
+        }
         let falling = a.slope + m3 * h < 0.0 || b.slope + m3 * h < 0.0;
         let rising = a.slope - m3 * h > 0.0 || b.slope - m3 * h > 0.0;
         if inside_a > 0.0 && inside_b < 0.0 {

@@ -1,0 +1,170 @@
+//! What the host does with an f32 device's rows (the GPU's or the CPU twin's) so that they keep
+//! the reference's contract on every device:
+//!
+//! - statuses and singular flags are the reference's: a row whose margins (or, for status
+//!   words, the device's own test) lie within the f32 error band of a bound
+//!   ([`UNCERTAIN_MARGIN`] + [`UNCERTAIN_ROUNDING`]/δ, δ the limb's distance to a singular
+//!   direction), or whose limb is near the singular band's edge, is decided again by the f64
+//!   reference from the input itself; elsewhere the f32 arithmetic's verdict is certain;
+//! - a clamp's validity of its input is the reference's (the same rule), a valid input comes
+//!   back bit for bit, and every output classifies valid by the reference: for float64 output
+//!   the device's result is polished in f64 (the reference's clamp, its search started at the
+//!   device's boundary point, so that a few Newton steps suffice); for float32 output the
+//!   device's result is kept where the reference finds it valid, and otherwise replaced by the
+//!   reference's f32 clamp (the f64 clamp rounded, moved inward by the least step that makes
+//!   it valid);
+//! - gradients are the device's where f32 resolves them to 1e-6 and the reference's where it
+//!   does not (the band; within 0.2 rad of a corner; within 0.2 rad of a singular direction).
+
+use crate::gpu::layout::{
+    ClampRow, ClassifyRow, GradientRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING,
+    WORD_CORNER, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+};
+use crate::gradient::Gradients;
+use crate::limits::{Place, SwingLimit};
+use crate::swing_twist::{Parametrization, limb_direction, normalize_quat};
+use crate::{Classification, Joint, SINGULAR_BAND, Status};
+use glam::DQuat;
+
+/// The precision of clamped output: float32 values (for float32 input) or float64.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Precision {
+    /// f32 values, each exactly representable.
+    F32,
+    /// f64 values.
+    F64,
+}
+
+/// Where f32 gradients are too coarse for 1e-6: this near a corner or a singular direction.
+const COARSE_GRADIENT: f64 = 0.2;
+
+/// sin δ, δ the unit quaternion's limb distance to the nearest singular direction (a lower
+/// bound of δ, cheap: no trigonometry).
+fn singular_sine(param: Parametrization, q: DQuat) -> f64 {
+    let d = limb_direction(q);
+    match param {
+        Parametrization::AxisAngle if d.z < 0.0 => d.x.hypot(d.y),
+        Parametrization::AxisAngle => 1.0,
+        Parametrization::EulerXy => d.y.hypot(d.z),
+    }
+}
+
+/// The error band of an f32 margin at a limb whose singular sine is `sine`.
+fn band(sine: f64) -> f64 {
+    UNCERTAIN_MARGIN + UNCERTAIN_ROUNDING / sine.max(1e-300)
+}
+
+/// Whether f32 margins cannot vouch for the status and singular flag of the unit quaternion
+/// `q` (the input itself, in f64), so that the host decides the row with the reference.
+pub fn uncertain(joint: &Joint, q: DQuat, swing_margin: f32, twist_margin: f32) -> bool {
+    let sine = singular_sine(joint.parametrization, q);
+    let band = band(sine);
+    sine < 2.0 * SINGULAR_BAND || (swing_margin.abs() as f64) < band || (twist_margin.abs() as f64) < band
+}
+
+fn status(code: u32) -> Status {
+    Status::ALL[(code & 0xff).min(STATUS_INVALID) as usize]
+}
+
+/// A classify row, finished.
+pub fn classify(joint: &Joint, raw: [f64; 4], row: &ClassifyRow) -> Classification {
+    let Some(q) = normalize_quat(raw) else { return Classification::INVALID };
+    if row.status == STATUS_INVALID || uncertain(joint, q, row.swing_margin, row.twist_margin) {
+        return joint.classify(raw);
+    }
+    // Not uncertain: the limb is over 2·SINGULAR_BAND from a singular direction.
+    Classification {
+        status: status(row.status),
+        singular: false,
+        swing_margin: row.swing_margin as f64,
+        twist_margin: row.twist_margin as f64,
+    }
+}
+
+/// A status word, finished.
+pub fn status_word(joint: &Joint, raw: [f64; 4], word: u32) -> Classification {
+    if word & WORD_UNCERTAIN != 0 || word & 0xff == STATUS_INVALID {
+        return joint.status_classification(raw);
+    }
+    Classification {
+        status: status(word),
+        singular: word & WORD_SINGULAR != 0,
+        swing_margin: f64::NAN,
+        twist_margin: f64::NAN,
+    }
+}
+
+/// The boundary point a clamp row found, as a seed for the reference's search.
+fn seed(joint: &Joint, row: &ClampRow) -> Option<Place> {
+    if row.word & WORD_SWING_MOVED == 0 {
+        return None;
+    }
+    match joint.swing {
+        SwingLimit::Ellipse(_) => Some(Place::Curve { piece: 0, t: row.t as f64 }),
+        SwingLimit::Polygon(_) => Some(Place::Curve { piece: row.piece as usize, t: row.t as f64 }),
+        _ => None,
+    }
+}
+
+/// What a clamp gives per row: the input's status and singular flag, and the clamped
+/// orientation.
+pub type Clamped = (Status, bool, [f64; 4]);
+
+/// The reference's clamp of `raw` to `precision`, its search started at `seed`.
+pub fn reference_clamp(joint: &Joint, raw: [f64; 4], precision: Precision, seed: Option<Place>) -> Clamped {
+    match precision {
+        Precision::F64 => {
+            let (c, q) = joint.clamp_from(raw, seed);
+            (c.status, c.singular, q)
+        }
+        Precision::F32 => {
+            let (c, q) = joint.clamp_f32(raw, seed);
+            (c.status, c.singular, q.map(f64::from))
+        }
+    }
+}
+
+/// A clamp row, finished.
+pub fn clamp(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
+    let code = row.word & 0xff;
+    if code == STATUS_INVALID || normalize_quat(raw).is_none() {
+        return (Status::InvalidInput, false, [f64::NAN; 4]);
+    }
+    if row.word & WORD_UNCERTAIN != 0 {
+        return reference_clamp(joint, raw, precision, None);
+    }
+    let singular = row.word & WORD_SINGULAR != 0;
+    if code == STATUS_VALID {
+        return (Status::Valid, singular, raw);
+    }
+    if precision == Precision::F32 {
+        let device = row.q.map(f64::from);
+        if joint.status_only(device) == Status::Valid {
+            return (status(code), singular, device);
+        }
+    }
+    let (_, _, q) = reference_clamp(joint, raw, precision, seed(joint, row));
+    (status(code), singular, q)
+}
+
+/// A gradient row, finished.
+pub fn gradient(joint: &Joint, raw: [f64; 4], row: &GradientRow) -> (Classification, Gradients) {
+    let Some(q) = normalize_quat(raw) else { return (Classification::INVALID, Gradients::INVALID) };
+    let sine = singular_sine(joint.parametrization, q);
+    let corner = row.word & WORD_CORNER != 0 && (row.swing_margin.abs() as f64) < COARSE_GRADIENT;
+    if row.word & 0xff == STATUS_INVALID
+        || uncertain(joint, q, row.swing_margin, row.twist_margin)
+        || corner
+        || sine < COARSE_GRADIENT
+    {
+        return joint.classify_with_gradients(raw);
+    }
+    let classification = Classification {
+        status: status(row.word),
+        singular: false,
+        swing_margin: row.swing_margin as f64,
+        twist_margin: row.twist_margin as f64,
+    };
+    let widen = |g: [f32; 4]| [g[0] as f64, g[1] as f64, g[2] as f64];
+    (classification, Gradients { swing: widen(row.swing_gradient), twist: widen(row.twist_gradient) })
+}
