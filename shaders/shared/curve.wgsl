@@ -224,16 +224,21 @@ fn offer(s: ptr<function, Search>, piece: u32, t: f32, point: vec3<f32>) {
     }
 }
 
-// A root found in (lo, hi): it replaces the best point when nearer, and also when the best is
-// an end of the same interval and the root's chord is as small within rounding (f32 cannot
+// A root found inside an interval whose nearer end has chord `ends`: it replaces the best point
+// when nearer, and also when the best is that end and the root's chord is as small within
+// rounding (f32 cannot
 // tell such a root from a sample beside it by its chord, but it is the better point).
-fn offer_root(s: ptr<function, Search>, piece: u32, root: Root, lo: f32, hi: f32) {
+fn offer_root(s: ptr<function, Search>, piece: u32, root: Root, ends: f32) {
     let e = (*s).d - root.point;
     let chord = 0.5 * dot(e, e);
     let best = (*s).best;
-    let beside = best.piece == piece && best.t >= lo && best.t <= hi;
+    // The best so far is no nearer than the interval's nearer end: it is that end (or the same
+    // point, a vertex shared with the next edge).
+    let beside = best.chord >= ends;
     if (chord < best.chord || (beside && chord <= best.chord * (1.0 + CURVE_TOLERANCE))) {
-        (*s).best = CurveHit(root.point, chord, piece, root.t, false);
+        // Its chord is at most the replaced end's in exact arithmetic: keep the smaller, so
+        // that the end does not win the tie back.
+        (*s).best = CurveHit(root.point, min(chord, best.chord), piece, root.t, false);
     }
 }
 
@@ -266,7 +271,7 @@ fn decide(s: ptr<function, Search>, index: u32, piece: PieceRecord, a: End, b: E
             let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
             let root = curve_newton((*s).d, a.t, b.t, start, piece, true);
             (*s).work += 3u;
-            offer_root(s, index, root, a.t, b.t);
+            offer_root(s, index, root, min(a.chord, b.chord));
             return true;
         }
         return false;

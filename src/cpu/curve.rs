@@ -387,7 +387,7 @@ impl Kernel<'_> {
                 let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
                 let (t, point) = self.newton(search.d, a.t, b.t, start, Some(piece));
                 search.work += 3;
-                search.offer_root(index, t, point, a.t, b.t);
+                search.offer_root(index, t, point, a.chord.min(b.chord));
                 return true;
             }
             return false;
@@ -414,15 +414,19 @@ impl Search {
         }
     }
 
-    /// A root found in (lo, hi): the interval's minimum, which replaces the best point when
-    /// nearer, and also when the best is an end of the same interval and the root's chord is
-    /// as small within rounding (f32 cannot tell such a root from a sample beside it by its
-    /// chord, but it is the better point).
-    fn offer_root(&mut self, piece: u32, t: f32, point: Vec3, lo: f32, hi: f32) {
+    /// A root found inside an interval whose nearer end has chord `ends`: the interval's
+    /// minimum, which replaces the best point when nearer, and also when the best is that end
+    /// and the root's chord is as small within rounding (f32 cannot tell such a root from a sample beside it by its
+    /// chord, but it is the better point, and only it is placed accurately).
+    fn offer_root(&mut self, piece: u32, t: f32, point: Vec3, ends: f32) {
         let chord = 0.5 * (self.d - point).length_squared();
-        let beside = self.best.piece == piece && self.best.t >= lo && self.best.t <= hi;
+        // The best so far is no nearer than the interval's nearer end: it is that end (or the
+        // same point, a vertex shared with the next edge).
+        let beside = self.best.chord >= ends;
         if chord < self.best.chord || (beside && chord <= self.best.chord * (1.0 + TOLERANCE)) {
-            self.best = CurveHit { point, chord, piece, t, corner: false };
+            // Its chord is at most the replaced end's in exact arithmetic: keep the smaller, so
+            // that the end does not win the tie back.
+            self.best = CurveHit { point, chord: chord.min(self.best.chord), piece, t, corner: false };
         }
     }
 

@@ -5,6 +5,9 @@ use super::math::atan2_accurate;
 use super::swing_twist::great_circle_angle;
 use glam::{Vec3, Vec4Swizzles};
 
+/// Distances within this (rad) are the same to f32 arithmetic.
+const FOOT_PREFERENCE: f32 = 4e-7;
+
 pub struct SphericalNearest {
     pub distance: f32,
     pub point: Vec3,
@@ -43,8 +46,11 @@ impl Kernel<'_> {
                     feature_here = 2 * ((i + 1) % n) + 1;
                 }
             }
-            if distance_here < best_distance {
-                best_distance = distance_here;
+            // A foot on an edge is never farther than the edge's ends in exact arithmetic: it
+            // takes the place of a vertex found as near within f32's resolution.
+            let foot_over_vertex = feature_here % 2 == 0 && feature % 2 == 1 && distance_here <= best_distance + FOOT_PREFERENCE;
+            if distance_here < best_distance || foot_over_vertex {
+                best_distance = distance_here.min(best_distance);
                 best_point = point_here;
                 feature = feature_here;
             }
