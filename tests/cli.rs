@@ -187,12 +187,28 @@ fn clamp_keeps_the_input_dtype_and_shape() {
         for (i, q) in qs.iter().enumerate() {
             let input = if dtype == Dtype::F32 { q.map(|c| c as f32 as f64) } else { *q };
             let expected = joint.clamp(input);
-            for k in 0..4 {
-                let want = if dtype == Dtype::F32 { expected[k] as f32 as f64 } else { expected[k] };
-                assert!(same(values[4 * i + k], want), "row {i}: {} vs {want}", values[4 * i + k]);
+            let got: [f64; 4] = std::array::from_fn(|k| values[4 * i + k]);
+            if expected[0].is_nan() {
+                assert!(got.iter().all(|v| v.is_nan()), "row {i}: {got:?}");
+                continue;
             }
-            if !expected[0].is_nan() {
-                assert_eq!(joint.classify(expected).status, Status::Valid);
+            // What was written, read back as written, is valid.
+            assert_eq!(joint.classify(got).status, Status::Valid, "row {i}: {got:?}");
+            if dtype == Dtype::F64 {
+                assert_eq!(got.map(f64::to_bits), expected.map(f64::to_bits), "row {i}");
+                continue;
+            }
+            // float32: the f64 clamp rounded, or, where that lands outside, moved inward by
+            // the least step that makes it valid (a few f32 ulps).
+            let rounded = expected.map(|c| c as f32 as f64);
+            if joint.classify(rounded).status == Status::Valid {
+                assert_eq!(got.map(f64::to_bits), rounded.map(f64::to_bits), "row {i}");
+            } else {
+                let moved = swingtwist::swing_twist::orientation_angle(
+                    glam::DQuat::from_array(expected),
+                    glam::DQuat::from_array(got).normalize(),
+                );
+                assert!(moved < 1e-6, "row {i}: moved {moved:e} to become valid");
             }
         }
     }

@@ -295,16 +295,19 @@ fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
     let mut rng = common::Rng::new(8);
     for (name, j) in models() {
         let unit: Vec<[f32; 4]> = (0..20_000).map(|_| rng.quat().to_array().map(|c| c as f32)).collect();
-        let variants: Vec<Vec<[f32; 4]>> =
-            [-1.0f32, 1e-30, -1e30].iter().map(|&k| unit.iter().map(|q| q.map(|c| c * k)).collect()).collect();
+        let scaled = |k: f32| -> Vec<[f32; 4]> { unit.iter().map(|q| q.map(|c| c * k)).collect() };
         let base = run_classify(&j, &unit, RunOptions::default());
-        for v in &variants {
-            let rows = run_classify(&j, v, RunOptions::default());
-            for (a, b) in base.iter().zip(&rows) {
-                assert_eq!(a.status, b.status, "{name}");
-                let near = |x: f32, y: f32| (x - y).abs() <= MARGIN_BAND as f32 || x == y;
-                assert!(near(a.swing_margin, b.swing_margin) && near(a.twist_margin, b.twist_margin), "{name}: {a:?} {b:?}");
-            }
+        let negated = run_classify(&j, &scaled(-1.0), RunOptions::default());
+        // −q decomposes with other roundings: the same statuses, margins within the band.
+        for (a, b) in base.iter().zip(&negated) {
+            assert_eq!(a.status, b.status, "{name}");
+            let near = |x: f32, y: f32| (x - y).abs() <= MARGIN_BAND as f32 || x == y;
+            assert!(near(a.swing_margin, b.swing_margin) && near(a.twist_margin, b.twist_margin), "{name}: {a:?} {b:?}");
+        }
+        // A power-of-two scale is undone exactly by the shader's prescaling: the same rows, bit
+        // for bit, from the smallest normal scale to the largest.
+        for (k, same_as) in [(2f32.powi(-100), &base), (-(2f32.powi(100)), &negated), (2f32.powi(-125), &base)] {
+            assert_eq!(&run_classify(&j, &scaled(k), RunOptions::default()), same_as, "{name}: scale {k:e}");
         }
     }
 }

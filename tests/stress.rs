@@ -76,19 +76,26 @@ fn compare_catches_disagreements_outside_the_band_and_counts_those_inside() {
     let mut wrong = classes.clone();
     wrong[3].status = flip(wrong[3].status);
     wrong[7].swing_margin += 3.0 * BAND;
+    wrong[8].singular = !wrong[8].singular;
     let mut wrong_clamps = clamps.clone();
     wrong_clamps[11] = [0.0, 0.0, 0.0, 1.0];
     let report = compare(&joint, qs, &wrong, Some(&wrong_clamps));
-    assert_eq!(report.failures, 3, "{report:?}");
+    assert_eq!(report.failures, 4, "{report:?}");
     assert_eq!(report.outside_band_agree, qs.len() - 1);
-    assert_eq!(report.examples.len(), 3);
+    assert_eq!(report.examples.len(), 4);
 
-    // Inside the band a flipped status is counted, not failed.
+    // Inside the band a flipped status fails too (every device keeps the reference's
+    // statuses), and is counted as an in-band disagreement.
     let near = family(&all, "swing boundary ±1e-7");
     let mut classes: Vec<Classification> = near.iter().map(|&q| joint.classify(q)).collect();
     classes[0].status = flip(classes[0].status);
     let report: Agreement = compare(&joint, near, &classes, None);
-    assert_eq!((report.failures, report.in_band, report.in_band_disagreements), (0, near.len(), 1));
+    assert_eq!((report.failures, report.in_band, report.in_band_disagreements), (1, near.len(), 1));
+    // A margin off by more than the f32 resolution fails; within it, not.
+    let mut classes: Vec<Classification> = near.iter().map(|&q| joint.classify(q)).collect();
+    classes[1].swing_margin += 2.0 * swingtwist::stress::MARGIN_BAND;
+    classes[2].swing_margin += 0.5 * swingtwist::stress::MARGIN_BAND;
+    assert_eq!(compare(&joint, near, &classes, None).failures, 1);
 }
 
 #[test]
