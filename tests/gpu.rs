@@ -305,8 +305,8 @@ fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
             assert!(near(a.swing_margin, b.swing_margin) && near(a.twist_margin, b.twist_margin), "{name}: {a:?} {b:?}");
         }
         // A power-of-two scale is undone exactly by the shader's prescaling: the same rows, bit
-        // for bit, from the smallest normal scale to the largest.
-        for (k, same_as) in [(2f32.powi(-100), &base), (-(2f32.powi(100)), &negated), (2f32.powi(-125), &base)] {
+        // for bit, over scales whose components stay normal f32 numbers.
+        for (k, same_as) in [(2f32.powi(-100), &base), (-(2f32.powi(100)), &negated)] {
             assert_eq!(&run_classify(&j, &scaled(k), RunOptions::default()), same_as, "{name}: scale {k:e}");
         }
     }

@@ -8,7 +8,7 @@
 use glam::{DVec2, DVec3};
 use swingtwist::Joint;
 use swingtwist::limits::SwingLimit;
-use swingtwist::swing_twist::great_circle_angle;
+use swingtwist::swing_twist::{Parametrization, great_circle_angle};
 
 const SAMPLE_SPACING: f64 = 3.0 * std::f64::consts::PI / 180.0;
 const GOLDEN_STEPS: usize = 90;
@@ -127,21 +127,42 @@ pub fn dense_distance(j: &Joint, d: DVec3, per_curve: usize) -> f64 {
         _ => panic!("parameter-plane boundaries only"),
     };
     let mut best = f64::INFINITY;
+    let h = 1.0 / per_curve as f64;
     for curve in &curves {
         let g = |t: f64| great_circle_angle(d, param.swing_direction(curve(t.clamp(0.0, 1.0)).to_array()));
-        let values: Vec<f64> = (0..=per_curve).map(|i| g(i as f64 / per_curve as f64)).collect();
+        let ternary = |mut lo: f64, mut hi: f64| {
+            for _ in 0..100 {
+                let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+                if g(m1) <= g(m2) { hi = m2 } else { lo = m1 }
+            }
+            g(0.5 * (lo + hi))
+        };
+        let values: Vec<f64> = (0..=per_curve).map(|i| g(i as f64 * h)).collect();
         for i in 0..=per_curve {
             let left = if i > 0 { values[i - 1] } else { f64::INFINITY };
             let right = if i < per_curve { values[i + 1] } else { f64::INFINITY };
             best = best.min(values[i]);
             if values[i] <= left && values[i] <= right {
-                let h = 1.0 / per_curve as f64;
-                let (mut lo, mut hi) = ((i as f64 - 1.0) * h, (i as f64 + 1.0) * h);
-                for _ in 0..100 {
-                    let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
-                    if g(m1) <= g(m2) { hi = m2 } else { lo = m1 }
+                best = best.min(ternary((i as f64 - 1.0) * h, (i as f64 + 1.0) * h));
+            }
+        }
+        // Where an euler-xy curve crosses β = ±π/2 it reaches the singular point and its image
+        // has a corner: the nearest point may sit within a sample spacing of it, on the smooth
+        // side, where the sampled minima miss it.
+        if param == Parametrization::EulerXy {
+            let past = |t: f64| curve(t).y.abs() > std::f64::consts::FRAC_PI_2;
+            for i in 0..per_curve {
+                let (mut lo, mut hi) = (i as f64 * h, (i + 1) as f64 * h);
+                if past(lo) == past(hi) {
+                    continue;
                 }
-                best = best.min(g(0.5 * (lo + hi)));
+                let lo_past = past(lo);
+                for _ in 0..80 {
+                    let mid = 0.5 * (lo + hi);
+                    if past(mid) == lo_past { lo = mid } else { hi = mid }
+                }
+                let crossing = if lo_past { hi } else { lo };
+                best = best.min(ternary((crossing - 2.0 * h).max(0.0), crossing)).min(ternary(crossing, (crossing + 2.0 * h).min(1.0)));
             }
         }
     }

@@ -1,6 +1,8 @@
 //! Shared test helpers: a seeded generator, Haar-random orientations, approximate equality.
 #![allow(dead_code)]
 
+pub mod exhaustive;
+
 use glam::{DQuat, DVec3};
 use swingtwist::Joint;
 

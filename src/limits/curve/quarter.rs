@@ -166,6 +166,14 @@ impl QuarterArc {
         let (f1, f1_slope) = (q.dot(last.b1), q.dot(last.b2));
         let inside_start = if f0 != 0.0 { f0 } else { f0_slope };
         let inside_end = if f1 != 0.0 { f1 } else { -f1_slope };
+        // An axis-angle circle is a cap's rim: from its axis every point is equally near.
+        let on_axis_of_cap = self.param == Parametrization::AxisAngle
+            && self.radii[0] == self.radii[1]
+            && q.x == 0.0
+            && q.y == 0.0;
+        if on_axis_of_cap {
+            return Some((0.0, first.b, 0));
+        }
         match (inside_start > 0.0, inside_end < 0.0) {
             _ if inside_start == 0.0 || inside_end == 0.0 => None,
             (true, true) => {

@@ -18,7 +18,11 @@
 //! - Otherwise the interval is bisected (its boxes still hold) and the halves treated alike.
 //!
 //! Every interval is thus either ruled out or searched to the end, and the result is the
-//! global nearest point, up to a relative tolerance of [`TOLERANCE`] in c.
+//! global nearest point, up to [`TOLERANCE`] in c and [`DISTANCE_TOLERANCE`] in angle. A
+//! query that runs past [`WORK_LIMIT`] (a near-degenerate one: many boundary points equally
+//! near to 1e-9, as at the centre of a near-circle) keeps the floors of the intervals left,
+//! which bound how much nearer an unseen point could be; it is certified when that bound is
+//! below [`CERTIFIED_ERROR`].
 
 use super::interval::Interval;
 use super::piece::Piece;
@@ -28,8 +32,15 @@ use crate::swing_twist::Parametrization;
 use glam::DVec3;
 
 /// Points within this relative chord tolerance count as equally near (a distance difference
-/// of about 2e-15/sin g rad at distance g).
+/// of about 2e-15/sin g rad at distance g)...
 pub const TOLERANCE: f64 = 1e-15;
+
+/// ...and so do points within this angle (radians) of each other's distance.
+pub const DISTANCE_TOLERANCE: f64 = 1e-13;
+
+/// A search stopped at [`WORK_LIMIT`] is certified when no point it left unseen can be nearer
+/// than the one found by more than this angle (radians).
+pub const CERTIFIED_ERROR: f64 = 1e-11;
 
 /// Largest value of M₂h²/8 (chord units) that the sampling aims for, when choosing the sample
 /// spacing of a piece: small enough that most intervals are ruled out by value.
@@ -37,7 +48,7 @@ const SLACK: f64 = 2e-3;
 
 /// Most frame evaluations one query may spend on bisection and Newton steps beyond the
 /// samples. Never reached in the tests (they check); if it were, the best point so far is
-/// returned and the result flagged uncertified.
+/// returned and certified only as far as the intervals left allow.
 const WORK_LIMIT: usize = 400;
 
 /// An axis-aligned box in R³.
@@ -130,7 +141,8 @@ pub struct CurveHit {
     pub piece: usize,
     /// Curve parameter of the point on its piece.
     pub t: f64,
-    /// Whether every interval was ruled out or searched (false only past [`WORK_LIMIT`]).
+    /// Whether the point is the nearest within the tolerances, or, past [`WORK_LIMIT`], within
+    /// [`CERTIFIED_ERROR`].
     pub certified: bool,
     /// Frame evaluations the search took beyond the stored samples.
     pub work: usize,
@@ -210,7 +222,7 @@ impl SampledCurve {
     /// believed near the answer (from an f32 device, or an earlier query), searched first so
     /// that the bounds rule out the rest at once.
     pub fn nearest(&self, d: DVec3, seed: Option<(usize, f64)>) -> CurveHit {
-        let mut search = Search { curve: self, d, best: None, work: 0 };
+        let mut search = Search { curve: self, d, best: None, work: 0, unresolved: f64::INFINITY };
         // The seed's piece, or else the piece whose cap is nearest; there the interval of the
         // seed (or of the nearest sample) and its neighbours first.
         let (first, t) = match seed {
@@ -247,17 +259,24 @@ impl SampledCurve {
                 let after = chord(d, self.samples[i + 1].frame.b);
                 let floor = before.min(after) - self.samples[i].slack;
                 before = after;
-                if floor >= search.best_chord() * (1.0 - TOLERANCE) || done.contains(&i) {
+                if rules_out(floor, search.best_chord(), DISTANCE_TOLERANCE) || done.contains(&i) {
                     continue;
                 }
                 search.interval(index, i);
             }
         }
         let mut hit = search.best.expect("every boundary has a sample");
-        hit.certified = search.work <= WORK_LIMIT;
+        hit.certified = rules_out(search.unresolved, hit.chord, CERTIFIED_ERROR);
         hit.work = search.work;
         hit
     }
+}
+
+/// Whether no point of an interval whose chord is at least `floor` is nearer than `best` by
+/// more than the tolerances, with `angle` the distance tolerance (radians).
+fn rules_out(floor: f64, best: f64, angle: f64) -> bool {
+    let sine = (best * (2.0 - best)).max(0.0).sqrt();
+    floor >= best - TOLERANCE * best - angle * sine
 }
 
 /// c = |d − b|²/2.
@@ -306,12 +325,29 @@ fn derivative_boxes(param: Parametrization, piece: &Piece, span: Interval) -> (B
     (Box3::from_intervals(b2), Box3::from_intervals(b3))
 }
 
+/// A bound on |c″| = |F′| over (a, b): the box's M₂, or, tighter on short intervals and where
+/// the boxes' cancellations leave M₂ loose (near the centre of a near-circle), the exact F′ at
+/// the ends carried inward by M₃: |F′(t)| ≤ min(|F′ₐ| + M₃(t − a), |F′_b| + M₃(b − t)), whose
+/// largest value is (|F′ₐ| + |F′_b| + M₃h)/2.
+fn curvature_bound(a: End, b: End, m2: f64, m3: f64) -> f64 {
+    let carried = 0.5 * (a.slope.abs() + b.slope.abs() + m3 * (b.t - a.t));
+    m2.min(carried * (1.0 + 1e-12))
+}
+
+/// The least chord over (a, b) that the bounds [M₂, M₃] allow.
+fn floor(a: End, b: End, [m2, m3]: [f64; 2]) -> f64 {
+    let h = b.t - a.t;
+    a.chord.min(b.chord) - curvature_bound(a, b, m2, m3) * h * h / 8.0
+}
+
 /// One query's search state.
 struct Search<'a> {
     curve: &'a SampledCurve,
     d: DVec3,
     best: Option<CurveHit>,
     work: usize,
+    /// The lowest floor of the intervals left unsearched past [`WORK_LIMIT`].
+    unresolved: f64,
 }
 
 impl Search<'_> {
@@ -355,6 +391,8 @@ impl Search<'_> {
         let mut stack = vec![(a, b)];
         while let Some((a, b)) = stack.pop() {
             if self.work > WORK_LIMIT {
+                let left = stack.iter().map(|&(x, y)| floor(x, y, bounds));
+                self.unresolved = left.fold(self.unresolved.min(floor(a, b, bounds)), f64::min);
                 return;
             }
             let t = 0.5 * (a.t + b.t);
@@ -383,8 +421,7 @@ impl Search<'_> {
         // little it gains, so that the point found is the minimum, not a sample beside it.
         let best = self.best_chord();
         let leads_in = (a.chord <= best && inside_a > 0.0) || (b.chord <= best && inside_b < 0.0);
-        let floor = a.chord.min(b.chord) - m2 * h * h / 8.0;
-        if floor >= best * (1.0 - TOLERANCE) && !leads_in {
+        if rules_out(floor(a, b, [m2, m3]), best, DISTANCE_TOLERANCE) && !leads_in {
             return true;
         }
         let falling = a.slope + m3 * h < 0.0 || b.slope + m3 * h < 0.0;
