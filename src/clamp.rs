@@ -81,7 +81,9 @@ impl Joint {
         }
         let target = self.target(&e);
         let out = self.settle(&target, F32_STEP, |out| {
+            // Rounding may tip an output a quarter turn away out of the input's hemisphere.
             let r = out.map(|c| c as f32);
+            let r = if DQuat::from_array(r.map(f64::from)).dot(e.q) < 0.0 { r.map(|c| -c) } else { r };
             (self.status_only(r.map(f64::from)) == Status::Valid).then_some(r)
         });
         (e.classification, out)
@@ -95,21 +97,46 @@ impl Joint {
                 let b = s.nearest.point;
                 (b, param.swing_from_direction(b), Some(self.inward_at(&s.nearest, e.direction)))
             }
-            _ => (e.direction, e.parts.swing, None),
+            _ => (e.direction, e.parts.swing, self.away_from_singular(e.parts.swing, e.direction)),
         };
         Target { input: e.q, direction, swing, inward, twist: e.parts.twist }
     }
 
-    /// The unit tangent at the boundary point `b` pointing into the region, for a limb `from`
-    /// outside it: the geodesic from `from` continued past `b` (along the boundary's normal at
-    /// a smooth point), or where `from` is too near to tell, the normal itself.
+    /// For an allowed swing whose limb lies near a singular direction, a unit tangent that
+    /// leads away from it and stays inside (towards the swing parameters' centre: a smaller
+    /// axis-angle, a smaller euler-xy |β|): the only way to steady a twist that rounding would
+    /// move by about ε/δ (f32 output), should the twist's own inward step not suffice.
+    fn away_from_singular(&self, swing: [f64; 2], d: DVec3) -> Option<DVec3> {
+        let param = self.parametrization;
+        if param.singularity_distance(d) > 1e-3 {
+            return None;
+        }
+        let nearer_centre = match param {
+            crate::Parametrization::AxisAngle => swing.map(|c| c * (1.0 - 1e-6)),
+            crate::Parametrization::EulerXy => [swing[0], swing[1] * (1.0 - 1e-6)],
+        };
+        let toward = param.swing_direction(nearer_centre);
+        self.swing.contains(nearer_centre, toward).then(|| (toward - d * toward.dot(d)).try_normalize()).flatten()
+    }
+
+    /// A unit tangent at the boundary point `b` pointing into the region, for a limb `from`
+    /// outside it.
     fn inward_at(&self, b: &BoundaryPoint, from: DVec3) -> DVec3 {
         let p = b.point;
+        // Parameter-plane boundaries: towards the image of a point just inside, which holds at
+        // corners (where the geodesic may leave a wedge) and near euler-xy's singular points
+        // (where the region is a cusp at the scale of a probe on the sphere).
+        let param = self.parametrization;
+        let beside = self.swing.inside_near(param, b.place).map(|s| param.swing_direction(s));
+        if let Some(v) = beside.map(|q| q - p * q.dot(p)).filter(|v| v.length() > 1e-12) {
+            return v.normalize();
+        }
+        // Spherical polygons: the geodesic continued, or where `from` is too near to tell,
+        // the normal, to the side a probe finds inside.
         let onward = p * from.dot(p) - from;
         if onward.length() > 1e-9 {
             return onward.normalize();
         }
-        let param = self.parametrization;
         let Some(normal) = self.swing.tangent(param, b.place).and_then(|t| p.cross(t).try_normalize()) else {
             return onward.try_normalize().unwrap_or(DVec3::ZERO);
         };

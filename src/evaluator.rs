@@ -3,7 +3,7 @@
 
 use crate::cpu::CpuTwin;
 use crate::finish::{self, Clamped, Precision};
-use crate::gpu::layout::{ClampRow, ClassifyRow, GradientRow};
+use crate::gpu::layout::{ClampRow, ClassifyRow};
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::gradient::Gradients;
 use crate::io::OrientationReader;
@@ -110,14 +110,20 @@ impl Evaluator {
         self.run::<ClassifyOp>(joint, reader, Precision::F64, |rows| sink(&rows))
     }
 
-    /// Classifies every quaternion of `reader` with the margins' gradients.
+    /// Classifies every quaternion of `reader` with the margins' gradients. These come from
+    /// the f64 reference on every device: f32 resolves the direction to the nearest boundary
+    /// point only to about δt·|b′|/sin g (a few 1e-6 rad), coarser than the gradients promise.
     pub fn classify_with_gradients(
         &self,
         joint: &Joint,
         reader: &mut OrientationReader,
         mut sink: impl FnMut(&[(Classification, Gradients)]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run::<GradientOp>(joint, reader, Precision::F64, |rows| sink(&rows))
+        let rows = self.chunk_rows();
+        while let Some(chunk) = reader.next_chunk(rows)? {
+            sink(&gradients_on_all_threads(joint, &chunk))?;
+        }
+        Ok(Timings::default())
     }
 
     /// Clamps every quaternion of `reader` to `precision`, handing each input's status and
@@ -148,9 +154,10 @@ impl Evaluator {
         self.run_slice::<ClassifyOp>(joint, qs, Precision::F64)
     }
 
-    /// Classifies the quaternions of a slice with the margins' gradients.
+    /// Classifies the quaternions of a slice with the margins' gradients (from the reference,
+    /// as [`Self::classify_with_gradients`]).
     pub fn gradients_slice(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<(Classification, Gradients)>> {
-        self.run_slice::<GradientOp>(joint, qs, Precision::F64)
+        Ok(gradients_on_all_threads(joint, qs))
     }
 
     /// Clamps the quaternions of a slice to `precision`.
@@ -284,6 +291,11 @@ impl Evaluator {
     }
 }
 
+/// The reference's classifications with gradients of `qs`, on all threads.
+fn gradients_on_all_threads(joint: &Joint, qs: &[[f64; 4]]) -> Vec<(Classification, Gradients)> {
+    qs.par_iter().with_min_len(256).map(|q| joint.classify_with_gradients(*q)).collect()
+}
+
 /// An operation as every backend does it: the reference's, and the f32 devices' stage, row
 /// and host finishing (see [`crate::finish`]).
 trait Op {
@@ -309,23 +321,6 @@ impl Op for ClassifyOp {
     }
     fn finish(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Classification {
         finish::classify(joint, q, row)
-    }
-}
-
-struct GradientOp;
-
-impl Op for GradientOp {
-    const STAGE: Stage = Stage::Gradient;
-    type Device = GradientRow;
-    type Host = (Classification, Gradients);
-    fn reference(joint: &Joint, q: [f64; 4], _: Precision) -> (Classification, Gradients) {
-        joint.classify_with_gradients(q)
-    }
-    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<GradientRow> {
-        twin.gradients(chunk)
-    }
-    fn finish(joint: &Joint, q: [f64; 4], row: &GradientRow, _: Precision) -> (Classification, Gradients) {
-        finish::gradient(joint, q, row)
     }
 }
 

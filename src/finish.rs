@@ -6,21 +6,20 @@
 //!   ([`UNCERTAIN_MARGIN`] + [`UNCERTAIN_ROUNDING`]/δ, δ the limb's distance to a singular
 //!   direction), or whose limb is near the singular band's edge, is decided again by the f64
 //!   reference from the input itself; elsewhere the f32 arithmetic's verdict is certain;
+//! - margins are the device's (within 1e-6 of the reference's) except within 0.2 rad of a
+//!   singular direction, where the f32 twist is coarser and the reference gives them;
 //! - a clamp's validity of its input is the reference's (the same rule), a valid input comes
-//!   back bit for bit, and every output classifies valid by the reference: for float64 output
+//!   back bit for bit (float32 output: as its f32 values, where they are valid too), and every output classifies valid by the reference: for float64 output
 //!   the device's result is polished in f64 (the reference's clamp, its search started at the
 //!   device's boundary point, so that a few Newton steps suffice); for float32 output the
 //!   device's result is kept where the reference finds it valid, and otherwise replaced by the
 //!   reference's f32 clamp (the f64 clamp rounded, moved inward by the least step that makes
 //!   it valid);
-//! - gradients are the device's where f32 resolves them to 1e-6 and the reference's where it
-//!   does not (the band; within 0.2 rad of a corner; within 0.2 rad of a singular direction).
 
 use crate::gpu::layout::{
-    ClampRow, ClassifyRow, GradientRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING,
-    WORD_CORNER, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+    ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING,
+    WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
-use crate::gradient::Gradients;
 use crate::limits::{Place, SwingLimit};
 use crate::swing_twist::{Parametrization, limb_direction, normalize_quat};
 use crate::{Classification, Joint, SINGULAR_BAND, Status};
@@ -35,8 +34,9 @@ pub enum Precision {
     F64,
 }
 
-/// Where f32 gradients are too coarse for 1e-6: this near a corner or a singular direction.
-const COARSE_GRADIENT: f64 = 0.2;
+/// Where f32 margins are too coarse for 1e-6: this near a singular direction (the twist's
+/// rounding grows as 6e-8/δ at δ rad from it).
+const COARSE: f64 = 0.2;
 
 /// sin δ, δ the unit quaternion's limb distance to the nearest singular direction (a lower
 /// bound of δ, cheap: no trigonometry).
@@ -69,7 +69,8 @@ fn status(code: u32) -> Status {
 /// A classify row, finished.
 pub fn classify(joint: &Joint, raw: [f64; 4], row: &ClassifyRow) -> Classification {
     let Some(q) = normalize_quat(raw) else { return Classification::INVALID };
-    if row.status == STATUS_INVALID || uncertain(joint, q, row.swing_margin, row.twist_margin) {
+    let coarse = singular_sine(joint.parametrization, q) < COARSE;
+    if row.status == STATUS_INVALID || coarse || uncertain(joint, q, row.swing_margin, row.twist_margin) {
         return joint.classify(raw);
     }
     // Not uncertain: the limb is over 2·SINGULAR_BAND from a singular direction.
@@ -127,44 +128,29 @@ pub fn reference_clamp(joint: &Joint, raw: [f64; 4], precision: Precision, seed:
 /// A clamp row, finished.
 pub fn clamp(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
     let code = row.word & 0xff;
-    if code == STATUS_INVALID || normalize_quat(raw).is_none() {
+    let Some(q) = normalize_quat(raw).filter(|_| code != STATUS_INVALID) else {
         return (Status::InvalidInput, false, [f64::NAN; 4]);
-    }
+    };
     if row.word & WORD_UNCERTAIN != 0 {
         return reference_clamp(joint, raw, precision, None);
     }
     let singular = row.word & WORD_SINGULAR != 0;
     if code == STATUS_VALID {
-        return (Status::Valid, singular, raw);
+        // As the reference's clamp_f32: the input's f32 values when they are valid too.
+        let rounded = raw.map(|c| c as f32 as f64);
+        return match precision {
+            Precision::F64 => (Status::Valid, singular, raw),
+            Precision::F32 if rounded.map(f64::to_bits) == raw.map(f64::to_bits) => (Status::Valid, singular, raw),
+            Precision::F32 => reference_clamp(joint, raw, precision, None),
+        };
     }
     if precision == Precision::F32 {
         let device = row.q.map(f64::from);
+        let device = if DQuat::from_array(device).dot(q) < 0.0 { device.map(|c| -c) } else { device };
         if joint.status_only(device) == Status::Valid {
             return (status(code), singular, device);
         }
     }
     let (_, _, q) = reference_clamp(joint, raw, precision, seed(joint, row));
     (status(code), singular, q)
-}
-
-/// A gradient row, finished.
-pub fn gradient(joint: &Joint, raw: [f64; 4], row: &GradientRow) -> (Classification, Gradients) {
-    let Some(q) = normalize_quat(raw) else { return (Classification::INVALID, Gradients::INVALID) };
-    let sine = singular_sine(joint.parametrization, q);
-    let corner = row.word & WORD_CORNER != 0 && (row.swing_margin.abs() as f64) < COARSE_GRADIENT;
-    if row.word & 0xff == STATUS_INVALID
-        || uncertain(joint, q, row.swing_margin, row.twist_margin)
-        || corner
-        || sine < COARSE_GRADIENT
-    {
-        return joint.classify_with_gradients(raw);
-    }
-    let classification = Classification {
-        status: status(row.word),
-        singular: false,
-        swing_margin: row.swing_margin as f64,
-        twist_margin: row.twist_margin as f64,
-    };
-    let widen = |g: [f32; 4]| [g[0] as f64, g[1] as f64, g[2] as f64];
-    (classification, Gradients { swing: widen(row.swing_gradient), twist: widen(row.twist_gradient) })
 }

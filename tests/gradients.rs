@@ -1,12 +1,13 @@
 //! Margin gradients against central finite differences of the reference's margins: Haar-random
 //! orientations and ones near the swing boundary and the twist bounds, for every model, under
-//! both parametrizations, wherever the margin is differentiable.
+//! both parametrizations, wherever the margin is differentiable, on every device.
 
 mod common;
 
 use glam::{DQuat, DVec3};
 use swingtwist::limits::Place;
 use swingtwist::swing_twist::{limb_direction, normalize_quat, wrap_angle};
+use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::{Joint, Status};
 
 /// Finite-difference step: central differences err by h²·|f‴|/6 plus rounding 1e-16/h.
@@ -93,37 +94,56 @@ fn orientations(j: &Joint, count: usize, seed: u64) -> Vec<DQuat> {
     out
 }
 
+/// The three devices, in the order the gradients are checked (the GPU fails, never skips,
+/// without an adapter).
+fn devices() -> Vec<Evaluator> {
+    [Device::Reference, Device::Cpu, Device::Gpu]
+        .into_iter()
+        .map(|d| Evaluator::new(d, None).unwrap_or_else(|e| panic!("{d:?}: the gradient tests need a GPU adapter: {e}")))
+        .collect()
+}
+
 #[test]
-fn gradients_match_finite_differences_of_the_reference() {
+fn gradients_match_finite_differences_of_the_reference_on_every_device() {
+    let devices = devices();
     for j in joints() {
-        let (mut checked, mut worst_swing, mut worst_twist) = (0, 0.0f64, 0.0f64);
-        for q in orientations(&j, 1500, 31) {
-            if !differentiable(&j, q) {
-                continue;
-            }
-            let (c, g) = j.classify_with_gradients(q.to_array());
-            assert_ne!(c.status, Status::InvalidInput);
-            for k in 0..3 {
-                let (plus, minus) = (margins_along(&j, q, k, H), margins_along(&j, q, k, -H));
-                if c.swing_margin.is_finite() {
-                    let fd = (plus.0 - minus.0) / (2.0 * H);
-                    worst_swing = worst_swing.max((fd - g.swing[k]).abs());
-                    assert!((fd - g.swing[k]).abs() < 1e-6, "{}: swing ∂/∂δ{k} at {q:?}: {} vs finite difference {fd}", j.name, g.swing[k]);
-                } else {
-                    assert_eq!(g.swing[k], 0.0);
+        let qs: Vec<DQuat> = orientations(&j, 1500, 31).into_iter().filter(|&q| differentiable(&j, q)).collect();
+        assert!(qs.len() > 1500, "{}: only {} differentiable orientations", j.name, qs.len());
+        let raw: Vec<[f64; 4]> = qs.iter().map(|q| q.to_array()).collect();
+        // Central differences of the reference's margins along each local axis.
+        let fd: Vec<[(f64, f64); 3]> = qs
+            .iter()
+            .map(|&q| {
+                std::array::from_fn(|k| {
+                    let (plus, minus) = (margins_along(&j, q, k, H), margins_along(&j, q, k, -H));
+                    ((plus.0 - minus.0) / (2.0 * H), (plus.1 - minus.1) / (2.0 * H))
+                })
+            })
+            .collect();
+        for e in &devices {
+            let (mut worst_swing, mut worst_twist) = (0.0f64, 0.0f64);
+            let rows = e.gradients_slice(&j, &raw).unwrap();
+            for ((q, (c, g)), fd) in qs.iter().zip(&rows).zip(&fd) {
+                assert_ne!(c.status, Status::InvalidInput);
+                let device = e.device_name();
+                for k in 0..3 {
+                    let (swing, twist) = fd[k];
+                    if c.swing_margin.is_finite() {
+                        worst_swing = worst_swing.max((swing - g.swing[k]).abs());
+                        assert!((swing - g.swing[k]).abs() < 1e-6, "{} on {device}: swing ∂/∂δ{k} at {q:?}: {} vs finite difference {swing}", j.name, g.swing[k]);
+                    } else {
+                        assert_eq!(g.swing[k], 0.0);
+                    }
+                    if c.twist_margin.is_finite() {
+                        worst_twist = worst_twist.max((twist - g.twist[k]).abs());
+                        assert!((twist - g.twist[k]).abs() < 1e-6, "{} on {device}: twist ∂/∂δ{k} at {q:?}: {} vs finite difference {twist}", j.name, g.twist[k]);
+                    } else {
+                        assert_eq!(g.twist[k], 0.0);
+                    }
                 }
-                if c.twist_margin.is_finite() {
-                    let fd = (plus.1 - minus.1) / (2.0 * H);
-                    worst_twist = worst_twist.max((fd - g.twist[k]).abs());
-                    assert!((fd - g.twist[k]).abs() < 1e-6, "{}: twist ∂/∂δ{k} at {q:?}: {} vs finite difference {fd}", j.name, g.twist[k]);
-                } else {
-                    assert_eq!(g.twist[k], 0.0);
-                }
             }
-            checked += 1;
+            println!("{} on {}: {} orientations, worst differences swing {worst_swing:.1e}, twist {worst_twist:.1e}", j.name, e.device_name(), qs.len());
         }
-        println!("{}: {checked} orientations, worst differences swing {worst_swing:.1e}, twist {worst_twist:.1e}", j.name);
-        assert!(checked > 1500, "{}: only {checked} differentiable orientations", j.name);
     }
 }
 

@@ -2,7 +2,7 @@
 //! layouts of the shared structs match naga's reflection of the WGSL.
 
 use std::mem::{offset_of, size_of};
-use swingtwist::gpu::layout::{ClampRow, ClassifyRow, GradientRow, JointLimits, StreamParams, TwistSample, Variant};
+use swingtwist::gpu::layout::{ClampRow, ClassifyRow, JointLimits, StreamParams, TwistSample, Variant};
 use swingtwist::gpu::shaders::{STAGES, assemble};
 
 fn module(stage: &str) -> naga::Module {
@@ -83,10 +83,6 @@ fn rust_and_wgsl_layouts_agree() {
         rust_layout!(ClassifyRow, status, singular, swing_margin, twist_margin)
     );
     assert_eq!(wgsl_layout(&clamp, "ClampRow"), rust_layout!(ClampRow, q, t, piece, word, unused));
-    assert_eq!(
-        wgsl_layout(&module("gradient"), "GradientRow"),
-        rust_layout!(GradientRow, word, unused, swing_margin, twist_margin, swing_gradient, twist_gradient)
-    );
     for stage in ["volume", "sample", "mask"] {
         assert_eq!(wgsl_layout(&module(stage), "StreamParams"), rust_layout!(StreamParams, first, counts));
     }

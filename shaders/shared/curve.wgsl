@@ -26,13 +26,12 @@ struct Frame {
 }
 
 // A nearest boundary point: where, and c = |d − b|²/2; the piece (a polygon edge, 0 for an
-// ellipse) and its parameter (t on the edge, the angle on the whole ellipse); at a corner.
+// ellipse) and its parameter (t on the edge, the angle on the whole ellipse).
 struct CurveHit {
     point: vec3<f32>,
     chord: f32,
     piece: u32,
     t: f32,
-    corner: bool,
 }
 
 // b, b′, b″ of the image of p(t) with p′ = p1, p″ = p2 (the reference's swing_map::frame).
@@ -174,7 +173,7 @@ fn quarter_newton(q: vec3<f32>) -> CurveHit {
     if (falls_at_start && risen_at_end) {
         var none: PieceRecord;
         let root = curve_newton(q, 0.0, end, quarter_start(q), none, false);
-        return CurveHit(root.point, 0.0, 0u, root.t, false);
+        return CurveHit(root.point, 0.0, 0u, root.t);
     }
     let first = ellipse_end(0u);
     let last = ellipse_end(3u);
@@ -182,9 +181,9 @@ fn quarter_newton(q: vec3<f32>) -> CurveHit {
     let e1 = q - last;
     let at_end = (falls_at_start && !risen_at_end) || (falls_at_start == risen_at_end && dot(e1, e1) < dot(e0, e0));
     if (at_end) {
-        return CurveHit(last, 0.0, 0u, end, end < HALF_PI);
+        return CurveHit(last, 0.0, 0u, end);
     }
-    return CurveHit(first, 0.0, 0u, 0.0, false);
+    return CurveHit(first, 0.0, 0u, 0.0);
 }
 
 // One end of a sampled interval: t, c, F = d·b′, F′ = d·b″, b.
@@ -216,14 +215,6 @@ struct Search {
     work: u32,
 }
 
-fn offer(s: ptr<function, Search>, piece: u32, t: f32, point: vec3<f32>) {
-    let e = (*s).d - point;
-    let chord = 0.5 * dot(e, e);
-    if (chord < (*s).best.chord) {
-        (*s).best = CurveHit(point, chord, piece, t, false);
-    }
-}
-
 // A root found inside an interval whose nearer end has chord `ends`: it replaces the best point
 // when nearer, and also when the best is that end and the root's chord is as small within
 // rounding (f32 cannot
@@ -238,13 +229,13 @@ fn offer_root(s: ptr<function, Search>, piece: u32, root: Root, ends: f32) {
     if (chord < best.chord || (beside && chord <= best.chord * (1.0 + CURVE_TOLERANCE))) {
         // Its chord is at most the replaced end's in exact arithmetic: keep the smaller, so
         // that the end does not win the tie back.
-        (*s).best = CurveHit(root.point, min(chord, best.chord), piece, root.t, false);
+        (*s).best = CurveHit(root.point, min(chord, best.chord), piece, root.t);
     }
 }
 
 fn offer_end(s: ptr<function, Search>, piece: u32, e: End) {
     if (e.chord < (*s).best.chord) {
-        (*s).best = CurveHit(e.point, e.chord, piece, e.t, false);
+        (*s).best = CurveHit(e.point, e.chord, piece, e.t);
     }
 }
 
@@ -379,7 +370,7 @@ fn sampled_nearest(d: vec3<f32>) -> CurveHit {
         }
     }
     let nearest = curve_sample_point(best_sample);
-    var s = Search(d, CurveHit(nearest.xyz, best_chord, best_piece, nearest.w, false), 0u);
+    var s = Search(d, CurveHit(nearest.xyz, best_chord, best_piece, nearest.w), 0u);
     // The interval F points into from the nearest sample, where the chord keeps shrinking.
     let p = piece_record(best_piece);
     let forward = dot(d, sample_record(best_sample).b1) > 0.0;
@@ -434,10 +425,7 @@ fn sampled_nearest(d: vec3<f32>) -> CurveHit {
         }
         resume = next;
     }
-    var hit = s.best;
-    let end = piece_record(hit.piece);
-    hit.corner = (end.kind == 0u && (hit.t == 0.0 || hit.t == 1.0)) || (end.kind == 1u && hit.t == end.shape.w && end.shape.w < HALF_PI);
-    return hit;
+    return s.best;
 }
 
 // The nearest point of the ellipse or polygon boundary to the unit direction d.

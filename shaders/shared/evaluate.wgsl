@@ -13,9 +13,9 @@ struct Evaluation {
     singular: bool,
     swing_margin: f32,
     twist_margin: f32,
-    // For clamp and gradients: the unit quaternion, its parts, limb direction, the nearest
+    // For clamp: the unit quaternion, its parts, limb direction, the nearest
     // swing boundary point, where it lies (piece and parameter; a spherical polygon's feature
-    // in piece: edge i is 2i, vertex i is 2i + 1), whether it is a corner, and the limb's
+    // in piece: edge i is 2i, vertex i is 2i + 1), and the limb's
     // distance to a singular direction.
     q: vec4<f32>,
     parts: SwingTwist,
@@ -23,7 +23,6 @@ struct Evaluation {
     nearest: vec3<f32>,
     piece: u32,
     t: f32,
-    corner: bool,
     singularity: f32,
 }
 
@@ -71,7 +70,6 @@ fn evaluate(raw: vec4<f32>) -> Evaluation {
         e.nearest = found.point;
         e.piece = found.piece;
         e.t = found.t;
-        e.corner = found.corner;
         let distance = great_circle_angle(e.direction, found.point);
         var inside: bool;
         if (JOINT_SHAPE == SWING_ELLIPSE) {
@@ -85,7 +83,6 @@ fn evaluate(raw: vec4<f32>) -> Evaluation {
         let found = spherical_polygon_nearest(e.direction);
         e.nearest = found.point;
         e.piece = found.feature;
-        e.corner = found.feature % 2u == 1u;
         e.swing_margin = select(-found.distance, found.distance, found.inside);
         e.swing_ok = found.inside;
     }

@@ -35,34 +35,6 @@ fn twist_range_at(d: vec3<f32>) -> TwistRange {
     return TwistRange(lo / wsum, hi / wsum);
 }
 
-struct RangeGradient {
-    dmin: vec3<f32>,
-    dmax: vec3<f32>,
-}
-
-// The gradients on the sphere of the interpolated min and max at d (the reference's
-// VaryingTwist::range_gradient).
-fn twist_range_gradient(d: vec3<f32>) -> RangeGradient {
-    let range = twist_range_at(d);
-    var wsum = 0.0;
-    var dmin = vec3<f32>(0.0);
-    var dmax = vec3<f32>(0.0);
-    for (var i = 0u; i < limits.counts.x; i++) {
-        let s = twist_samples[i];
-        let angle = great_circle_angle(d, s.direction.xyz);
-        if (angle < SAMPLE_SNAP) {
-            return RangeGradient(vec3<f32>(0.0), vec3<f32>(0.0));
-        }
-        let w = 1.0 / (angle * angle);
-        let grad_angle = (d * dot(d, s.direction.xyz) - s.direction.xyz) / sin_cos(angle).x;
-        let grad_w = grad_angle * (-2.0 * w / angle);
-        wsum += w;
-        dmin += grad_w * (s.range.x - range.min);
-        dmax += grad_w * (s.range.y - range.max);
-    }
-    return RangeGradient(dmin / wsum, dmax / wsum);
-}
-
 fn twist_is_full(r: TwistRange) -> bool {
     return r.max - r.min >= TAU - 1e-6;
 }

@@ -5,7 +5,7 @@
 
 use super::joint::{FLAG_SINGLE_ROOT, Kernel, PieceRecord, SWING_ELLIPSE};
 use super::math::sin_cos;
-use super::swing_twist::{AXIS_ANGLE, HALF_PI, PI};
+use super::swing_twist::{AXIS_ANGLE, PI};
 use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
 use glam::{Vec2, Vec3, Vec4Swizzles};
 
@@ -44,8 +44,6 @@ pub struct CurveHit {
     pub piece: u32,
     /// Its parameter (t on the edge; the angle on the whole ellipse).
     pub t: f32,
-    /// At a corner: a polygon vertex, or the singular point ending a clipped arc.
-    pub corner: bool,
 }
 
 /// b, b′, b″ of the image of p(t) with p′ = `p1`, p″ = `p2` (the reference's
@@ -186,15 +184,15 @@ impl Kernel<'_> {
         let risen_at_end = (if f1 != 0.0 { f1 } else { -q.dot(self.ellipse_end(5)) }) <= 0.0;
         if falls_at_start && risen_at_end {
             let (t, point) = self.newton(q, 0.0, end, self.quarter_start(q), None);
-            return CurveHit { point, chord: 0.0, piece: 0, t, corner: false };
+            return CurveHit { point, chord: 0.0, piece: 0, t };
         }
         let (first, last) = (self.ellipse_end(0), self.ellipse_end(3));
         let at_end = (falls_at_start && !risen_at_end)
             || (falls_at_start == risen_at_end && (q - last).length_squared() < (q - first).length_squared());
         if at_end {
-            return CurveHit { point: last, chord: 0.0, piece: 0, t: end, corner: end < HALF_PI };
+            return CurveHit { point: last, chord: 0.0, piece: 0, t: end };
         }
-        CurveHit { point: first, chord: 0.0, piece: 0, t: 0.0, corner: false }
+        CurveHit { point: first, chord: 0.0, piece: 0, t: 0.0 }
     }
 
     /// Safeguarded Newton for the root of F = d·b′ in (lo, hi) where F falls through zero (the
@@ -261,7 +259,7 @@ impl Kernel<'_> {
             }
         }
         let nearest = self.sample(best_sample);
-        let best = CurveHit { point: nearest.b, chord: best_chord, piece: best_piece, t: nearest.t, corner: false };
+        let best = CurveHit { point: nearest.b, chord: best_chord, piece: best_piece, t: nearest.t };
         let mut search = Search { d, best, work: 0 };
         // The interval F points into from the nearest sample, where the chord keeps shrinking.
         let p = self.piece(best_piece);
@@ -311,11 +309,7 @@ impl Kernel<'_> {
                 None => break,
             }
         }
-        let mut hit = search.best;
-        let end = self.piece(hit.piece);
-        hit.corner = end.kind == 0 && (hit.t == 0.0 || hit.t == 1.0)
-            || end.kind == 1 && hit.t == end.shape.w && end.shape.w < HALF_PI;
-        hit
+        search.best
     }
 
     /// The ends of the interval after sample k, and its bounds [M₂, M₃] for d.
@@ -407,13 +401,6 @@ struct Search {
 }
 
 impl Search {
-    fn offer(&mut self, piece: u32, t: f32, point: Vec3) {
-        let chord = 0.5 * (self.d - point).length_squared();
-        if chord < self.best.chord {
-            self.best = CurveHit { point, chord, piece, t, corner: false };
-        }
-    }
-
     /// A root found inside an interval whose nearer end has chord `ends`: the interval's
     /// minimum, which replaces the best point when nearer, and also when the best is that end
     /// and the root's chord is as small within rounding (f32 cannot tell such a root from a sample beside it by its
@@ -426,13 +413,13 @@ impl Search {
         if chord < self.best.chord || (beside && chord <= self.best.chord * (1.0 + TOLERANCE)) {
             // Its chord is at most the replaced end's in exact arithmetic: keep the smaller, so
             // that the end does not win the tie back.
-            self.best = CurveHit { point, chord: chord.min(self.best.chord), piece, t, corner: false };
+            self.best = CurveHit { point, chord: chord.min(self.best.chord), piece, t };
         }
     }
 
     fn offer_end(&mut self, piece: u32, e: &End) {
         if e.chord < self.best.chord {
-            self.best = CurveHit { point: e.point, chord: e.chord, piece, t: e.t, corner: false };
+            self.best = CurveHit { point: e.point, chord: e.chord, piece, t: e.t };
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Twin of shaders/shared/evaluate.wgsl and of the classify, clamp, status and gradient
+//! Twin of shaders/shared/evaluate.wgsl and of the classify, clamp and status
 //! stages: each row with what the host needs to finish it (see `evaluator`): the status word's
 //! uncertain bit where the f32 arithmetic cannot vouch for the status, and a clamp's boundary
 //! point as a seed for the host's f64 polish.
@@ -10,20 +10,19 @@ use super::swing_twist::{
 };
 use super::twist::{TwistRange, twist_clamp, twist_margin};
 use crate::gpu::layout::{
-    ClampRow, ClassifyRow, GradientRow, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT,
-    STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_CORNER, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+    ClampRow, ClassifyRow, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT,
+    STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
 use glam::{Vec2, Vec3, Vec4};
 
 const SINGULAR_BAND: f32 = crate::SINGULAR_BAND as f32;
 
 /// Where on the boundary the nearest point lies: the piece and its parameter (curves), or the
-/// feature (spherical polygons: edge i is 2i, vertex i is 2i + 1); at a corner.
+/// feature (spherical polygons: edge i is 2i, vertex i is 2i + 1).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Place {
     pub piece: u32,
     pub t: f32,
-    pub corner: bool,
 }
 
 pub struct Evaluation {
@@ -78,7 +77,7 @@ impl Kernel<'_> {
         if shape == SWING_ELLIPSE || shape == SWING_POLYGON {
             let found = self.nearest_on_curve(direction);
             nearest = found.point;
-            place = Place { piece: found.piece, t: found.t, corner: found.corner };
+            place = Place { piece: found.piece, t: found.t };
             let distance = great_circle_angle(direction, found.point);
             let inside = if shape == SWING_ELLIPSE {
                 self.ellipse_contains(parts.swing)
@@ -90,7 +89,7 @@ impl Kernel<'_> {
         } else if shape == SWING_SPHERICAL_POLYGON {
             let found = self.spherical_polygon_nearest(direction);
             nearest = found.point;
-            place = Place { piece: found.feature, t: 0.0, corner: found.feature % 2 == 1 };
+            place = Place { piece: found.feature, t: 0.0 };
             swing_margin = if found.inside { found.distance } else { -found.distance };
             swing_ok = found.inside;
         }
@@ -201,21 +200,5 @@ impl Kernel<'_> {
         status_of(swing_ok, margin >= 0.0)
             | if singularity < SINGULAR_BAND { WORD_SINGULAR } else { 0 }
             | if unsure { WORD_UNCERTAIN } else { 0 }
-    }
-
-    /// The gradient stage's row (the reference's `gradient` module in f32).
-    pub fn gradient_one(&self, raw: Vec4) -> GradientRow {
-        let Some(e) = self.evaluate(raw) else {
-            let nan = [f32::NAN; 4];
-            return GradientRow { word: STATUS_INVALID, unused: 0, swing_margin: f32::NAN, twist_margin: f32::NAN, swing_gradient: nan, twist_gradient: nan };
-        };
-        GradientRow {
-            word: e.status | if e.singular { WORD_SINGULAR } else { 0 } | if e.place.corner { WORD_CORNER } else { 0 },
-            unused: 0,
-            swing_margin: e.swing_margin,
-            twist_margin: e.twist_margin,
-            swing_gradient: self.swing_gradient(&e).extend(0.0).to_array(),
-            twist_gradient: self.twist_gradient(&e).extend(0.0).to_array(),
-        }
     }
 }

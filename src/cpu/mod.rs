@@ -8,7 +8,6 @@
 
 mod curve;
 mod evaluate;
-mod gradient;
 mod joint;
 mod lanes;
 mod math;
@@ -19,7 +18,7 @@ mod swing_twist;
 mod twist;
 
 use crate::gpu::Tallies;
-use crate::gpu::layout::{ClampRow, ClassifyRow, GradientRow, JointData, STATUS_VALID};
+use crate::gpu::layout::{ClampRow, ClassifyRow, JointData, STATUS_VALID};
 use crate::sampling::Sampler;
 use crate::volume::Comparison;
 use glam::Vec4;
@@ -66,10 +65,6 @@ impl CpuTwin {
         self.map(qs, |k, q| k.clamp_one(q))
     }
 
-    /// The gradient stage.
-    pub fn gradients(&self, qs: &[[f32; 4]]) -> Vec<GradientRow> {
-        self.map(qs, |k, q| k.gradient_one(q))
-    }
 
     /// The status stage: a status word per orientation (see `gpu::layout::WORD_*`); eight at
     /// a time where the model and the group allow (see `lanes`).

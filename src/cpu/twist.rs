@@ -60,26 +60,3 @@ impl Kernel<'_> {
         TwistRange { min: lo / wsum, max: hi / wsum }
     }
 }
-
-impl Kernel<'_> {
-    /// The gradients on the sphere of the interpolated min and max at d (the reference's
-    /// `VaryingTwist::range_gradient`).
-    pub fn twist_range_gradient(&self, d: Vec3) -> [Vec3; 2] {
-        let range = self.twist_range_at(d);
-        let (mut wsum, mut dmin, mut dmax) = (0.0, Vec3::ZERO, Vec3::ZERO);
-        for s in &self.twist_samples[..self.limits.counts[0] as usize] {
-            let at = glam::Vec4::from_array(s.direction).xyz();
-            let angle = great_circle_angle(d, at);
-            if angle < SAMPLE_SNAP {
-                return [Vec3::ZERO; 2];
-            }
-            let w = 1.0 / (angle * angle);
-            let grad_angle = (d * d.dot(at) - at) / super::math::sin_cos(angle).0;
-            let grad_w = grad_angle * (-2.0 * w / angle);
-            wsum += w;
-            dmin += grad_w * (s.range[0] - range.min);
-            dmax += grad_w * (s.range[1] - range.max);
-        }
-        [dmin / wsum, dmax / wsum]
-    }
-}

@@ -14,8 +14,7 @@ use bytemuck::{Pod, Zeroable};
 /// stage: one definition for the host, the twin and the shaders.
 pub fn wgsl_constants() -> String {
     use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
-    let constants: [(&str, u32); 23] = [
-        ("WORD_CORNER", WORD_CORNER),
+    let constants: [(&str, u32); 22] = [
         ("STATUS_VALID", STATUS_VALID),
         ("STATUS_SWING_OUT", STATUS_SWING_OUT),
         ("STATUS_TWIST_OUT", STATUS_TWIST_OUT),
@@ -68,9 +67,6 @@ pub const WORD_SINGULAR: u32 = 1 << 8;
 pub const WORD_UNCERTAIN: u32 = 1 << 9;
 /// Clamp: the limb was moved to the swing boundary ([`ClampRow::t`] and `piece` say where).
 pub const WORD_SWING_MOVED: u32 = 1 << 10;
-/// Gradients: the nearest boundary point is a corner (a vertex), from which the direction is
-/// ill-conditioned in f32 close by.
-pub const WORD_CORNER: u32 = 1 << 11;
 
 /// Where the f32 paths' status may differ from the reference's, so that the host decides
 /// instead: a margin within UNCERTAIN_MARGIN + UNCERTAIN_ROUNDING/δ of zero (radians; δ the
@@ -241,24 +237,6 @@ pub struct ClampRow {
     pub unused: u32,
 }
 
-/// `GradientRow` (storage, output of the gradient stage): status word, margins and the margins'
-/// gradients (see [`crate::gradient`]).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct GradientRow {
-    /// Status | `WORD_SINGULAR` | `WORD_CORNER`.
-    pub word: u32,
-    /// Unused.
-    pub unused: u32,
-    /// Swing margin, radians.
-    pub swing_margin: f32,
-    /// Twist margin, radians.
-    pub twist_margin: f32,
-    /// ∂(swing margin)/∂δ in x, y, z.
-    pub swing_gradient: [f32; 4],
-    /// ∂(twist margin)/∂δ in x, y, z.
-    pub twist_gradient: [f32; 4],
-}
 
 /// `StreamParams` (uniform): which part of which sample stream a dispatch draws.
 #[repr(C)]

@@ -8,7 +8,7 @@ pub mod shaders;
 use crate::joint::Joint;
 use crate::{Error, Result};
 use bytemuck::Pod;
-use layout::{ClampRow, ClassifyRow, GradientRow, JointData};
+use layout::{ClampRow, ClassifyRow, JointData};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 use wgpu::util::DeviceExt;
@@ -38,8 +38,6 @@ pub enum Stage {
     Mask,
     /// Status and singular flag per orientation, no margins.
     Status,
-    /// Classify with the margins' gradients.
-    Gradient,
 }
 
 impl Stage {
@@ -51,7 +49,6 @@ impl Stage {
             Stage::Sample => "sample",
             Stage::Mask => "mask",
             Stage::Status => "status",
-            Stage::Gradient => "gradient",
         }
     }
 }
@@ -204,16 +201,6 @@ impl Gpu {
         self.run(Stage::Clamp, joint, chunks, sink, options)
     }
 
-    /// Classifies chunks of orientations with the margins' gradients.
-    pub fn gradients(
-        &self,
-        joint: &Joint,
-        chunks: impl IntoIterator<Item = Result<Vec<[f32; 4]>>>,
-        sink: impl FnMut(&[GradientRow]) -> Result<()>,
-        options: RunOptions,
-    ) -> Result<Timings> {
-        self.run(Stage::Gradient, joint, chunks, sink, options)
-    }
 
     /// The status words of chunks of orientations, no margins (see `layout::WORD_*`).
     pub fn status(

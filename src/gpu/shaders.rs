@@ -19,7 +19,6 @@ const SHARED: &[(&str, &str)] = &[
     ("spherical_polygon", include_str!("../../shaders/shared/spherical_polygon.wgsl")),
     ("twist", include_str!("../../shaders/shared/twist.wgsl")),
     ("evaluate", include_str!("../../shaders/shared/evaluate.wgsl")),
-    ("gradient", include_str!("../../shaders/shared/gradient.wgsl")),
     ("sampling", include_str!("../../shaders/shared/sampling.wgsl")),
 ];
 
@@ -31,7 +30,6 @@ pub const STAGES: &[(&str, &str)] = &[
     ("sample", include_str!("../../shaders/sample.wgsl")),
     ("mask", include_str!("../../shaders/mask.wgsl")),
     ("status", include_str!("../../shaders/status.wgsl")),
-    ("gradient", include_str!("../../shaders/gradient.wgsl")),
 ];
 
 /// The assembled WGSL of a stage, specialized for a joint's variant.

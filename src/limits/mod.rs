@@ -123,6 +123,58 @@ impl SwingLimit {
         }
     }
 
+    /// Swing parameters inside the region beside a point of a parameter-plane boundary (a
+    /// place [`Self::query`] returned), about 1e-6 rad in, or less near an euler-xy singular
+    /// line so as not to reach it: along the inward normal of a smooth piece, the bisector of a
+    /// polygon vertex's edges, or, at the singular point ±x where a clipped euler-xy ellipse
+    /// ends, along the ellipse's axis α = 0. `None` for spherical polygons.
+    pub fn inside_near(&self, param: Parametrization, place: Place) -> Option<[f64; 2]> {
+        use glam::DVec2;
+        const STEP: f64 = 1e-6;
+        // A step from `at` along `u` (a unit vector), shortened, when it heads for the
+        // singular set (β = ±π/2, |s| = π), to half the way there.
+        let step = |at: DVec2, u: DVec2| {
+            let room = match param {
+                Parametrization::EulerXy if u.y * at.y > 0.0 => 0.5 * (std::f64::consts::FRAC_PI_2 - at.y.abs()) / u.y.abs(),
+                Parametrization::AxisAngle if u.dot(at) > 0.0 => 0.5 * (PI - at.length()),
+                _ => STEP,
+            };
+            at + u * STEP.min(room)
+        };
+        // Of ±u, the side the shape contains.
+        let inward = |at: DVec2, u: DVec2, contains: &dyn Fn([f64; 2]) -> bool| {
+            if contains(step(at, u).to_array()) { step(at, u) } else { step(at, -u) }
+        };
+        match (self, place) {
+            (SwingLimit::Ellipse(_), Place::Corner { t, .. }) => {
+                Some([0.0, (std::f64::consts::FRAC_PI_2 - STEP).copysign(t.sin())])
+            }
+            (SwingLimit::Ellipse(e), Place::Curve { t, .. }) => {
+                let [r1, r2] = e.radii();
+                let at = DVec2::new(r1 * t.cos(), r2 * t.sin());
+                let normal = -DVec2::new(t.cos() / r1, t.sin() / r2).normalize();
+                Some(step(at, normal).to_array())
+            }
+            (SwingLimit::Polygon(p), Place::Curve { piece, t } | Place::Corner { piece, t }) => {
+                let v: Vec<DVec2> = p.vertices().map(DVec2::from_array).collect();
+                let n = v.len();
+                let (a, b) = (v[piece % n], v[(piece + 1) % n]);
+                let at = a.lerp(b, t);
+                // Within a step of a vertex, the normal might cross the next edge: take the
+                // vertex's bisector from there.
+                let k = if at.distance(a) <= at.distance(b) { piece % n } else { (piece + 1) % n };
+                let direction = if v[k].distance(at) < 2.0 * STEP {
+                    let (prev, next) = (v[(k + n - 1) % n], v[(k + 1) % n]);
+                    ((prev - v[k]).normalize() + (next - v[k]).normalize()).try_normalize()?
+                } else {
+                    (b - a).perp().try_normalize()?
+                };
+                Some(inward(at, direction, &|s| p.contains(s)).to_array())
+            }
+            _ => None,
+        }
+    }
+
     /// Area of the allowed region of limb directions, steradians (4π when unlimited).
     pub fn area(&self, param: Parametrization) -> f64 {
         match self {

@@ -21,12 +21,15 @@ pub const BAND: f64 = 1e-5;
 /// Margins from every device agree with the reference's within this, radians.
 pub const MARGIN_BAND: f64 = 1e-6;
 
-/// How near a clamped output must be to the reference's, radians: f64 output is polished to
-/// float64 accuracy; f32 output is the f32 clamp (within a few f32 ulps).
-pub fn clamp_band(precision: Precision) -> f64 {
+/// How near a clamped output must be to the reference's, radians, for an output whose limb
+/// lies `singular_distance` rad from a singular direction: f64 output is polished to float64
+/// accuracy; f32 output is the f32 clamp, within a few f32 ulps, except near a singular
+/// direction, where rounding moves the twist by about 6e-8/δ and the least inward step that
+/// makes the f32 values valid grows to match (up to about √6e-8 ≈ 2.5e-4 rad at δ = 0).
+pub fn clamp_band(precision: Precision, singular_distance: f64) -> f64 {
     match precision {
         Precision::F64 => 1e-9,
-        Precision::F32 => 1e-6,
+        Precision::F32 => 1e-6 + (2e-7 / singular_distance.max(1e-300)).min(1e-3),
     }
 }
 
@@ -222,13 +225,17 @@ fn compare_clamp(
     precision: Precision,
     r: &mut Agreement,
 ) {
-    let band = clamp_band(precision);
-    let expected_input = match precision {
-        Precision::F64 => q,
-        Precision::F32 => q.map(|v| v as f32 as f64),
+    let singular_distance = normalize_quat(reference)
+        .map_or(std::f64::consts::PI, |r| joint.parametrization.singularity_distance(limb_direction(r)));
+    let band = clamp_band(precision, singular_distance);
+    // A valid input comes back as it is, or as its f32 values where they are valid too (f32
+    // cannot hold an input at a scale of 1e300: that one is clamped like an outside one).
+    let kept = match precision {
+        Precision::F64 => Some(q),
+        Precision::F32 => Some(q.map(|v| v as f32 as f64)).filter(|r| joint.status_only(*r) == Status::Valid),
     };
-    if c.status == Status::Valid {
-        if out.map(f64::to_bits) != expected_input.map(f64::to_bits) {
+    if let (Status::Valid, Some(kept)) = (c.status, kept) {
+        if out.map(f64::to_bits) != kept.map(f64::to_bits) {
             r.fail(format!("{q:?}: a valid input was clamped to {out:?}"));
         }
         return;

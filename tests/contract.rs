@@ -1,0 +1,117 @@
+//! The contract that every device keeps (README, "Clamp" and "Devices"), checked on the f64
+//! reference, the fast CPU path and the GPU (lavapipe in CI; these tests fail, never skip,
+//! without an adapter; `auto` is one of these), with float64 and float32 clamp output, for
+//! every preset and the hard joints (small cones, euler-xy regions through ±x, ellipses whose
+//! single-root certificate fails, a diamond polygon reaching ±x), on Haar-random orientations
+//! and the stress families (boundary-hugging, vertices, twist bounds, singular directions,
+//! scales, invalid values):
+//!
+//! - statuses and singular flags are the reference's, exactly (classify, status-only, and the
+//!   input status clamp reports);
+//! - margins within 1e-6 rad of the reference's;
+//! - every clamped output classifies valid by the reference and by the device that produced
+//!   it; float32 output is float32 values; valid input comes back bit for bit;
+//! - clamp(clamp(q)) = clamp(q) bit for bit on the same device;
+//! - the output lies in the input's hemisphere and agrees with the reference's clamp (1e-9
+//!   rad for float64 output, 1e-6 for float32), or is a second nearest valid orientation.
+
+mod common;
+
+use common::joint;
+use std::sync::OnceLock;
+use swingtwist::evaluator::{Device, Evaluator};
+use swingtwist::finish::Precision;
+use swingtwist::stress::{self, Agreement};
+use swingtwist::{Joint, Status};
+
+fn evaluator(device: Device) -> &'static Evaluator {
+    static EVALUATORS: OnceLock<[Evaluator; 3]> = OnceLock::new();
+    let all = EVALUATORS.get_or_init(|| {
+        let make = |d| {
+            Evaluator::new(d, None).unwrap_or_else(|e| {
+                panic!("{d:?}: the contract tests need a GPU adapter (scripts/test.sh installs lavapipe): {e}")
+            })
+        };
+        [make(Device::Reference), make(Device::Cpu), make(Device::Gpu)]
+    });
+    match device {
+        Device::Reference => &all[0],
+        Device::Cpu => &all[1],
+        _ => &all[2],
+    }
+}
+
+const DEVICES: [Device; 3] = [Device::Reference, Device::Cpu, Device::Gpu];
+
+fn ellipse(param: &str, radii: [f64; 2], twist: [f64; 2]) -> (String, Joint) {
+    let name = format!("{param} ellipse {radii:?}");
+    let toml = format!(
+        "name = \"{name}\"\nparametrization = \"{param}\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [{}, {}]\n[twist]\nmin_deg = {}\nmax_deg = {}",
+        radii[0], radii[1], twist[0], twist[1]
+    );
+    (name, joint(&toml))
+}
+
+/// The presets and the hard joints.
+fn joints() -> Vec<(String, Joint)> {
+    let mut out: Vec<(String, Joint)> =
+        swingtwist::presets::names().into_iter().map(|n| (n.to_string(), common::preset(n))).collect();
+    for r in [0.5, 1.0, 1.5] {
+        out.push(ellipse("axis-angle", [r, r], [-70.0, 35.0]));
+    }
+    out.push(ellipse("axis-angle", [95.0, 40.0], [-70.0, 35.0]));
+    for radii in [[60.0, 91.0], [100.0, 90.5], [30.0, 95.0], [120.0, 100.0], [179.0, 179.0], [60.0, 50.0], [30.0, 30.0], [60.0, 75.0], [70.0, 40.0]] {
+        out.push(ellipse("euler-xy", radii, [-20.0, 100.0]));
+    }
+    out.push((
+        "euler-xy diamond".into(),
+        joint("name = \"diamond\"\nparametrization = \"euler-xy\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[180, 0], [0, 90], [-180, 0], [0, -90]]\n[twist]\nmin_deg = -30\nmax_deg = 30"),
+    ));
+    out
+}
+
+/// Haar-random orientations and the stress families.
+fn inputs(j: &Joint, seed: u64) -> Vec<[f64; 4]> {
+    let mut qs: Vec<[f64; 4]> = (0..4000).map(|i| common::haar(seed, i).to_array()).collect();
+    for family in stress::families(j, 600, seed) {
+        qs.extend(family.quats);
+    }
+    qs
+}
+
+fn assert_agrees(what: &str, report: &Agreement) {
+    assert_eq!(report.failures, 0, "{what}: {} failures of {}:\n{}", report.failures, report.samples, report.examples.join("\n"));
+}
+
+#[test]
+fn every_device_keeps_the_contract() {
+    for (k, (name, j)) in joints().iter().enumerate() {
+        let qs = inputs(j, 40 + k as u64);
+        let reference = stress::reference(j, &qs);
+        for device in DEVICES {
+            let e = evaluator(device);
+            let what = |op: &str| format!("{name}, {device:?}, {op}");
+            let classified = e.classify_slice(j, &qs).unwrap();
+            let statuses = e.status_slice(j, &qs).unwrap();
+            assert_agrees(&what("status-only"), &stress::compare_statuses(j, &qs, &reference, &statuses));
+            for precision in [Precision::F64, Precision::F32] {
+                let op = format!("clamp to {precision:?}");
+                let clamped = e.clamp_slice(j, &qs, precision).unwrap();
+                let report = stress::compare_with_reference(j, &qs, &reference, &classified, Some((&clamped, precision)));
+                assert_agrees(&what(&op), &report);
+                if precision == Precision::F32 {
+                    let bad = clamped.iter().find(|q| q.iter().any(|c| (*c as f32) as f64 != *c && !c.is_nan()));
+                    assert!(bad.is_none(), "{}: {bad:?} is not float32 values", what(&op));
+                }
+                // Valid on the producing device, and a fixed point of its clamp, bit for bit.
+                let usable: Vec<[f64; 4]> = clamped.iter().copied().filter(|q| !q[0].is_nan()).collect();
+                let again = e.clamp_slice(j, &usable, precision).unwrap();
+                let on_device = e.status_slice(j, &usable).unwrap();
+                for ((q, twice), c) in usable.iter().zip(&again).zip(&on_device) {
+                    assert_eq!(c.status, Status::Valid, "{}: output {q:?} classifies {c:?} on the device", what(&op));
+                    assert_eq!(q.map(f64::to_bits), twice.map(f64::to_bits), "{}: clamp moved its own output {q:?}", what(&op));
+                }
+            }
+        }
+    }
+}
