@@ -11,7 +11,7 @@
 
 use crate::joint::{Classification, Evaluation, Joint, Status};
 use crate::limits::{BoundaryPoint, Place};
-use crate::swing_twist::{SwingTwist, wrap_angle};
+use crate::swing_twist::{compose_hemisphere, wrap_angle};
 use glam::{DQuat, DVec3};
 
 /// First inward step of an f64 output, radians.
@@ -164,9 +164,7 @@ impl Joint {
                 wrap_angle(bound + inward)
             }
         };
-        let out = param.compose(SwingTwist { swing, twist });
-        let out = if out.dot(t.input) < 0.0 { -out } else { out };
-        out.to_array()
+        compose_hemisphere(param, swing, twist, t.input.to_array())
     }
 
     /// The first of the target, then the target moved inward by `first`, 2·`first`, 4·`first`,

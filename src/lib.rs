@@ -53,6 +53,7 @@ mod clamp;
 pub mod cpu;
 pub mod error;
 pub mod evaluator;
+pub mod fast;
 pub mod finish;
 #[doc(hidden)]
 pub mod fuzzing;
@@ -61,7 +62,9 @@ pub mod gradient;
 pub mod io;
 pub mod joint;
 mod joint_file;
+pub mod lane;
 pub mod limits;
+pub mod math;
 pub mod plot;
 pub mod presets;
 pub mod sampling;

@@ -4,6 +4,8 @@
 //! joint's local frame into its parent's; the limb points along local +z, so its direction is
 //! d = q·z; q_twist rotates about local z by τ in (−π, π].
 
+use crate::lane::Lane;
+use crate::math;
 use glam::{DQuat, DVec3};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -53,54 +55,94 @@ impl Parametrization {
     pub fn decompose(self, q: DQuat) -> SwingTwist {
         match self {
             Parametrization::AxisAngle => {
-                let cos_half_swing = q.z.hypot(q.w);
-                let sin_half_swing = q.x.hypot(q.y);
-                if 2.0 * cos_half_swing.atan2(sin_half_swing) < ROUNDING_SINGULARITY {
+                let cos_half_swing = (q.z * q.z + q.w * q.w).sqrt();
+                let sin_half_swing = (q.x * q.x + q.y * q.y).sqrt();
+                // 2·atan2(cos, sin) < ROUNDING_SINGULARITY, to rounding.
+                if cos_half_swing < 0.5 * ROUNDING_SINGULARITY * sin_half_swing {
                     let rest = self.swing_quat([PI, 0.0]).conjugate() * q;
-                    return SwingTwist { swing: [PI, 0.0], twist: wrap_angle(2.0 * rest.z.atan2(rest.w)) };
+                    return SwingTwist { swing: [PI, 0.0], twist: math::wrap_angle(2.0 * math::atan2(rest.z, rest.w)) };
                 }
-                // With a = qw + i·qz and b = qx + i·qy, q_swing ⊗ q_twist gives
-                // a = cos(θ/2)·e^{iτ/2} and b = sin(θ/2)·e^{i(ψ − τ/2)}, ψ the swing axis angle.
-                let half_twist = q.z.atan2(q.w);
-                let theta = 2.0 * sin_half_swing.atan2(cos_half_swing);
-                let psi = q.y.atan2(q.x) + half_twist;
-                SwingTwist { swing: [theta * psi.cos(), theta * psi.sin()], twist: wrap_angle(2.0 * half_twist) }
+            }
+            Parametrization::EulerXy => {
+                let (a, b, c, d) = (q.w - q.y, q.z - q.x, q.y + q.w, -(q.x + q.z));
+                let (ab, cd) = ((a * a + b * b).sqrt(), (c * c + d * d).sqrt());
+                if ab.min(cd) < 0.5 * ROUNDING_SINGULARITY * ab.max(cd) {
+                    // Only τ − α (β = −π/2) or τ + α (β = π/2) is defined: α = 0.
+                    let beta = 2.0 * math::atan2(cd, ab) - FRAC_PI_2;
+                    let twist = if cd < ab { 2.0 * math::atan2(b, a) } else { -2.0 * math::atan2(d, c) };
+                    return SwingTwist { swing: [0.0, beta], twist: math::wrap_angle(twist) };
+                }
+            }
+        }
+        let ([sx, sy], twist) = self.decompose_lanes(q.to_array());
+        SwingTwist { swing: [sx, sy], twist }
+    }
+
+    /// [`Self::decompose`] over any [`Lane`], away from the singular directions (within
+    /// [`ROUNDING_SINGULARITY`] of one it gives no meaningful swing): the swing parameters and
+    /// the twist. The reference's decomposition is this, on one lane.
+    #[inline(always)]
+    pub fn decompose_lanes<L: Lane>(self, [x, y, z, w]: [L; 4]) -> ([L; 2], L) {
+        let two = L::splat(2.0);
+        match self {
+            Parametrization::AxisAngle => {
+                // With a = w + i·z and b = x + i·y, q_swing ⊗ q_twist gives a = cos(θ/2)·e^{iτ/2}
+                // and b = sin(θ/2)·e^{i(ψ − τ/2)}, ψ the swing axis' angle: so e^{iψ} is b·a over
+                // its modulus, and θ = 2·atan2(|b|, |a|).
+                let cos_half_swing = (z * z + w * w).sqrt();
+                let sin_half_swing = (x * x + y * y).sqrt();
+                let theta = two * math::atan2(sin_half_swing, cos_half_swing);
+                let (c, s) = (x * w - y * z, y * w + x * z);
+                let norm = (c * c + s * s).sqrt();
+                let none = norm.eq(L::splat(0.0));
+                let k = L::select(none, L::splat(0.0), theta / L::select(none, L::splat(1.0), norm));
+                ([k * c, k * s], math::wrap_angle(two * math::atan2(z, w)))
             }
             Parametrization::EulerXy => {
                 // Intrinsic XYZ by the direct method of Bernardes & Viollet (2022): with
                 // a = w − y, b = z − x, c = y + w, d = −(x + z), β + π/2 = 2·atan2(|(c, d)|, |(a, b)|),
                 // and θ± = atan2(b, a), atan2(d, c) give τ = θ+ − θ− and α = −(θ+ + θ−).
-                let (a, b, c, d) = (q.w - q.y, q.z - q.x, q.y + q.w, -(q.x + q.z));
-                let (ab, cd) = (a.hypot(b), c.hypot(d));
-                let beta = 2.0 * cd.atan2(ab) - FRAC_PI_2;
-                let (plus, minus) = (b.atan2(a), d.atan2(c));
-                let (alpha, twist) = if 2.0 * ab.min(cd).atan2(ab.max(cd)) < ROUNDING_SINGULARITY {
-                    // Only τ − α (β = −π/2) or τ + α (β = π/2) is defined: α = 0.
-                    (0.0, if cd < ab { 2.0 * plus } else { -2.0 * minus })
-                } else {
-                    (-(plus + minus), plus - minus)
-                };
-                SwingTwist { swing: [wrap_angle(alpha), beta], twist: wrap_angle(twist) }
+                let (a, b, c, d) = (w - y, z - x, y + w, -(x + z));
+                let (ab, cd) = ((a * a + b * b).sqrt(), (c * c + d * d).sqrt());
+                let beta = two * math::atan2(cd, ab) - L::splat(FRAC_PI_2);
+                let (plus, minus) = (math::atan2(b, a), math::atan2(d, c));
+                ([math::wrap_angle(-(plus + minus)), beta], math::wrap_angle(plus - minus))
             }
         }
     }
 
     /// The orientation with these swing parameters and twist.
     pub fn compose(self, st: SwingTwist) -> DQuat {
-        self.swing_quat(st.swing) * DQuat::from_rotation_z(st.twist)
+        DQuat::from_array(self.compose_lanes([st.swing[0], st.swing[1]], st.twist))
     }
 
     /// The swing rotation for swing parameters.
     pub fn swing_quat(self, swing: [f64; 2]) -> DQuat {
-        let [p1, p2] = swing;
-        match self {
+        DQuat::from_array(self.compose_lanes(swing, 0.0))
+    }
+
+    /// [`Self::compose`] over any [`Lane`], as `[x, y, z, w]`.
+    #[inline(always)]
+    pub fn compose_lanes<L: Lane>(self, [p1, p2]: [L; 2], twist: L) -> [L; 4] {
+        let half = L::splat(0.5);
+        let [x, y, z, w] = match self {
             Parametrization::AxisAngle => {
-                let theta = p1.hypot(p2);
-                let k = if theta > 0.0 { (0.5 * theta).sin() / theta } else { 0.5 };
-                DQuat::from_xyzw(k * p1, k * p2, 0.0, (0.5 * theta).cos())
+                let theta = (p1 * p1 + p2 * p2).sqrt();
+                let (s, c) = math::sin_cos(half * theta);
+                let none = theta.eq(L::splat(0.0));
+                let k = L::select(none, half, s / L::select(none, L::splat(1.0), theta));
+                [k * p1, k * p2, L::splat(0.0), c]
             }
-            Parametrization::EulerXy => DQuat::from_rotation_x(p1) * DQuat::from_rotation_y(p2),
-        }
+            Parametrization::EulerXy => {
+                // q_x(α) ⊗ q_y(β).
+                let (sa, ca) = math::sin_cos(half * p1);
+                let (sb, cb) = math::sin_cos(half * p2);
+                [sa * cb, ca * sb, sa * sb, ca * cb]
+            }
+        };
+        // ⊗ q_z(τ).
+        let (s, c) = math::sin_cos(half * twist);
+        [x * c + y * s, y * c - x * s, z * c + w * s, w * c - z * s]
     }
 
     /// The limb direction d = q_swing·z for swing parameters. For euler-xy, β beyond ±π/2 is
@@ -128,21 +170,35 @@ impl Parametrization {
     pub fn swing_from_direction(self, d: DVec3) -> [f64; 2] {
         match self {
             Parametrization::AxisAngle => {
-                let sin_theta = d.x.hypot(d.y);
-                if sin_theta == 0.0 && d.z > 0.0 {
-                    return [0.0, 0.0];
-                }
+                let sin_theta = (d.x * d.x + d.y * d.y).sqrt();
                 if sin_theta < ROUNDING_SINGULARITY && d.z < 0.0 {
                     return [PI, 0.0];
                 }
-                let theta = sin_theta.atan2(d.z);
-                // d = (sin θ·a_y, −sin θ·a_x, cos θ) for the unit axis a.
-                [-theta * d.y / sin_theta, theta * d.x / sin_theta]
             }
             Parametrization::EulerXy => {
-                let cos_beta = d.y.hypot(d.z);
-                let alpha = if cos_beta < ROUNDING_SINGULARITY { 0.0 } else { wrap_angle((-d.y).atan2(d.z)) };
-                [alpha, d.x.atan2(cos_beta)]
+                if (d.y * d.y + d.z * d.z).sqrt() < ROUNDING_SINGULARITY {
+                    return [0.0, math::atan2(d.x, 0.0)];
+                }
+            }
+        }
+        self.swing_from_direction_lanes([d.x, d.y, d.z])
+    }
+
+    /// [`Self::swing_from_direction`] over any [`Lane`], away from the singular directions.
+    #[inline(always)]
+    pub fn swing_from_direction_lanes<L: Lane>(self, [x, y, z]: [L; 3]) -> [L; 2] {
+        match self {
+            Parametrization::AxisAngle => {
+                // d = (sin θ·a_y, −sin θ·a_x, cos θ) for the unit axis a; at d = +z, no swing.
+                let sin_theta = (x * x + y * y).sqrt();
+                let theta = math::atan2(sin_theta, z);
+                let none = sin_theta.eq(L::splat(0.0));
+                let k = L::select(none, L::splat(0.0), theta / L::select(none, L::splat(1.0), sin_theta));
+                [-(k * y), k * x]
+            }
+            Parametrization::EulerXy => {
+                let cos_beta = (y * y + z * z).sqrt();
+                [math::wrap_angle(math::atan2(-y, z)), math::atan2(x, cos_beta)]
             }
         }
     }
@@ -150,8 +206,8 @@ impl Parametrization {
     /// Great-circle angle from the unit limb direction `d` to the nearest singular direction.
     pub fn singularity_distance(self, d: DVec3) -> f64 {
         match self {
-            Parametrization::AxisAngle => d.x.hypot(d.y).atan2(-d.z),
-            Parametrization::EulerXy => d.y.hypot(d.z).atan2(d.x.abs()),
+            Parametrization::AxisAngle => math::atan2((d.x * d.x + d.y * d.y).sqrt(), -d.z),
+            Parametrization::EulerXy => math::atan2((d.y * d.y + d.z * d.z).sqrt(), d.x.abs()),
         }
     }
 
@@ -175,18 +231,44 @@ pub fn normalize_quat(q: [f64; 4]) -> Option<DQuat> {
     if scale == 0.0 {
         return None;
     }
-    let v = DQuat::from_array(q.map(|c| c / scale));
-    Some(v * v.length().recip())
+    Some(DQuat::from_array(normalize_lanes(q, scale)))
+}
+
+/// q scaled to unit length, given its largest |component| `scale` (finite, nonzero), over any
+/// [`Lane`].
+#[inline(always)]
+pub fn normalize_lanes<L: Lane>(q: [L; 4], scale: L) -> [L; 4] {
+    let v = q.map(|c| c / scale);
+    let inverse = L::splat(1.0) / (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]).sqrt();
+    v.map(|c| c * inverse)
+}
+
+/// [`Parametrization::compose_lanes`], turned into the hemisphere of the unit quaternion
+/// `input` (negated where its dot product with it is negative), as a clamp's output is.
+#[inline(always)]
+pub fn compose_hemisphere<L: Lane>(param: Parametrization, swing: [L; 2], twist: L, input: [L; 4]) -> [L; 4] {
+    let out = param.compose_lanes(swing, twist);
+    let dot = out[0] * input[0] + out[1] * input[1] + out[2] * input[2] + out[3] * input[3];
+    let flip = dot.lt(L::splat(0.0));
+    out.map(|c| L::select(flip, -c, c))
 }
 
 /// The limb direction d = q·z of a unit quaternion.
 pub fn limb_direction(q: DQuat) -> DVec3 {
-    q * DVec3::Z
+    let [x, y, z] = limb_direction_lanes(q.to_array());
+    DVec3::new(x, y, z)
+}
+
+/// [`limb_direction`] over any [`Lane`].
+#[inline(always)]
+pub fn limb_direction_lanes<L: Lane>([x, y, z, w]: [L; 4]) -> [L; 3] {
+    let (one, two) = (L::splat(1.0), L::splat(2.0));
+    [two * (x * z + w * y), two * (y * z - w * x), one - two * (x * x + y * y)]
 }
 
 /// Great-circle angle between two unit vectors, accurate at 0 and π alike.
 pub fn great_circle_angle(a: DVec3, b: DVec3) -> f64 {
-    a.cross(b).length().atan2(a.dot(b))
+    math::atan2(a.cross(b).length(), a.dot(b))
 }
 
 /// Geodesic angle between two orientations, insensitive to the sign of either quaternion.

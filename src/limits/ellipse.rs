@@ -4,6 +4,7 @@ use super::curve::area::{AREA_PIECES, area_integral};
 use super::curve::piece::{Piece, PieceCurve};
 use super::curve::quarter::QuarterArc;
 use super::curve::{BoundaryPoint, Place};
+use crate::lane::Lane;
 use crate::swing_twist::Parametrization;
 use crate::{Error, Result};
 use glam::DVec3;
@@ -53,9 +54,19 @@ impl Ellipse {
     /// [`BOUNDARY_TOLERANCE`](super::BOUNDARY_TOLERANCE) outside it (inside the ellipse whose
     /// radii are that much larger).
     pub fn contains(&self, swing: [f64; 2]) -> bool {
-        let e = super::BOUNDARY_TOLERANCE;
-        let [u, v] = [swing[0] / (self.radii[0] + e), swing[1] / (self.radii[1] + e)];
-        u * u + v * v <= 1.0
+        Self::contains_lanes(self.tolerant_radii(), swing)
+    }
+
+    /// The radii widened by the boundary tolerance, as [`Self::contains`] tests against.
+    pub fn tolerant_radii(&self) -> [f64; 2] {
+        self.radii.map(|r| r + super::BOUNDARY_TOLERANCE)
+    }
+
+    /// [`Self::contains`] over any [`Lane`], given [`Self::tolerant_radii`].
+    #[inline(always)]
+    pub fn contains_lanes<L: Lane>([r1, r2]: [L; 2], [s1, s2]: [L; 2]) -> L::Mask {
+        let (u, v) = (s1 / r1, s2 / r2);
+        (u * u + v * v).le(L::splat(1.0))
     }
 
     /// The quarter arc under `param`, prepared (and its certificate checked) on first use.

@@ -1,5 +1,6 @@
 //! Twist limits: a constant range, or a range that varies with the swing (Wang et al. 1998).
 
+use crate::lane::Lane;
 use crate::swing_twist::great_circle_angle;
 use crate::{Error, Result};
 use glam::DVec3;
@@ -35,31 +36,34 @@ impl TwistRange {
     /// Signed angle from τ ∈ (−π, π] to the nearer bound: positive inside; outside, minus the
     /// circular distance to the nearer bound. +∞ for a full range.
     pub fn margin(&self, tau: f64) -> f64 {
-        if self.is_full() {
-            f64::INFINITY
-        } else if tau >= self.min && tau <= self.max {
-            (tau - self.min).min(self.max - tau)
-        } else {
-            -circular_distance(tau, self.min).min(circular_distance(tau, self.max))
-        }
+        if self.is_full() { f64::INFINITY } else { Self::margin_lanes(self.min, self.max, tau) }
     }
 
     /// τ if inside, else the nearer bound (circularly).
     pub fn clamp(&self, tau: f64) -> f64 {
-        if self.margin(tau) >= 0.0 {
-            tau
-        } else if circular_distance(tau, self.min) < circular_distance(tau, self.max) {
-            self.min
-        } else {
-            self.max
-        }
+        if self.is_full() { tau } else { Self::clamp_lanes(self.min, self.max, tau) }
+    }
+
+    /// [`Self::margin`] of a range that is not full, over any [`Lane`].
+    #[inline(always)]
+    pub fn margin_lanes<L: Lane>(min: L, max: L, tau: L) -> L {
+        let inside = min.le(tau) & tau.le(max);
+        let outside = -circular_distance(tau, min).min(circular_distance(tau, max));
+        L::select(inside, (tau - min).min(max - tau), outside)
+    }
+
+    /// [`Self::clamp`] of a range that is not full, over any [`Lane`].
+    #[inline(always)]
+    pub fn clamp_lanes<L: Lane>(min: L, max: L, tau: L) -> L {
+        let nearer = L::select(circular_distance(tau, min).lt(circular_distance(tau, max)), min, max);
+        L::select(Self::margin_lanes(min, max, tau).ge(L::splat(0.0)), tau, nearer)
     }
 }
 
-/// Angle between two angles on the circle, in [0, π].
-fn circular_distance(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(TAU);
-    d.min(TAU - d)
+/// Angle between two angles of [−π, π] on the circle, in [0, π].
+#[inline(always)]
+fn circular_distance<L: Lane>(a: L, b: L) -> L {
+    crate::math::wrap_angle(a - b).abs()
 }
 
 /// One measured twist range at one limb direction.

@@ -38,7 +38,7 @@ impl PieceCurve {
     pub fn at(&self, t: f64) -> [DVec2; 3] {
         match *self {
             PieceCurve::Ellipse { radii: [r1, r2] } => {
-                let (s, c) = t.sin_cos();
+                let (s, c) = crate::math::sin_cos(t);
                 let p = DVec2::new(r1 * c, r2 * s);
                 [p, DVec2::new(-r1 * s, r2 * c), -p]
             }

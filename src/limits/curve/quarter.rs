@@ -12,6 +12,7 @@ use super::piece::{Piece, PieceCurve};
 use super::root::bracketed_root;
 use super::sampled::SampledCurve;
 use super::swing_map::Frame;
+use crate::lane::{Lane, V3};
 use crate::swing_twist::Parametrization;
 use glam::DVec3;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -116,15 +117,26 @@ impl QuarterArc {
 
     /// The tabulated start for a reflected query q (bilinear in a = x/(x − y) and z).
     pub fn start(&self, q: DVec3) -> f64 {
+        self.start_lanes(V3::new(q.x, q.y, q.z))
+    }
+
+    /// [`Self::start`] over any [`Lane`].
+    #[inline(always)]
+    pub fn start_lanes<L: Lane>(&self, q: V3<L>) -> L {
+        let c = |x: f64| L::splat(x);
         let across = q.x - q.y;
-        let a = if across > 0.0 { q.x / across } else { 0.5 };
-        let fa = a * (TABLE_AZIMUTHS - 1) as f64;
-        let fz = (q.z + 1.0) * 0.5 * (TABLE_HEIGHTS - 1) as f64;
-        let (i, j) = ((fa as usize).min(TABLE_AZIMUTHS - 2), (fz.max(0.0) as usize).min(TABLE_HEIGHTS - 2));
-        let (u, v) = (fa - i as f64, fz - j as f64);
-        let at = |i: usize, j: usize| self.table[j * TABLE_AZIMUTHS + i];
-        let low = at(i, j) + u * (at(i + 1, j) - at(i, j));
-        let high = at(i, j + 1) + u * (at(i + 1, j + 1) - at(i, j + 1));
+        let positive = across.gt(c(0.0));
+        let a = L::select(positive, q.x / L::select(positive, across, c(1.0)), c(0.5));
+        let fa = a * c((TABLE_AZIMUTHS - 1) as f64);
+        let fz = ((q.z + c(1.0)) * c(0.5) * c((TABLE_HEIGHTS - 1) as f64)).max(c(0.0));
+        // The cell: ⌊f⌋ up to rounding (either cell beside an integral f interpolates alike).
+        let cell = |f: L, cells: usize| (f - c(0.5)).round_integer().max(c(0.0)).min(c((cells - 2) as f64));
+        let (i, j) = (cell(fa, TABLE_AZIMUTHS), cell(fz, TABLE_HEIGHTS));
+        let (u, v) = (fa - i, fz - j);
+        let at = |i: L, j: L| L::gather(&self.table, j * c(TABLE_AZIMUTHS as f64) + i);
+        let (i1, j1) = (i + c(1.0), j + c(1.0));
+        let low = at(i, j) + u * (at(i1, j) - at(i, j));
+        let high = at(i, j1) + u * (at(i1, j1) - at(i, j1));
         low + v * (high - low)
     }
 

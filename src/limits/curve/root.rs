@@ -11,10 +11,10 @@ const MAX_STEPS: usize = 64;
 
 /// A Newton step this small, relative to how well the root is conditioned (|F′|/|b′|²), ends
 /// the iteration: the error after it is about |F″/2F′| times its square, below 1e-16.
-const NEWTON_DONE: f64 = 1e-8;
+pub(crate) const NEWTON_DONE: f64 = 1e-8;
 
 /// A bracket this narrow ends it too (where F′ vanishes at the root, near a focal point).
-const BRACKET_DONE: f64 = 4e-16;
+pub(crate) const BRACKET_DONE: f64 = 4e-16;
 
 /// The root found and the curve there.
 #[derive(Clone, Copy, Debug, PartialEq)]

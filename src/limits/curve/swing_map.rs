@@ -5,6 +5,8 @@
 
 use super::interval::Real;
 use super::jet::{Jet, Jet3};
+use crate::lane::{Lane, V3};
+use crate::math;
 use crate::swing_twist::Parametrization;
 use glam::{DVec2, DVec3};
 
@@ -23,65 +25,85 @@ pub struct Frame {
 /// their series (the closed forms cancel there); the first omitted terms are below 1e-17.
 const SERIES_BELOW: f64 = 0.01;
 
-/// sinc(√v) and its first two derivatives in v; cos(√v)'s follow from them
-/// (d/dv cos√v = −sinc√v / 2).
-fn sinc_derivatives(v: f64) -> [f64; 3] {
-    if v < SERIES_BELOW {
-        let k = 1.0 + v * (-1.0 / 6.0 + v * (1.0 / 120.0 + v * (-1.0 / 5040.0 + v * (1.0 / 362_880.0 - v / 39_916_800.0))));
-        let k1 = -1.0 / 6.0 + v * (1.0 / 60.0 + v * (-1.0 / 1680.0 + v * (1.0 / 90_720.0 - v / 7_983_360.0)));
-        let k2 = 1.0 / 60.0 + v * (-1.0 / 840.0 + v * (1.0 / 30_240.0 - v / 1_995_840.0));
-        return [k, k1, k2];
-    }
-    let theta = v.sqrt();
-    let (s, c) = theta.sin_cos();
-    let k = s / theta;
-    let k1 = (c - k) / (2.0 * v);
-    [k, k1, (-0.5 * k - 3.0 * k1) / (2.0 * v)]
-}
-
-/// cos(√v) for the axis-angle map.
-fn cos_root(v: f64) -> f64 {
-    if v < SERIES_BELOW {
-        return 1.0 + v * (-0.5 + v * (1.0 / 24.0 + v * (-1.0 / 720.0 + v * (1.0 / 40_320.0 - v / 3_628_800.0))));
-    }
-    v.sqrt().cos()
+/// sinc(√v), its first two derivatives in v, and cos(√v) (d/dv cos√v = −sinc√v / 2), by the
+/// series below [`SERIES_BELOW`] and the closed forms above (both computed, one selected).
+#[inline(always)]
+fn sinc_derivatives<L: Lane>(v: L) -> [L; 4] {
+    let c = |x: f64| L::splat(x);
+    let k = c(1.0) + v * (c(-1.0 / 6.0) + v * (c(1.0 / 120.0) + v * (c(-1.0 / 5040.0) + v * (c(1.0 / 362_880.0) - v * c(1.0 / 39_916_800.0)))));
+    let k1 = c(-1.0 / 6.0) + v * (c(1.0 / 60.0) + v * (c(-1.0 / 1680.0) + v * (c(1.0 / 90_720.0) - v * c(1.0 / 7_983_360.0))));
+    let k2 = c(1.0 / 60.0) + v * (c(-1.0 / 840.0) + v * (c(1.0 / 30_240.0) - v * c(1.0 / 1_995_840.0)));
+    let cos = c(1.0) + v * (c(-0.5) + v * (c(1.0 / 24.0) + v * (c(-1.0 / 720.0) + v * (c(1.0 / 40_320.0) - v * c(1.0 / 3_628_800.0)))));
+    let series = v.lt(c(SERIES_BELOW));
+    // The closed forms, at a v where they are defined in the lanes that take the series.
+    let w = L::select(series, c(1.0), v);
+    let theta = w.sqrt();
+    let (sin, cos_closed) = math::sin_cos(theta);
+    let k_closed = sin / theta;
+    let k1_closed = (cos_closed - k_closed) / (c(2.0) * w);
+    let k2_closed = (c(-0.5) * k_closed - c(3.0) * k1_closed) / (c(2.0) * w);
+    [
+        L::select(series, k, k_closed),
+        L::select(series, k1, k1_closed),
+        L::select(series, k2, k2_closed),
+        L::select(series, cos, cos_closed),
+    ]
 }
 
 /// b, b′, b″ of the image of a parameter-plane curve with p(t) = `p`, p′ = `p1`, p″ = `p2`.
 pub fn frame(param: Parametrization, p: DVec2, p1: DVec2, p2: DVec2) -> Frame {
+    let v2 = |v: DVec2| V2 { x: v.x, y: v.y };
+    let f = frame_lanes(param, v2(p), v2(p1), v2(p2));
+    let d = |v: V3<f64>| DVec3::new(v.x, v.y, v.z);
+    Frame { b: d(f[0]), b1: d(f[1]), b2: d(f[2]) }
+}
+
+/// A 2-vector of [`Lane`]s.
+#[derive(Clone, Copy, Debug)]
+pub struct V2<L> {
+    pub x: L,
+    pub y: L,
+}
+
+/// [`frame`] over any [`Lane`]: [b, b′, b″].
+#[inline(always)]
+pub fn frame_lanes<L: Lane>(param: Parametrization, p: V2<L>, p1: V2<L>, p2: V2<L>) -> [V3<L>; 3] {
+    let two = L::splat(2.0);
+    let dot = |a: V2<L>, b: V2<L>| a.x * b.x + a.y * b.y;
     match param {
         Parametrization::AxisAngle => {
             // d = (k s_y, −k s_x, c) with k = sinc√v, c = cos√v, v = |s|².
-            let v = p.dot(p);
-            let [k, k1, k2] = sinc_derivatives(v);
-            let (c, c1, c2) = (cos_root(v), -0.5 * k, -0.5 * k1);
-            let (v1, v2) = (2.0 * p.dot(p1), 2.0 * (p1.dot(p1) + p.dot(p2)));
+            let v = dot(p, p);
+            let [k, k1, k2, c] = sinc_derivatives(v);
+            let (c1, c2) = (L::splat(-0.5) * k, L::splat(-0.5) * k1);
+            let (v1, v2) = (two * dot(p, p1), two * (dot(p1, p1) + dot(p, p2)));
             let (kt, ktt) = (k1 * v1, k2 * v1 * v1 + k1 * v2);
             let (ct, ctt) = (c1 * v1, c2 * v1 * v1 + c1 * v2);
-            Frame {
-                b: DVec3::new(k * p.y, -k * p.x, c),
-                b1: DVec3::new(kt * p.y + k * p1.y, -(kt * p.x + k * p1.x), ct),
-                b2: DVec3::new(
-                    ktt * p.y + 2.0 * kt * p1.y + k * p2.y,
-                    -(ktt * p.x + 2.0 * kt * p1.x + k * p2.x),
-                    ctt,
-                ),
-            }
+            [
+                V3::new(k * p.y, -(k * p.x), c),
+                V3::new(kt * p.y + k * p1.y, -(kt * p.x + k * p1.x), ct),
+                V3::new(ktt * p.y + two * kt * p1.y + k * p2.y, -(ktt * p.x + two * kt * p1.x + k * p2.x), ctt),
+            ]
         }
         Parametrization::EulerXy => {
             // d = (sin β, −sin α cos β, cos α cos β).
-            let (sa, ca) = p.x.sin_cos();
-            let (sb, cb) = p.y.sin_cos();
-            let d_a = DVec3::new(0.0, -ca * cb, -sa * cb);
-            let d_b = DVec3::new(cb, sa * sb, -ca * sb);
-            let d_aa = DVec3::new(0.0, sa * cb, -ca * cb);
-            let d_ab = DVec3::new(0.0, ca * sb, sa * sb);
-            let d_bb = DVec3::new(-sb, sa * cb, -ca * cb);
-            Frame {
-                b: DVec3::new(sb, -sa * cb, ca * cb),
-                b1: d_a * p1.x + d_b * p1.y,
-                b2: d_aa * (p1.x * p1.x) + d_ab * (2.0 * p1.x * p1.y) + d_bb * (p1.y * p1.y) + d_a * p2.x + d_b * p2.y,
-            }
+            let (sa, ca) = math::sin_cos(p.x);
+            let (sb, cb) = math::sin_cos(p.y);
+            let zero = L::splat(0.0);
+            let d_a = V3::new(zero, -(ca * cb), -(sa * cb));
+            let d_b = V3::new(cb, sa * sb, -(ca * sb));
+            let d_aa = V3::new(zero, sa * cb, -(ca * cb));
+            let d_ab = V3::new(zero, ca * sb, sa * sb);
+            let d_bb = V3::new(-sb, sa * cb, -(ca * cb));
+            [
+                V3::new(sb, -(sa * cb), ca * cb),
+                d_a.scale(p1.x).add(d_b.scale(p1.y)),
+                d_aa.scale(p1.x * p1.x)
+                    .add(d_ab.scale(two * p1.x * p1.y))
+                    .add(d_bb.scale(p1.y * p1.y))
+                    .add(d_a.scale(p2.x))
+                    .add(d_b.scale(p2.y)),
+            ]
         }
     }
 }

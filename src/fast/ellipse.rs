@@ -1,0 +1,244 @@
+//! Eight orientations at a time against an ellipse whose single-root certificate holds (either
+//! parametrization) and a constant or no twist range: the reference's evaluation, clamp target
+//! and validity test in lanes, with the reference's own arithmetic (`crate::lane`), and its
+//! quarter-arc Newton in lock-step.
+//!
+//! What each lane gives is the reference's to the bit (statuses, and the validity of a clamped
+//! output, which is the reference's test run on it) or to rounding (margins and clamped
+//! orientations: the same root, found by the same safeguarded Newton iteration, its steps
+//! taken together). A lane is handed back to the scalar reference where that does not hold:
+//! input zero, NaN or infinite; a limb, a boundary point or an output within
+//! [`NEAR_SINGULAR`] of a singular direction (where the reference decomposes by its special
+//! cases); a query on a symmetry plane where F vanishes at an end; Newton not done within
+//! [`NEWTON_STEPS`]; a clamped output not valid as it stands (the reference then steps it
+//! inward).
+
+use crate::Joint;
+use crate::finish::Precision;
+use crate::lane::{F64x8, LANES, Lane, M8, V3};
+use crate::limits::curve::quarter::QuarterArc;
+use crate::limits::curve::root::{BRACKET_DONE, NEWTON_DONE};
+use crate::limits::curve::swing_map::{Frame, V2, frame_lanes};
+use crate::limits::{BOUNDARY_TOLERANCE, Ellipse, SwingLimit, TwistLimit, TwistRange};
+use crate::math;
+use crate::swing_twist::{Parametrization, compose_hemisphere, limb_direction_lanes, normalize_lanes};
+
+/// sin² of the distance from a singular direction within which lanes are handed back (0.05
+/// rad): there the decomposition's rounding grows as 1/δ and the reference takes special cases.
+const NEAR_SINGULAR: f64 = 0.05 * 0.05;
+
+/// Newton steps a lane may take (from the tabulated start it takes two or three).
+const NEWTON_STEPS: usize = 12;
+
+type L = F64x8;
+
+/// An ellipse model prepared for the lanes.
+pub struct EllipseLanes<'a> {
+    param: Parametrization,
+    tolerant: [f64; 2],
+    radii: [f64; 2],
+    arc: &'a QuarterArc,
+    /// The twist range, when it limits anything.
+    twist: Option<[f64; 2]>,
+}
+
+/// One group evaluated: the normalized input, its limb direction, parts and verdicts.
+struct Evaluated {
+    q: [L; 4],
+    d: V3<L>,
+    swing: [L; 2],
+    twist: L,
+    swing_in: M8,
+    twist_margin: L,
+    twist_in: M8,
+    /// Lanes the kernel vouches for.
+    ok: M8,
+}
+
+impl<'a> EllipseLanes<'a> {
+    /// The lanes for `joint`, or `None` when its model has no lane-wise form.
+    pub fn new(joint: &'a Joint) -> Option<EllipseLanes<'a>> {
+        let SwingLimit::Ellipse(e) = &joint.swing else { return None };
+        let arc = e.arc(joint.parametrization);
+        if !arc.has_single_root() {
+            return None;
+        }
+        let twist = match &joint.twist {
+            TwistLimit::Unlimited => None,
+            TwistLimit::Constant(r) if r.is_full() => None,
+            TwistLimit::Constant(r) => Some([r.min, r.max]),
+            TwistLimit::Varying(_) => return None,
+        };
+        Some(EllipseLanes { param: joint.parametrization, tolerant: e.tolerant_radii(), radii: e.radii(), arc, twist })
+    }
+
+    /// The reference's evaluation up to the nearest-point search.
+    #[inline(always)]
+    fn evaluate(&self, raw: [L; 4]) -> Evaluated {
+        let zero = L::splat(0.0);
+        let scale = raw[0].abs().max(raw[1].abs()).max(raw[2].abs()).max(raw[3].abs());
+        // Finite and nonzero (NaN fails both comparisons).
+        let usable = scale.gt(zero) & scale.lt(L::splat(f64::INFINITY));
+        let safe = |c: L, unit: f64| L::select(usable, c, L::splat(unit));
+        let raw = [safe(raw[0], 0.0), safe(raw[1], 0.0), safe(raw[2], 0.0), safe(raw[3], 1.0)];
+        let q = normalize_lanes(raw, safe(scale, 1.0));
+        let [dx, dy, dz] = limb_direction_lanes(q);
+        let d = V3::new(dx, dy, dz);
+        let ok = usable & !self.near_singular(d);
+        let (swing, twist) = self.param.decompose_lanes(q);
+        let swing_in = Ellipse::contains_lanes(self.tolerant.map(L::splat), swing);
+        let twist_margin = match self.twist {
+            Some([lo, hi]) => TwistRange::margin_lanes(L::splat(lo), L::splat(hi), twist),
+            None => L::splat(f64::INFINITY),
+        };
+        let twist_in = twist_margin.ge(L::splat(-BOUNDARY_TOLERANCE));
+        Evaluated { q, d, swing, twist, swing_in, twist_margin, twist_in, ok }
+    }
+
+    /// Lanes whose unit direction lies within [`NEAR_SINGULAR`] of a singular direction.
+    #[inline(always)]
+    fn near_singular(&self, d: V3<L>) -> M8 {
+        let near = L::splat(NEAR_SINGULAR);
+        match self.param {
+            Parametrization::AxisAngle => d.z.lt(L::splat(0.0)) & (d.x * d.x + d.y * d.y).lt(near),
+            Parametrization::EulerXy => (d.y * d.y + d.z * d.z).lt(near),
+        }
+    }
+
+    /// The ellipse's frame at quarter parameters t.
+    #[inline(always)]
+    fn frame(&self, t: L) -> [V3<L>; 3] {
+        let (s, c) = math::sin_cos(t);
+        let [r1, r2] = self.radii.map(L::splat);
+        let p = V2 { x: r1 * c, y: r2 * s };
+        frame_lanes(self.param, p, V2 { x: -(r1 * s), y: r2 * c }, V2 { x: -p.x, y: -p.y })
+    }
+
+    /// The nearest boundary point to each unit direction `d` of the `active` lanes (the
+    /// reference's `QuarterArc::nearest` under its certificate), and the lanes it could not
+    /// vouch for.
+    #[inline(always)]
+    fn nearest(&self, d: V3<L>, active: M8) -> (V3<L>, M8) {
+        let c = |x: f64| L::splat(x);
+        let zero = c(0.0);
+        let (flip_x, flip_y) = (d.x.lt(zero), d.y.gt(zero));
+        let q = V3::new(d.x.abs(), -(d.y.abs()), d.z);
+        let [first, last] = self.arc.end_frames().map(|f: Frame| [V3::splat(f.b), V3::splat(f.b1), V3::splat(f.b2)]);
+        let (f0, f1) = (q.dot(first[1]), q.dot(last[1]));
+        let inside_start = L::select(f0.eq(zero), q.dot(first[2]), f0);
+        let inside_end = L::select(f1.eq(zero), -q.dot(last[2]), f1);
+        let (falls, risen) = (inside_start.gt(zero), inside_end.lt(zero));
+        let degenerate = inside_start.eq(zero) | inside_end.eq(zero) | (!falls & !risen);
+        let mut failed = active & degenerate;
+        // F positive all along: the end; negative all along: the start.
+        let mut point = V3::select(falls, last[0], first[0]);
+        let mut searching = active & !degenerate & falls & risen;
+        let (mut lo, mut hi) = (zero, c(self.arc.end()));
+        let start = self.arc.start_lanes(q);
+        let mut t = L::select(start.gt(lo) & start.lt(hi), start, c(0.5) * (lo + hi));
+        for _ in 0..NEWTON_STEPS {
+            if !searching.any() {
+                break;
+            }
+            let [b, b1, b2] = self.frame(t);
+            let (rate, slope) = (q.dot(b1), q.dot(b2));
+            lo = L::select(searching & rate.gt(zero), t, lo);
+            hi = L::select(searching & rate.lt(zero), t, hi);
+            let exact = rate.eq(zero);
+            let step = -rate / slope;
+            let newton = t + step;
+            let conditioning = (-slope / b1.dot(b1)).min(c(1.0));
+            let converged = !exact & slope.lt(zero) & step.abs().le(c(NEWTON_DONE) * conditioning);
+            let s = newton.max(lo).min(hi) - t;
+            let carried = b.add(b1.scale(s)).add(b2.scale(c(0.5) * s * s));
+            let carried = carried.scale(c(1.0) / carried.length());
+            point = V3::select(searching & exact, b, V3::select(searching & converged, carried, point));
+            searching = searching & !exact & !converged;
+            let inside = slope.lt(zero) & newton.gt(lo) & newton.lt(hi);
+            t = L::select(searching, L::select(inside, newton, c(0.5) * (lo + hi)), t);
+            // A bracket closed below rounding: the reference evaluates once more there.
+            let closed = searching & (hi - lo).le(c(BRACKET_DONE) * (c(1.0) + t.abs()));
+            failed = failed | closed;
+            searching = searching & !closed;
+        }
+        failed = failed | searching;
+        let point = V3::new(L::select(flip_x, -point.x, point.x), L::select(flip_y, -point.y, point.y), point.z);
+        (point, failed)
+    }
+
+    /// Classifications of a group, and the lanes left to the reference.
+    #[inline(always)]
+    pub fn classify(&self, raw: [L; 4]) -> ([L; 2], [u32; LANES], M8) {
+        let e = self.evaluate(raw);
+        let (b, failed) = self.nearest(e.d, e.ok);
+        let distance = math::atan2(e.d.cross(b).length(), e.d.dot(b));
+        let swing_margin = L::select(e.swing_in, distance, -distance);
+        (
+            [swing_margin, e.twist_margin],
+            std::array::from_fn(|i| status_code(e.swing_in.0[i], e.twist_in.0[i])),
+            !e.ok | failed,
+        )
+    }
+
+    /// Status codes of a group, and the lanes left to the reference.
+    #[inline(always)]
+    pub fn status(&self, raw: [L; 4]) -> ([u32; LANES], M8) {
+        let e = self.evaluate(raw);
+        (std::array::from_fn(|i| status_code(e.swing_in.0[i], e.twist_in.0[i])), !e.ok)
+    }
+
+    /// Clamps of a group to `precision` (an f64 output; f32 values for F32), its status codes,
+    /// and the lanes left to the reference.
+    #[inline(always)]
+    pub fn clamp(&self, raw: [L; 4], precision: Precision) -> ([L; 4], [u32; LANES], M8) {
+        let e = self.evaluate(raw);
+        let valid = e.swing_in & e.twist_in;
+        let (b, failed) = self.nearest(e.d, e.ok & !e.swing_in);
+        let mut handed_back = !e.ok | failed | (!e.swing_in & self.near_singular(b));
+        // The reference's target: the boundary point's swing, or the input's; the twist kept
+        // if inside, else the nearer bound.
+        let from_b = self.param.swing_from_direction_lanes([b.x, b.y, b.z]);
+        let swing = [0, 1].map(|k| L::select(e.swing_in, e.swing[k], from_b[k]));
+        let twist = match self.twist {
+            Some([lo, hi]) => TwistRange::clamp_lanes(L::splat(lo), L::splat(hi), e.twist),
+            None => e.twist,
+        };
+        let out = compose_hemisphere(self.param, swing, twist, e.q);
+        let out = match precision {
+            Precision::F64 => out,
+            Precision::F32 => {
+                let rounded = out.map(round_to_f32);
+                // Rounding may tip an output a quarter turn away out of the input's hemisphere.
+                let dot = rounded[0] * e.q[0] + rounded[1] * e.q[1] + rounded[2] * e.q[2] + rounded[3] * e.q[3];
+                let flip = dot.lt(L::splat(0.0));
+                rounded.map(|c| L::select(flip, -c, c))
+            }
+        };
+        // Valid as it stands, by the reference's own test, or left to the reference.
+        let check = self.evaluate(out);
+        handed_back = handed_back | (!valid & !(check.ok & check.swing_in & check.twist_in));
+        // A valid input comes back as it is (f32 output: as its f32 values, when they are it).
+        let kept = match precision {
+            Precision::F64 => raw,
+            Precision::F32 => {
+                let exact = raw.map(|c| round_to_f32(c).eq(c));
+                handed_back = handed_back | (valid & !(exact[0] & exact[1] & exact[2] & exact[3]));
+                raw
+            }
+        };
+        let result = [0, 1, 2, 3].map(|k| L::select(valid, kept[k], out[k]));
+        (result, std::array::from_fn(|i| status_code(e.swing_in.0[i], e.twist_in.0[i])), handed_back)
+    }
+}
+
+/// The status code of the verdicts ([`crate::Status`] as u32).
+#[inline(always)]
+fn status_code(swing_in: bool, twist_in: bool) -> u32 {
+    (!swing_in) as u32 | ((!twist_in) as u32) << 1
+}
+
+/// Each lane rounded to the nearest f32, as f64.
+#[inline(always)]
+fn round_to_f32(x: L) -> L {
+    F64x8(x.0.map(|c| c as f32 as f64))
+}

@@ -1,0 +1,217 @@
+//! The fast CPU path in f64, for the models whose every step has a lane-wise form (see
+//! `ellipse`): eight orientations at a time with the reference's own arithmetic, so that the
+//! results are the reference's (statuses and validity to the bit, margins and clamps to
+//! rounding), and the lanes the kernel cannot vouch for are done by the scalar reference. The
+//! kernels are compiled for AVX-512, for AVX2 and for baseline x86-64, and the best the CPU
+//! runs is chosen at run time (the lanes' arithmetic is unfused, so all three give the same
+//! bits).
+
+mod ellipse;
+
+use crate::finish::{self, Clamped, Precision};
+use crate::lane::{F64x8, LANES};
+use crate::{Classification, Joint, Status};
+use ellipse::EllipseLanes;
+use rayon::prelude::*;
+
+/// Orientations per parallel task.
+const BLOCK: usize = 4096;
+
+/// A joint whose model the lanes cover.
+pub struct FastLanes<'a> {
+    joint: &'a Joint,
+    kernel: EllipseLanes<'a>,
+}
+
+/// What one lane of a group gave: per operation.
+trait Kernel: Sized + Copy + Send {
+    /// The group's results; `handed_back` marks the lanes the reference must do.
+    fn group(lanes: &FastLanes, precision: Precision, raw: [F64x8; 4], out: &mut [Self; LANES], handed_back: &mut [bool; LANES]);
+    /// The reference's result for one orientation.
+    fn reference(joint: &Joint, precision: Precision, q: [f64; 4]) -> Self;
+    /// A placeholder, overwritten before it is read.
+    const EMPTY: Self;
+}
+
+impl Kernel for Classification {
+    #[inline(always)]
+    fn group(lanes: &FastLanes, _: Precision, raw: [F64x8; 4], out: &mut [Self; LANES], handed_back: &mut [bool; LANES]) {
+        let ([swing, twist], codes, back) = lanes.kernel.classify(raw);
+        for i in 0..LANES {
+            out[i] = Classification { status: Status::ALL[codes[i] as usize], singular: false, swing_margin: swing.0[i], twist_margin: twist.0[i] };
+        }
+        *handed_back = back.0;
+    }
+    fn reference(joint: &Joint, _: Precision, q: [f64; 4]) -> Self {
+        joint.classify(q)
+    }
+    const EMPTY: Self = Classification::INVALID;
+}
+
+/// A status-only classification (margins NaN).
+#[derive(Clone, Copy)]
+struct StatusOnly(Classification);
+
+impl Kernel for StatusOnly {
+    #[inline(always)]
+    fn group(lanes: &FastLanes, _: Precision, raw: [F64x8; 4], out: &mut [Self; LANES], handed_back: &mut [bool; LANES]) {
+        let (codes, back) = lanes.kernel.status(raw);
+        for i in 0..LANES {
+            let status = Status::ALL[codes[i] as usize];
+            out[i] = StatusOnly(Classification { status, singular: false, swing_margin: f64::NAN, twist_margin: f64::NAN });
+        }
+        *handed_back = back.0;
+    }
+    fn reference(joint: &Joint, _: Precision, q: [f64; 4]) -> Self {
+        StatusOnly(joint.status_classification(q))
+    }
+    const EMPTY: Self = StatusOnly(Classification::INVALID);
+}
+
+/// A clamp's result.
+#[derive(Clone, Copy)]
+struct ClampResult(Clamped);
+
+impl Kernel for ClampResult {
+    #[inline(always)]
+    fn group(lanes: &FastLanes, precision: Precision, raw: [F64x8; 4], out: &mut [Self; LANES], handed_back: &mut [bool; LANES]) {
+        let (q, codes, back) = lanes.kernel.clamp(raw, precision);
+        for i in 0..LANES {
+            out[i] = ClampResult((Status::ALL[codes[i] as usize], false, [q[0].0[i], q[1].0[i], q[2].0[i], q[3].0[i]]));
+        }
+        *handed_back = back.0;
+    }
+    fn reference(joint: &Joint, precision: Precision, q: [f64; 4]) -> Self {
+        ClampResult(finish::reference_clamp(joint, q, precision, None))
+    }
+    const EMPTY: Self = ClampResult((Status::InvalidInput, false, [f64::NAN; 4]));
+}
+
+/// The results of a block: groups of eight through the lanes, the rest and the handed-back
+/// lanes through the reference.
+#[inline(always)]
+fn block<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
+    let full = qs.len() / LANES * LANES;
+    for (group, results) in qs[..full].chunks_exact(LANES).zip(out[..full].chunks_exact_mut(LANES)) {
+        let raw = [0, 1, 2, 3].map(|k| F64x8(std::array::from_fn(|i| group[i][k])));
+        let results: &mut [K; LANES] = results.try_into().expect("a full group");
+        let mut back = [false; LANES];
+        K::group(lanes, precision, raw, results, &mut back);
+        for i in 0..LANES {
+            if back[i] {
+                results[i] = K::reference(lanes.joint, precision, group[i]);
+            }
+        }
+    }
+    for (q, result) in qs[full..].iter().zip(&mut out[full..]) {
+        *result = K::reference(lanes.joint, precision, *q);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+fn block_avx512<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
+    block(lanes, precision, qs, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn block_avx2<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
+    block(lanes, precision, qs, out)
+}
+
+/// The widest instruction set this CPU runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    /// AVX-512 (F, DQ, VL).
+    Avx512,
+    /// AVX2.
+    Avx2,
+    /// Baseline x86-64 (SSE2), or another architecture.
+    Baseline,
+}
+
+impl Level {
+    /// Detected at run time.
+    pub fn detect() -> Level {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512dq") && is_x86_feature_detected!("avx512vl") {
+                return Level::Avx512;
+            }
+            if is_x86_feature_detected!("avx2") {
+                return Level::Avx2;
+            }
+        }
+        Level::Baseline
+    }
+
+    /// Its name, for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Level::Avx512 => "avx512",
+            Level::Avx2 => "avx2",
+            Level::Baseline => "baseline",
+        }
+    }
+}
+
+impl<'a> FastLanes<'a> {
+    /// The lanes for `joint`, when its model has a lane-wise form.
+    pub fn new(joint: &'a Joint) -> Option<FastLanes<'a>> {
+        Some(FastLanes { joint, kernel: EllipseLanes::new(joint)? })
+    }
+
+    fn run<K: Kernel>(&self, qs: &[[f64; 4]], precision: Precision, level: Level) -> Vec<K> {
+        let mut out = vec![K::EMPTY; qs.len()];
+        out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| match level {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: the level was detected on this CPU (or asked for by a caller that
+            // checked it, see `Level::detect`).
+            Level::Avx512 => unsafe { block_avx512(self, precision, qs, out) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            Level::Avx2 => unsafe { block_avx2(self, precision, qs, out) },
+            _ => block(self, precision, qs, out),
+        });
+        out
+    }
+
+    /// Classifies `qs` on all threads.
+    pub fn classify(&self, qs: &[[f64; 4]]) -> Vec<Classification> {
+        self.run(qs, Precision::F64, Level::detect())
+    }
+
+    /// Statuses and singular flags of `qs` (margins NaN) on all threads.
+    pub fn status(&self, qs: &[[f64; 4]]) -> Vec<Classification> {
+        self.run::<StatusOnly>(qs, Precision::F64, Level::detect()).into_iter().map(|s| s.0).collect()
+    }
+
+    /// Clamps `qs` to `precision` on all threads.
+    pub fn clamp(&self, qs: &[[f64; 4]], precision: Precision) -> Vec<Clamped> {
+        self.run::<ClampResult>(qs, precision, Level::detect()).into_iter().map(|c| c.0).collect()
+    }
+
+    /// [`Self::classify`] compiled for `level` (which the CPU must run): for tests and the
+    /// bench.
+    pub fn classify_at(&self, qs: &[[f64; 4]], level: Level) -> Vec<Classification> {
+        assert!(level_runs(level), "this CPU does not run {level:?}");
+        self.run(qs, Precision::F64, level)
+    }
+
+    /// [`Self::clamp`] compiled for `level` (which the CPU must run).
+    pub fn clamp_at(&self, qs: &[[f64; 4]], precision: Precision, level: Level) -> Vec<Clamped> {
+        assert!(level_runs(level), "this CPU does not run {level:?}");
+        self.run::<ClampResult>(qs, precision, level).into_iter().map(|c| c.0).collect()
+    }
+}
+
+/// Whether this CPU runs `level`.
+fn level_runs(level: Level) -> bool {
+    match (level, Level::detect()) {
+        (Level::Baseline, _) => true,
+        (Level::Avx2, Level::Avx2 | Level::Avx512) => true,
+        (Level::Avx512, Level::Avx512) => true,
+        _ => false,
+    }
+}

@@ -1,0 +1,212 @@
+//! atan2, sin/cos and angle wrapping over any [`Lane`], to about an ulp, without library calls
+//! or branches: the reference and the fast CPU path share them, so that both decompose an
+//! orientation to the same bits (and glibc's atan2 alone cost the reference 100 ns a query).
+
+use crate::lane::Lane;
+
+/// π, π/2 and the angles of the atan reduction, each as a double and its remainder.
+const PI_HI: f64 = std::f64::consts::PI;
+const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+const HALF_PI_HI: f64 = std::f64::consts::FRAC_PI_2;
+const HALF_PI_LO: f64 = 6.123_233_995_736_766e-17;
+const EIGHTH_PI_HI: f64 = std::f64::consts::FRAC_PI_8;
+const EIGHTH_PI_LO: f64 = 1.530_808_498_934_191_5e-17;
+const QUARTER_PI_HI: f64 = std::f64::consts::FRAC_PI_4;
+const QUARTER_PI_LO: f64 = 3.061_616_997_868_383e-17;
+
+/// tan(π/8), and the thresholds tan(π/16), tan(3π/16) between the reduction's centres.
+const TAN_EIGHTH_PI: f64 = 0.414_213_562_373_095_03;
+const TAN_SIXTEENTH_PI: f64 = 0.198_912_367_379_658;
+const TAN_THREE_SIXTEENTHS_PI: f64 = 0.668_178_637_919_298_9;
+
+/// (−1)ⁿ/(2n + 1).
+const ATAN_TERMS: [f64; 13] = {
+    let mut out = [0.0; 13];
+    let mut n = 0;
+    while n < 13 {
+        out[n] = if n % 2 == 0 { 1.0 } else { -1.0 } / (2 * n + 1) as f64;
+        n += 1;
+    }
+    out
+};
+
+/// atan(z) for z in [0, 1]: atan(z) = atan(c) + atan((z − c)/(1 + zc)) with c = tan(kπ/8) the
+/// nearest of 0, tan(π/8), 1, which leaves |u| ≤ tan(π/16), where the Taylor series to u²⁵
+/// omits less than 1e-18·|u|.
+#[inline(always)]
+fn atan_unit<L: Lane>(z: L) -> L {
+    let (second, third) = (z.ge(L::splat(TAN_SIXTEENTH_PI)), z.ge(L::splat(TAN_THREE_SIXTEENTHS_PI)));
+    let c = L::select(third, L::splat(1.0), L::select(second, L::splat(TAN_EIGHTH_PI), L::splat(0.0)));
+    let u = (z - c) / (L::splat(1.0) + z * c);
+    let u2 = u * u;
+    // 1 − u²/3 + u⁴/5 − … + u²⁴/25, by Horner from the top.
+    let mut p = L::splat(ATAN_TERMS[12]);
+    for n in (0..12).rev() {
+        p = L::splat(ATAN_TERMS[n]) + u2 * p;
+    }
+    let (hi, lo) = (
+        L::select(third, L::splat(QUARTER_PI_HI), L::select(second, L::splat(EIGHTH_PI_HI), L::splat(0.0))),
+        L::select(third, L::splat(QUARTER_PI_LO), L::select(second, L::splat(EIGHTH_PI_LO), L::splat(0.0))),
+    );
+    hi + (u * p + lo)
+}
+
+/// atan2(y, x) for finite y, x, with the signed zeros' results of IEEE atan2.
+#[inline(always)]
+pub fn atan2<L: Lane>(y: L, x: L) -> L {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (small, big) = (ax.min(ay), ax.max(ay));
+    let zero = big.eq(L::splat(0.0));
+    let mut a = atan_unit(L::select(zero, L::splat(0.0), small / big));
+    a = L::select(ay.gt(ax), (L::splat(HALF_PI_HI) - a) + L::splat(HALF_PI_LO), a);
+    // x < 0, or x = −0 with y = ±0 (atan2(±0, −0) = ±π; atan2(y, −0) = ±π/2 otherwise).
+    let left = x.lt(L::splat(0.0)) | (zero & x.sign_bit());
+    a = L::select(left, (L::splat(PI_HI) - a) + L::splat(PI_LO), a);
+    a.with_sign_of(y)
+}
+
+/// π/2 in three parts (fdlibm's): k·P1 and k·P2 are exact for |k| < 2^20.
+const HALF_PI_1: f64 = 1.570_796_326_734_125_6;
+const HALF_PI_2: f64 = 6.077_100_506_303_966e-11;
+const HALF_PI_3: f64 = 2.022_266_248_711_166_5e-21;
+
+/// (−1)ⁿ/(2n + 1)! and (−1)ⁿ/(2n)!.
+const SIN_TERMS: [f64; 9] = alternating_inverse_factorials(1);
+const COS_TERMS: [f64; 10] = alternating_inverse_factorials(0);
+
+const fn alternating_inverse_factorials<const N: usize>(first: usize) -> [f64; N] {
+    let mut out = [0.0; N];
+    let mut n = 0;
+    while n < N {
+        let k = 2 * n + first;
+        let mut f = 1.0;
+        let mut i = 2;
+        while i <= k {
+            f *= i as f64;
+            i += 1;
+        }
+        out[n] = if n % 2 == 0 { 1.0 / f } else { -1.0 / f };
+        n += 1;
+    }
+    out
+}
+
+/// (sin x, cos x) for |x| < 2^20: x = kπ/2 + r, |r| ≤ π/4, Taylor polynomials to r¹⁷ and
+/// r¹⁸ (omitted terms below 1e-19), turned by k quarter turns.
+#[inline(always)]
+pub fn sin_cos<L: Lane>(x: L) -> (L, L) {
+    let k = (x * L::splat(std::f64::consts::FRAC_2_PI)).round_integer();
+    let r = ((x - k * L::splat(HALF_PI_1)) - k * L::splat(HALF_PI_2)) - k * L::splat(HALF_PI_3);
+    let r2 = r * r;
+    // sin r = r(1 − r²/3! + … + r¹⁶/17!), cos r = 1 − r²/2! + … + r¹⁸/18!, by Horner.
+    let (mut s, mut c) = (L::splat(0.0), L::splat(0.0));
+    for n in (0..9).rev() {
+        s = L::splat(SIN_TERMS[n]) + r2 * s;
+    }
+    for n in (0..10).rev() {
+        c = L::splat(COS_TERMS[n]) + r2 * c;
+    }
+    let s = r * s;
+    // The quarter turns k mod 4 (k − 4·round((k − 1.5)/4) has no ties).
+    let j = k - L::splat(4.0) * ((k - L::splat(1.5)) * L::splat(0.25)).round_integer();
+    let (one, two, three) = (j.eq(L::splat(1.0)), j.eq(L::splat(2.0)), j.eq(L::splat(3.0)));
+    let sin = L::select(one, c, L::select(two, -s, L::select(three, -c, s)));
+    let cos = L::select(one, -s, L::select(two, -c, L::select(three, s, c)));
+    (sin, cos)
+}
+
+/// a wrapped into (−π, π], for |a| < 3π.
+#[inline(always)]
+pub fn wrap_angle<L: Lane>(a: L) -> L {
+    let tau = L::splat(std::f64::consts::TAU);
+    let r = a - tau * (a / tau).round_integer();
+    let r = L::select(r.le(L::splat(-PI_HI)), r + tau, r);
+    L::select(r.gt(L::splat(PI_HI)), r - tau, r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lane::F64x8;
+
+    /// Distance in units in the last place.
+    fn ulps(a: f64, b: f64) -> f64 {
+        if a == b {
+            return 0.0;
+        }
+        (a - b).abs() / (f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE))
+    }
+
+    fn pseudo_random(n: usize) -> impl Iterator<Item = f64> {
+        let mut s = 0x1234_5678_9abc_def0_u64;
+        (0..n).map(move |_| {
+            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        })
+    }
+
+    #[test]
+    fn atan2_within_two_ulps_of_libm() {
+        let v: Vec<f64> = pseudo_random(400_000).collect();
+        let mut worst = 0.0f64;
+        for pair in v.chunks(2) {
+            for (sy, sx) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+                // Magnitudes over many scales, and ratios near 1 and near the reduction's seams.
+                let (y, x) = (sy * pair[0] * 10f64.powi((pair[1] * 8.0) as i32 - 4), sx * pair[1]);
+                worst = worst.max(ulps(atan2(y, x), y.atan2(x)));
+            }
+        }
+        for &(y, x) in &[(0.198_912_367_379_658, 1.0), (0.668_178_637_919_298_9, 1.0), (1.0, 1.0), (1e-300, 1.0), (1.0, 1e-300)] {
+            worst = worst.max(ulps(atan2(y, x), f64::atan2(y, x)));
+        }
+        assert!(worst <= 2.0, "worst {worst} ulps");
+        for (y, x) in [(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0), (0.0, 2.0), (0.0, -2.0), (3.0, 0.0), (-3.0, -0.0)] {
+            assert_eq!(atan2(y, x).to_bits(), f64::atan2(y, x).to_bits(), "atan2({y}, {x})");
+        }
+    }
+
+    #[test]
+    fn sin_cos_within_two_ulps_of_libm() {
+        let mut worst = 0.0f64;
+        for u in pseudo_random(200_000) {
+            let x = (u - 0.5) * 40.0;
+            let (s, c) = sin_cos(x);
+            // Relative to 1 near the zeros, where the argument's own rounding dominates.
+            worst = worst.max(ulps(s, x.sin()).min((s - x.sin()).abs() / f64::EPSILON));
+            worst = worst.max(ulps(c, x.cos()).min((c - x.cos()).abs() / f64::EPSILON));
+        }
+        assert!(worst <= 2.0, "worst {worst} ulps");
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+    }
+
+    #[test]
+    fn lanes_give_the_scalar_bits() {
+        let v: Vec<f64> = pseudo_random(8 * 3).map(|u| (u - 0.5) * 9.0).collect();
+        for chunk in v.chunks(8 * 3) {
+            let (a, b, c) = (
+                F64x8(std::array::from_fn(|i| chunk[i])),
+                F64x8(std::array::from_fn(|i| chunk[8 + i])),
+                F64x8(std::array::from_fn(|i| chunk[16 + i])),
+            );
+            let (s, co) = sin_cos(a);
+            let (at, w) = (atan2(b, c), wrap_angle(a));
+            for i in 0..8 {
+                assert_eq!(s.0[i].to_bits(), sin_cos(a.0[i]).0.to_bits());
+                assert_eq!(co.0[i].to_bits(), sin_cos(a.0[i]).1.to_bits());
+                assert_eq!(at.0[i].to_bits(), atan2(b.0[i], c.0[i]).to_bits());
+                assert_eq!(w.0[i].to_bits(), wrap_angle(a.0[i]).to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn wrap_angle_keeps_the_half_open_range() {
+        assert_eq!(wrap_angle(std::f64::consts::PI), std::f64::consts::PI);
+        assert_eq!(wrap_angle(-std::f64::consts::PI), std::f64::consts::PI);
+        for a in [0.3, -2.0, 4.0, -5.0, 7.0, -8.5] {
+            let w = wrap_angle(a);
+            assert!(w > -std::f64::consts::PI && w <= std::f64::consts::PI);
+            assert!((w - crate::swing_twist::wrap_angle(a)).abs() < 1e-15, "{a}: {w}");
+        }
+    }
+}
