@@ -66,7 +66,10 @@ impl Joint {
             return (e.classification, q);
         }
         let target = self.target(&e);
-        (e.classification, self.settle(&target, F64_STEP, |out| (self.status_only(out) == Status::Valid).then_some(out)))
+        (
+            e.classification,
+            self.settle(&target, F64_STEP, |out| (self.status_only(out) == Status::Valid).then_some(out)),
+        )
     }
 
     /// The clamp of `q` as f32 values (the input is usually the f32 values themselves): the
@@ -182,7 +185,8 @@ impl Joint {
                 // candidate as it is rather than loop.
                 let fallback = self.moved_inward(target, LARGEST_STEP);
                 return accept(fallback).unwrap_or_else(|| {
-                    accept(self.moved_inward(target, 0.0)).unwrap_or_else(|| panic!("clamp of {:?} found no valid result", target.input))
+                    accept(self.moved_inward(target, 0.0))
+                        .unwrap_or_else(|| panic!("clamp of {:?} found no valid result", target.input))
                 });
             }
         }

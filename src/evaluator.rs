@@ -1,14 +1,15 @@
 //! Where batches run (the GPU, the fast f32 CPU path, or the f64 reference, both on all CPU
 //! threads) and running them chunk by chunk from a reader to a sink.
 
+use crate::Result;
 use crate::cpu::CpuTwin;
+use crate::fast::FastLanes;
 use crate::finish::{self, Clamped, Precision};
 use crate::gpu::layout::{ClampRow, ClassifyRow};
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::gradient::Gradients;
 use crate::io::OrientationReader;
 use crate::joint::{Classification, Joint};
-use crate::Result;
 use rayon::prelude::*;
 
 /// Which device to use.
@@ -210,6 +211,14 @@ impl Evaluator {
                 Ok(Timings::default())
             }
             Backend::Twin => {
+                // The f64 lanes where the model has them: the reference's results, faster
+                // than the f32 twin and its finishing.
+                if let Some(lanes) = FastLanes::new(joint) {
+                    for chunk in chunks {
+                        sink(O::on_lanes(&lanes, &chunk?, precision))?;
+                    }
+                    return Ok(Timings::default());
+                }
                 let twin = CpuTwin::new(joint);
                 for chunk in chunks {
                     let chunk = chunk?;
@@ -304,6 +313,7 @@ trait Op {
     type Host: Send;
     fn reference(joint: &Joint, q: [f64; 4], precision: Precision) -> Self::Host;
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Device>;
+    fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Self::Host>;
     fn finish(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Self::Host;
 }
 
@@ -318,6 +328,9 @@ impl Op for ClassifyOp {
     }
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<ClassifyRow> {
         twin.classify(chunk)
+    }
+    fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], _: Precision) -> Vec<Classification> {
+        lanes.classify(chunk)
     }
     fn finish(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Classification {
         finish::classify(joint, q, row)
@@ -336,6 +349,9 @@ impl Op for ClampOp {
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<ClampRow> {
         twin.clamp(chunk)
     }
+    fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Clamped> {
+        lanes.clamp(chunk, precision)
+    }
     fn finish(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
         finish::clamp(joint, q, row, precision)
     }
@@ -352,6 +368,9 @@ impl Op for StatusOp {
     }
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<u32> {
         twin.status(chunk)
+    }
+    fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], _: Precision) -> Vec<Classification> {
+        lanes.status(chunk)
     }
     fn finish(joint: &Joint, q: [f64; 4], word: &u32, _: Precision) -> Classification {
         finish::status_word(joint, q, *word)

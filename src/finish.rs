@@ -17,8 +17,8 @@
 //!   it valid);
 
 use crate::gpu::layout::{
-    ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING,
-    WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+    ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR,
+    WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
 use crate::limits::{Place, SwingLimit};
 use crate::swing_twist::{Parametrization, limb_direction, normalize_quat};

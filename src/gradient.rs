@@ -51,12 +51,17 @@ impl Joint {
         let (d, b, g) = (e.direction, s.nearest.point, s.nearest.distance);
         let sign = if s.allowed { 1.0 } else { -1.0 };
         let toward_d = d - b * d.dot(b);
-        let u = match self.swing.tangent(self.parametrization, s.nearest.place).and_then(|t| b.cross(t).try_normalize()) {
+        let u = match self.swing.tangent(self.parametrization, s.nearest.place).and_then(|t| b.cross(t).try_normalize())
+        {
             // Near a smooth point the direction to d is the normal, on d's side: inward where
             // the swing is allowed, outward where not.
             Some(normal) if g < NEAR => {
                 let probe = (b + normal * 1e-6).normalize();
-                let inward = if self.swing.contains(self.parametrization.swing_from_direction(probe), probe) { normal } else { -normal };
+                let inward = if self.swing.contains(self.parametrization.swing_from_direction(probe), probe) {
+                    normal
+                } else {
+                    -normal
+                };
                 inward * sign
             }
             _ => toward_d.try_normalize().unwrap_or(DVec3::ZERO),

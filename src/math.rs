@@ -30,14 +30,16 @@ const ATAN_TERMS: [f64; 13] = {
     out
 };
 
-/// atan(z) for z in [0, 1]: atan(z) = atan(c) + atan((z − c)/(1 + zc)) with c = tan(kπ/8) the
-/// nearest of 0, tan(π/8), 1, which leaves |u| ≤ tan(π/16), where the Taylor series to u²⁵
-/// omits less than 1e-18·|u|.
+/// atan(small/big) for 0 ≤ small ≤ big, big > 0: with z = small/big, atan(z) = atan(c) +
+/// atan(u), u = (z − c)/(1 + zc) = (small − c·big)/(big + c·small) (one division), c = tan(kπ/8)
+/// the nearest of 0, tan(π/8), 1, which leaves |u| ≤ tan(π/16), where the Taylor series to
+/// u²⁵ omits less than 1e-18·|u|.
 #[inline(always)]
-fn atan_unit<L: Lane>(z: L) -> L {
-    let (second, third) = (z.ge(L::splat(TAN_SIXTEENTH_PI)), z.ge(L::splat(TAN_THREE_SIXTEENTHS_PI)));
+fn atan_ratio<L: Lane>(small: L, big: L) -> L {
+    let (second, third) =
+        (small.ge(L::splat(TAN_SIXTEENTH_PI) * big), small.ge(L::splat(TAN_THREE_SIXTEENTHS_PI) * big));
     let c = L::select(third, L::splat(1.0), L::select(second, L::splat(TAN_EIGHTH_PI), L::splat(0.0)));
-    let u = (z - c) / (L::splat(1.0) + z * c);
+    let u = (small - c * big) / (big + c * small);
     let u2 = u * u;
     // 1 − u²/3 + u⁴/5 − … + u²⁴/25, by Horner from the top.
     let mut p = L::splat(ATAN_TERMS[12]);
@@ -57,7 +59,7 @@ pub fn atan2<L: Lane>(y: L, x: L) -> L {
     let (ax, ay) = (x.abs(), y.abs());
     let (small, big) = (ax.min(ay), ax.max(ay));
     let zero = big.eq(L::splat(0.0));
-    let mut a = atan_unit(L::select(zero, L::splat(0.0), small / big));
+    let mut a = atan_ratio(small, L::select(zero, L::splat(1.0), big));
     a = L::select(ay.gt(ax), (L::splat(HALF_PI_HI) - a) + L::splat(HALF_PI_LO), a);
     // x < 0, or x = −0 with y = ±0 (atan2(±0, −0) = ±π; atan2(y, −0) = ±π/2 otherwise).
     let left = x.lt(L::splat(0.0)) | (zero & x.sign_bit());
@@ -127,7 +129,6 @@ pub fn wrap_angle<L: Lane>(a: L) -> L {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lane::F64x8;
 
     /// Distance in units in the last place.
     fn ulps(a: f64, b: f64) -> f64 {
@@ -156,11 +157,15 @@ mod tests {
                 worst = worst.max(ulps(atan2(y, x), y.atan2(x)));
             }
         }
-        for &(y, x) in &[(0.198_912_367_379_658, 1.0), (0.668_178_637_919_298_9, 1.0), (1.0, 1.0), (1e-300, 1.0), (1.0, 1e-300)] {
+        for &(y, x) in
+            &[(0.198_912_367_379_658, 1.0), (0.668_178_637_919_298_9, 1.0), (1.0, 1.0), (1e-300, 1.0), (1.0, 1e-300)]
+        {
             worst = worst.max(ulps(atan2(y, x), f64::atan2(y, x)));
         }
         assert!(worst <= 2.0, "worst {worst} ulps");
-        for (y, x) in [(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0), (0.0, 2.0), (0.0, -2.0), (3.0, 0.0), (-3.0, -0.0)] {
+        for (y, x) in
+            [(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0), (0.0, 2.0), (0.0, -2.0), (3.0, 0.0), (-3.0, -0.0)]
+        {
             assert_eq!(atan2(y, x).to_bits(), f64::atan2(y, x).to_bits(), "atan2({y}, {x})");
         }
     }
@@ -179,24 +184,66 @@ mod tests {
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
     }
 
+    /// sin, cos, atan2 and wrap of lanes, stored.
+    #[inline(always)]
+    fn on_lanes<L: Lane>(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 4] {
+        let store = |x: L| {
+            let mut v = vec![0.0; L::WIDTH];
+            x.store(&mut v);
+            v
+        };
+        let (a, b, c) = (L::load(a), L::load(b), L::load(c));
+        let (s, co) = sin_cos(a);
+        [store(s), store(co), store(atan2(b, c)), store(wrap_angle(a))]
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn on_avx2(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 4] {
+        on_lanes::<crate::lane::avx2::F64x4>(a, b, c)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    fn on_avx512(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 4] {
+        on_lanes::<crate::lane::avx512::F64x8>(a, b, c)
+    }
+
     #[test]
-    fn lanes_give_the_scalar_bits() {
-        let v: Vec<f64> = pseudo_random(8 * 3).map(|u| (u - 0.5) * 9.0).collect();
-        for chunk in v.chunks(8 * 3) {
-            let (a, b, c) = (
-                F64x8(std::array::from_fn(|i| chunk[i])),
-                F64x8(std::array::from_fn(|i| chunk[8 + i])),
-                F64x8(std::array::from_fn(|i| chunk[16 + i])),
-            );
-            let (s, co) = sin_cos(a);
-            let (at, w) = (atan2(b, c), wrap_angle(a));
-            for i in 0..8 {
-                assert_eq!(s.0[i].to_bits(), sin_cos(a.0[i]).0.to_bits());
-                assert_eq!(co.0[i].to_bits(), sin_cos(a.0[i]).1.to_bits());
-                assert_eq!(at.0[i].to_bits(), atan2(b.0[i], c.0[i]).to_bits());
-                assert_eq!(w.0[i].to_bits(), wrap_angle(a.0[i]).to_bits());
+    fn every_lane_width_gives_the_scalar_bits() {
+        let v: Vec<f64> = pseudo_random(8 * 3 * 100).map(|u| (u - 0.5) * 9.0).collect();
+        let level = crate::fast::Level::detect();
+        for chunk in v.chunks(24) {
+            let (a, b, c) = (&chunk[..8], &chunk[8..16], &chunk[16..]);
+            let scalar: [Vec<f64>; 4] = [
+                a.iter().map(|&x| sin_cos(x).0).collect(),
+                a.iter().map(|&x| sin_cos(x).1).collect(),
+                b.iter().zip(c).map(|(&y, &x)| atan2(y, x)).collect(),
+                a.iter().map(|&x| wrap_angle(x)).collect(),
+            ];
+            let mut widths: Vec<[Vec<f64>; 4]> = Vec::new();
+            #[cfg(target_arch = "x86_64")]
+            {
+                use crate::fast::Level;
+                if level != Level::Baseline {
+                    // SAFETY: the CPU runs AVX2 (detected).
+                    let [s, co, at, w] = unsafe { on_avx2(&a[..4], &b[..4], &c[..4]) };
+                    let [s2, co2, at2, w2] = unsafe { on_avx2(&a[4..], &b[4..], &c[4..]) };
+                    widths.push([[s, s2].concat(), [co, co2].concat(), [at, at2].concat(), [w, w2].concat()]);
+                }
+                if level == Level::Avx512 {
+                    // SAFETY: the CPU runs AVX-512 (detected).
+                    widths.push(unsafe { on_avx512(a, b, c) });
+                }
+            }
+            for lanes in &widths {
+                for (k, (x, y)) in lanes.iter().zip(&scalar).enumerate() {
+                    let same = x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
+                    assert!(same, "function {k}: {x:?} vs {y:?}");
+                }
             }
         }
+        println!("checked the lanes of {}", level.name());
     }
 
     #[test]

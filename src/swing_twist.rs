@@ -238,9 +238,14 @@ pub fn normalize_quat(q: [f64; 4]) -> Option<DQuat> {
 /// [`Lane`].
 #[inline(always)]
 pub fn normalize_lanes<L: Lane>(q: [L; 4], scale: L) -> [L; 4] {
-    let v = q.map(|c| c / scale);
+    // A subnormal scale is first brought up, exactly, so that its reciprocal is finite.
+    let tiny = scale.lt(L::splat(f64::MIN_POSITIVE));
+    let up = L::select(tiny, L::splat(2f64.powi(600)), L::splat(1.0));
+    let (q, scale) = ([q[0] * up, q[1] * up, q[2] * up, q[3] * up], scale * up);
+    let down = L::splat(1.0) / scale;
+    let v = [q[0] * down, q[1] * down, q[2] * down, q[3] * down];
     let inverse = L::splat(1.0) / (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]).sqrt();
-    v.map(|c| c * inverse)
+    [v[0] * inverse, v[1] * inverse, v[2] * inverse, v[3] * inverse]
 }
 
 /// [`Parametrization::compose_lanes`], turned into the hemisphere of the unit quaternion
@@ -250,7 +255,12 @@ pub fn compose_hemisphere<L: Lane>(param: Parametrization, swing: [L; 2], twist:
     let out = param.compose_lanes(swing, twist);
     let dot = out[0] * input[0] + out[1] * input[1] + out[2] * input[2] + out[3] * input[3];
     let flip = dot.lt(L::splat(0.0));
-    out.map(|c| L::select(flip, -c, c))
+    [
+        L::select(flip, -out[0], out[0]),
+        L::select(flip, -out[1], out[1]),
+        L::select(flip, -out[2], out[2]),
+        L::select(flip, -out[3], out[3]),
+    ]
 }
 
 /// The limb direction d = q·z of a unit quaternion.

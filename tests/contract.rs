@@ -60,7 +60,17 @@ fn joints() -> Vec<(String, Joint)> {
         out.push(ellipse("axis-angle", [r, r], [-70.0, 35.0]));
     }
     out.push(ellipse("axis-angle", [95.0, 40.0], [-70.0, 35.0]));
-    for radii in [[60.0, 91.0], [100.0, 90.5], [30.0, 95.0], [120.0, 100.0], [179.0, 179.0], [60.0, 50.0], [30.0, 30.0], [60.0, 75.0], [70.0, 40.0]] {
+    for radii in [
+        [60.0, 91.0],
+        [100.0, 90.5],
+        [30.0, 95.0],
+        [120.0, 100.0],
+        [179.0, 179.0],
+        [60.0, 50.0],
+        [30.0, 30.0],
+        [60.0, 75.0],
+        [70.0, 40.0],
+    ] {
         out.push(ellipse("euler-xy", radii, [-20.0, 100.0]));
     }
     out.push((
@@ -80,7 +90,14 @@ fn inputs(j: &Joint, seed: u64) -> Vec<[f64; 4]> {
 }
 
 fn assert_agrees(what: &str, report: &Agreement) {
-    assert_eq!(report.failures, 0, "{what}: {} failures of {}:\n{}", report.failures, report.samples, report.examples.join("\n"));
+    assert_eq!(
+        report.failures,
+        0,
+        "{what}: {} failures of {}:\n{}",
+        report.failures,
+        report.samples,
+        report.examples.join("\n")
+    );
 }
 
 #[test]
@@ -97,7 +114,8 @@ fn every_device_keeps_the_contract() {
             for precision in [Precision::F64, Precision::F32] {
                 let op = format!("clamp to {precision:?}");
                 let clamped = e.clamp_slice(j, &qs, precision).unwrap();
-                let report = stress::compare_with_reference(j, &qs, &reference, &classified, Some((&clamped, precision)));
+                let report =
+                    stress::compare_with_reference(j, &qs, &reference, &classified, Some((&clamped, precision)));
                 assert_agrees(&what(&op), &report);
                 if precision == Precision::F32 {
                     let bad = clamped.iter().find(|q| q.iter().any(|c| (*c as f32) as f64 != *c && !c.is_nan()));
@@ -109,9 +127,57 @@ fn every_device_keeps_the_contract() {
                 let on_device = e.status_slice(j, &usable).unwrap();
                 for ((q, twice), c) in usable.iter().zip(&again).zip(&on_device) {
                     assert_eq!(c.status, Status::Valid, "{}: output {q:?} classifies {c:?} on the device", what(&op));
-                    assert_eq!(q.map(f64::to_bits), twice.map(f64::to_bits), "{}: clamp moved its own output {q:?}", what(&op));
+                    assert_eq!(
+                        q.map(f64::to_bits),
+                        twice.map(f64::to_bits),
+                        "{}: clamp moved its own output {q:?}",
+                        what(&op)
+                    );
                 }
             }
         }
     }
+}
+
+/// The f64 lanes at every instruction-set level this CPU runs give the same bits, and the
+/// reference's statuses, margins (to rounding) and valid clamps.
+#[test]
+fn the_lanes_agree_at_every_level() {
+    use swingtwist::fast::{FastLanes, Level};
+    let levels: Vec<Level> = match Level::detect() {
+        Level::Avx512 => vec![Level::Baseline, Level::Avx2, Level::Avx512],
+        Level::Avx2 => vec![Level::Baseline, Level::Avx2],
+        Level::Baseline => vec![Level::Baseline],
+    };
+    let mut covered = 0;
+    for (k, (name, j)) in joints().iter().enumerate() {
+        let Some(lanes) = FastLanes::new(j) else { continue };
+        covered += 1;
+        let qs = inputs(j, 90 + k as u64);
+        let reference = stress::reference(j, &qs);
+        let bits = |c: &swingtwist::Classification| (c.status, c.swing_margin.to_bits(), c.twist_margin.to_bits());
+        let baseline = lanes.classify_at(&qs, Level::Baseline);
+        for &level in &levels {
+            let classified = lanes.classify_at(&qs, level);
+            assert!(
+                classified.iter().map(bits).eq(baseline.iter().map(bits)),
+                "{name}: {level:?} differs from the baseline"
+            );
+            for precision in [Precision::F64, Precision::F32] {
+                let clamped: Vec<[f64; 4]> =
+                    lanes.clamp_at(&qs, precision, level).into_iter().map(|(_, _, q)| q).collect();
+                let report =
+                    stress::compare_with_reference(j, &qs, &reference, &classified, Some((&clamped, precision)));
+                assert_agrees(&format!("{name}, lanes at {level:?}, clamp to {precision:?}"), &report);
+            }
+        }
+        for (q, ((r, _), c)) in qs.iter().zip(reference.iter().zip(&baseline)) {
+            let close = |a: f64, b: f64| a == b || (a - b).abs() <= 1e-12 || (a.is_nan() && b.is_nan());
+            assert!(
+                r.status == c.status && close(r.swing_margin, c.swing_margin) && close(r.twist_margin, c.twist_margin),
+                "{name}: {q:?}: lanes {c:?}, reference {r:?}"
+            );
+        }
+    }
+    assert!(covered >= 3, "only {covered} joints have lanes");
 }

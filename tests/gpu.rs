@@ -30,7 +30,9 @@ fn gpu() -> &'static Gpu {
     })
 }
 
-fn collect<T: bytemuck::Pod>(run: impl FnOnce(&mut dyn FnMut(&[T]) -> swingtwist::Result<()>) -> swingtwist::Result<swingtwist::gpu::Timings>) -> Vec<T> {
+fn collect<T: bytemuck::Pod>(
+    run: impl FnOnce(&mut dyn FnMut(&[T]) -> swingtwist::Result<()>) -> swingtwist::Result<swingtwist::gpu::Timings>,
+) -> Vec<T> {
     let mut out = Vec::new();
     run(&mut |rows| {
         out.extend_from_slice(rows);
@@ -118,7 +120,14 @@ impl RowReport {
     }
 }
 
-fn check_row(joint: &Joint, q: [f64; 4], (c, reference): &(Classification, [f64; 4]), row: &ClassifyRow, word: u32, clamp: &ClampRow) -> RowReport {
+fn check_row(
+    joint: &Joint,
+    q: [f64; 4],
+    (c, reference): &(Classification, [f64; 4]),
+    row: &ClassifyRow,
+    word: u32,
+    clamp: &ClampRow,
+) -> RowReport {
     let mut r = RowReport { samples: 1, ..RowReport::default() };
     let Some(unit) = normalize_quat(q) else {
         if row.status != Status::InvalidInput as u32 || word & 0xff != row.status || clamp.word & 0xff != row.status {
@@ -169,8 +178,10 @@ fn check_row(joint: &Joint, q: [f64; 4], (c, reference): &(Classification, [f64;
         } else {
             // A second nearest valid orientation at f32 resolution: as near to the input.
             let near = (orientation_angle(unit, a) - orientation_angle(unit, b)).abs() <= 1e-5
-                || (swingtwist::swing_twist::great_circle_angle(swingtwist::swing_twist::limb_direction(unit), swingtwist::swing_twist::limb_direction(b))
-                    <= (-c.swing_margin).max(0.0) + 1e-5);
+                || (swingtwist::swing_twist::great_circle_angle(
+                    swingtwist::swing_twist::limb_direction(unit),
+                    swingtwist::swing_twist::limb_direction(b),
+                ) <= (-c.swing_margin).max(0.0) + 1e-5);
             if near {
                 r.non_unique_clamps = 1;
                 if std::env::var("SWINGTWIST_SHOW_NON_UNIQUE").is_ok() {
@@ -225,7 +236,10 @@ fn models() -> Vec<(&'static str, Joint)> {
             [("ellipse", ellipse, constant), ("polygon", polygon, varying), ("spherical", spherical, constant)]
         {
             let label: &'static str = Box::leak(format!("{name} {p}").into_boxed_str());
-            out.push((label, common::joint(&format!("name = \"{label}\"\nparametrization = \"{param}\"\n{swing}{twist}"))));
+            out.push((
+                label,
+                common::joint(&format!("name = \"{label}\"\nparametrization = \"{param}\"\n{swing}{twist}")),
+            ));
         }
     }
     out
@@ -266,8 +280,16 @@ fn haar_random_orientations_agree_with_the_reference() {
             assert_clean(report, &what);
             assert_eq!(report.samples, expected.min(total), "{what}");
             // The host decides few rows again: the band is narrow.
-            assert!((report.redecided as f64) < 1e-3 * report.samples as f64, "{what}: {} rows decided again", report.redecided);
-            assert!((report.non_unique_clamps as f64) < 1e-4 * report.samples as f64, "{what}: {} non-unique clamps", report.non_unique_clamps);
+            assert!(
+                (report.redecided as f64) < 1e-3 * report.samples as f64,
+                "{what}: {} rows decided again",
+                report.redecided
+            );
+            assert!(
+                (report.non_unique_clamps as f64) < 1e-4 * report.samples as f64,
+                "{what}: {} non-unique clamps",
+                report.non_unique_clamps
+            );
         }
     }
 }
@@ -302,7 +324,10 @@ fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
         for (a, b) in base.iter().zip(&negated) {
             assert_eq!(a.status, b.status, "{name}");
             let near = |x: f32, y: f32| (x - y).abs() <= MARGIN_BAND as f32 || x == y;
-            assert!(near(a.swing_margin, b.swing_margin) && near(a.twist_margin, b.twist_margin), "{name}: {a:?} {b:?}");
+            assert!(
+                near(a.swing_margin, b.swing_margin) && near(a.twist_margin, b.twist_margin),
+                "{name}: {a:?} {b:?}"
+            );
         }
         // A power-of-two scale is undone exactly by the shader's prescaling: the same rows, bit
         // for bit, over scales whose components stay normal f32 numbers.

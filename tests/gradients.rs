@@ -5,9 +5,9 @@
 mod common;
 
 use glam::{DQuat, DVec3};
+use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::limits::Place;
 use swingtwist::swing_twist::{limb_direction, normalize_quat, wrap_angle};
-use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::{Joint, Status};
 
 /// Finite-difference step: central differences err by h²·|f‴|/6 plus rounding 1e-16/h.
@@ -49,7 +49,8 @@ fn differentiable(j: &Joint, q: DQuat) -> bool {
     if let Some(r) = j.twist.range_at(d) {
         let tau = param.decompose(q).twist;
         let middle = 0.5 * (r.min + r.max);
-        if wrap_angle(tau - middle).abs() < 1e-4 || (wrap_angle(tau - middle).abs() - std::f64::consts::PI).abs() < 1e-4 {
+        if wrap_angle(tau - middle).abs() < 1e-4 || (wrap_angle(tau - middle).abs() - std::f64::consts::PI).abs() < 1e-4
+        {
             return false;
         }
         if (r.min - r.max).abs() < 1e-9 {
@@ -99,7 +100,9 @@ fn orientations(j: &Joint, count: usize, seed: u64) -> Vec<DQuat> {
 fn devices() -> Vec<Evaluator> {
     [Device::Reference, Device::Cpu, Device::Gpu]
         .into_iter()
-        .map(|d| Evaluator::new(d, None).unwrap_or_else(|e| panic!("{d:?}: the gradient tests need a GPU adapter: {e}")))
+        .map(|d| {
+            Evaluator::new(d, None).unwrap_or_else(|e| panic!("{d:?}: the gradient tests need a GPU adapter: {e}"))
+        })
         .collect()
 }
 
@@ -130,26 +133,43 @@ fn gradients_match_finite_differences_of_the_reference_on_every_device() {
                     let (swing, twist) = fd[k];
                     if c.swing_margin.is_finite() {
                         worst_swing = worst_swing.max((swing - g.swing[k]).abs());
-                        assert!((swing - g.swing[k]).abs() < 1e-6, "{} on {device}: swing ∂/∂δ{k} at {q:?}: {} vs finite difference {swing}", j.name, g.swing[k]);
+                        assert!(
+                            (swing - g.swing[k]).abs() < 1e-6,
+                            "{} on {device}: swing ∂/∂δ{k} at {q:?}: {} vs finite difference {swing}",
+                            j.name,
+                            g.swing[k]
+                        );
                     } else {
                         assert_eq!(g.swing[k], 0.0);
                     }
                     if c.twist_margin.is_finite() {
                         worst_twist = worst_twist.max((twist - g.twist[k]).abs());
-                        assert!((twist - g.twist[k]).abs() < 1e-6, "{} on {device}: twist ∂/∂δ{k} at {q:?}: {} vs finite difference {twist}", j.name, g.twist[k]);
+                        assert!(
+                            (twist - g.twist[k]).abs() < 1e-6,
+                            "{} on {device}: twist ∂/∂δ{k} at {q:?}: {} vs finite difference {twist}",
+                            j.name,
+                            g.twist[k]
+                        );
                     } else {
                         assert_eq!(g.twist[k], 0.0);
                     }
                 }
             }
-            println!("{} on {}: {} orientations, worst differences swing {worst_swing:.1e}, twist {worst_twist:.1e}", j.name, e.device_name(), qs.len());
+            println!(
+                "{} on {}: {} orientations, worst differences swing {worst_swing:.1e}, twist {worst_twist:.1e}",
+                j.name,
+                e.device_name(),
+                qs.len()
+            );
         }
     }
 }
 
 #[test]
 fn gradients_are_zero_without_a_limit_and_nan_for_invalid_input() {
-    let j = common::joint("name = \"twist only\"\nparametrization = \"axis-angle\"\n[twist]\nmin_deg = -10.0\nmax_deg = 170.0");
+    let j = common::joint(
+        "name = \"twist only\"\nparametrization = \"axis-angle\"\n[twist]\nmin_deg = -10.0\nmax_deg = 170.0",
+    );
     let (_, g) = j.classify_with_gradients(common::rot(DVec3::X, 30.0));
     assert_eq!(g.swing, [0.0; 3]);
     assert!(g.twist.iter().any(|&x| x != 0.0));

@@ -64,7 +64,14 @@ fn check(j: &Joint, directions: &[DVec3]) -> usize {
             })
         })
         .collect();
-    assert!(failures.is_empty(), "{}: {} of {} directions:\n{}", j.name, failures.len(), directions.len(), failures[..failures.len().min(8)].join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{}: {} of {} directions:\n{}",
+        j.name,
+        failures.len(),
+        directions.len(),
+        failures[..failures.len().min(8)].join("\n")
+    );
     directions.len()
 }
 
@@ -131,10 +138,26 @@ fn hard_cases_and_hard_joints() {
     let mut rng = Rng::new(77);
     let mut joints = Vec::new();
     for param in ["axis-angle", "euler-xy"] {
-        for radii in [[0.5, 0.5], [1.0, 1.0], [1.5, 1.5], [0.5, 3.0], [30.0, 30.0], [60.0, 50.0], [80.0, 50.0], [120.0, 60.0], [70.0, 40.0], [179.0, 179.0], [179.0, 20.0]] {
+        for radii in [
+            [0.5, 0.5],
+            [1.0, 1.0],
+            [1.5, 1.5],
+            [0.5, 3.0],
+            [30.0, 30.0],
+            [60.0, 50.0],
+            [80.0, 50.0],
+            [120.0, 60.0],
+            [70.0, 40.0],
+            [179.0, 179.0],
+            [179.0, 20.0],
+        ] {
             joints.push(ellipse(param, radii));
         }
-        joints.push(polygon(param, "concave star", "[[40, 0], [10, 10], [0, 40], [-10, 10], [-40, 0], [-10, -10], [0, -40], [10, -10]]"));
+        joints.push(polygon(
+            param,
+            "concave star",
+            "[[40, 0], [10, 10], [0, 40], [-10, 10], [-40, 0], [-10, -10], [0, -40], [10, -10]]",
+        ));
         joints.push(polygon(param, "thin sliver", "[[-50, -0.5], [50, -0.5], [50, 0.5], [-50, 0.5]]"));
     }
     // Euler-xy regions through ±x.
@@ -152,7 +175,13 @@ fn hard_cases_and_hard_joints() {
 #[test]
 fn certificate_holds_and_fails_where_expected() {
     let holds = |param: &str, radii: [f64; 2]| match &ellipse(param, radii).swing {
-        SwingLimit::Ellipse(e) => e.arc(if param == "euler-xy" { swingtwist::Parametrization::EulerXy } else { swingtwist::Parametrization::AxisAngle }).has_single_root(),
+        SwingLimit::Ellipse(e) => e
+            .arc(if param == "euler-xy" {
+                swingtwist::Parametrization::EulerXy
+            } else {
+                swingtwist::Parametrization::AxisAngle
+            })
+            .has_single_root(),
         _ => unreachable!(),
     };
     for radii in [[95.0, 40.0], [80.0, 50.0], [0.5, 0.5], [1.5, 1.5], [120.0, 60.0], [179.0, 179.0]] {

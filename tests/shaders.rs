@@ -31,17 +31,9 @@ fn every_stage_assembles_and_validates_for_every_variant() {
 fn shared_code_is_included_once_per_stage() {
     for (stage, _) in STAGES {
         let source = assemble(stage, &Variant::default()).unwrap();
-        for shared in [
-            "math",
-            "quat",
-            "swing_twist",
-            "joint",
-            "curve",
-            "spherical_polygon",
-            "twist",
-            "evaluate",
-            "sampling",
-        ] {
+        for shared in
+            ["math", "quat", "swing_twist", "joint", "curve", "spherical_polygon", "twist", "evaluate", "sampling"]
+        {
             let times = source.matches(&format!("// ---- {shared}.wgsl\n")).count();
             assert!(times <= 1, "{stage} includes {shared} {times} times");
         }

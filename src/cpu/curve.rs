@@ -57,7 +57,11 @@ pub fn swing_frame(p: Vec2, p1: Vec2, p2: Vec2, param: u32) -> Frame {
         let small = v < SERIES_BELOW;
         let k_closed = s / theta;
         let k1_closed = (c - k_closed) / (2.0 * v);
-        let k = if small { 1.0 + v * (-1.0 / 6.0 + v * (1.0 / 120.0 + v * (-1.0 / 5040.0 + v / 362_880.0))) } else { k_closed };
+        let k = if small {
+            1.0 + v * (-1.0 / 6.0 + v * (1.0 / 120.0 + v * (-1.0 / 5040.0 + v / 362_880.0)))
+        } else {
+            k_closed
+        };
         let k1 = if small { -1.0 / 6.0 + v * (1.0 / 60.0 + v * (-1.0 / 1680.0 + v / 90_720.0)) } else { k1_closed };
         let k2 = if small {
             1.0 / 60.0 + v * (-1.0 / 840.0 + v / 30_240.0)
@@ -146,14 +150,23 @@ impl Kernel<'_> {
         }
         let (flip_x, flip_y) = (d.x < 0.0, d.y > 0.0);
         let q = Vec3::new(d.x.abs(), -d.y.abs(), d.z);
-        let mut hit =
-            if self.limits.counts[3] & FLAG_SINGLE_ROOT != 0 { self.quarter_newton(q) } else { self.sampled_nearest(q) };
+        let mut hit = if self.limits.counts[3] & FLAG_SINGLE_ROOT != 0 {
+            self.quarter_newton(q)
+        } else {
+            self.sampled_nearest(q)
+        };
         hit.point = Vec3::new(
             if flip_x { -hit.point.x } else { hit.point.x },
             if flip_y { -hit.point.y } else { hit.point.y },
             hit.point.z,
         );
-        hit.t = if flip_x { if flip_y { hit.t - PI } else { -hit.t } } else if flip_y { PI - hit.t } else { hit.t };
+        hit.t = if flip_x {
+            if flip_y { hit.t - PI } else { -hit.t }
+        } else if flip_y {
+            PI - hit.t
+        } else {
+            hit.t
+        };
         hit.chord = 0.5 * (d - hit.point).length_squared();
         hit
     }

@@ -10,8 +10,8 @@ use super::swing_twist::{
 };
 use super::twist::{TwistRange, twist_clamp, twist_margin};
 use crate::gpu::layout::{
-    ClampRow, ClassifyRow, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT,
-    STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+    ClampRow, ClassifyRow, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT, STATUS_VALID,
+    UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
 use glam::{Vec2, Vec3, Vec4};
 
@@ -72,7 +72,8 @@ impl Kernel<'_> {
         let q = scaled.normalize();
         let parts = decompose(scaled, param);
         let direction = quat_rotate(q, Vec3::Z).normalize();
-        let (mut nearest, mut swing_margin, mut place, mut swing_ok) = (direction, f32::INFINITY, Place::default(), true);
+        let (mut nearest, mut swing_margin, mut place, mut swing_ok) =
+            (direction, f32::INFINITY, Place::default(), true);
         let shape = self.limits.kind[1];
         if shape == SWING_ELLIPSE || shape == SWING_POLYGON {
             let found = self.nearest_on_curve(direction);
@@ -138,7 +139,9 @@ impl Kernel<'_> {
         let Some(e) = self.evaluate(raw) else {
             return ClampRow { q: [f32::NAN; 4], word: STATUS_INVALID, ..ClampRow::default() };
         };
-        let word = e.status | if Self::uncertain(&e) { WORD_UNCERTAIN } else { 0 } | if e.singular { WORD_SINGULAR } else { 0 };
+        let word = e.status
+            | if Self::uncertain(&e) { WORD_UNCERTAIN } else { 0 }
+            | if e.singular { WORD_SINGULAR } else { 0 };
         if e.status == STATUS_VALID {
             return ClampRow { q: raw.to_array(), word, ..ClampRow::default() };
         }

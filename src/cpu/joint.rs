@@ -1,11 +1,11 @@
 //! Twin of shaders/shared/joint.wgsl: the joint's limits as the shaders read them, from the
 //! same layout (src/gpu/layout.rs), and the accessors of `swing_data`'s records.
 
+use crate::gpu::layout::{END_RECORDS, JointData, JointLimits, PIECE_RECORDS, SAMPLE_RECORDS, TwistSample};
 pub use crate::gpu::layout::{
     FLAG_SINGLE_ROOT, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON, SWING_UNLIMITED, TWIST_CONSTANT,
     TWIST_UNLIMITED,
 };
-use crate::gpu::layout::{END_RECORDS, JointData, JointLimits, PIECE_RECORDS, SAMPLE_RECORDS, TwistSample};
 use glam::{Vec2, Vec3, Vec4, Vec4Swizzles};
 
 /// The shaders' bindings 0 to 2: what every function of the twin reads the limits from.

@@ -65,7 +65,6 @@ impl CpuTwin {
         self.map(qs, |k, q| k.clamp_one(q))
     }
 
-
     /// The status stage: a status word per orientation (see `gpu::layout::WORD_*`); eight at
     /// a time where the model and the group allow (see `lanes`).
     pub fn status(&self, qs: &[[f32; 4]]) -> Vec<u32> {
@@ -149,10 +148,7 @@ impl CpuTwin {
                 let start = range.start + b * BLOCK as u64;
                 for i in start..(start + BLOCK as u64).min(range.end) {
                     let q = sample_f32(sampler, seed, i);
-                    c.add(
-                        ka.evaluate_status(q) == STATUS_VALID,
-                        kb.evaluate_status(q) == STATUS_VALID,
-                    );
+                    c.add(ka.evaluate_status(q) == STATUS_VALID, kb.evaluate_status(q) == STATUS_VALID);
                 }
                 c
             })

@@ -48,7 +48,8 @@ impl Kernel<'_> {
             }
             // A foot on an edge is never farther than the edge's ends in exact arithmetic: it
             // takes the place of a vertex found as near within f32's resolution.
-            let foot_over_vertex = feature_here % 2 == 0 && feature % 2 == 1 && distance_here <= best_distance + FOOT_PREFERENCE;
+            let foot_over_vertex =
+                feature_here % 2 == 0 && feature % 2 == 1 && distance_here <= best_distance + FOOT_PREFERENCE;
             if distance_here < best_distance || foot_over_vertex {
                 best_distance = distance_here.min(best_distance);
                 best_point = point_here;

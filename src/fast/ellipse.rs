@@ -15,10 +15,10 @@
 
 use crate::Joint;
 use crate::finish::Precision;
-use crate::lane::{F64x8, LANES, Lane, M8, V3};
+use crate::lane::{Lane, V3};
 use crate::limits::curve::quarter::QuarterArc;
 use crate::limits::curve::root::{BRACKET_DONE, NEWTON_DONE};
-use crate::limits::curve::swing_map::{Frame, V2, frame_lanes};
+use crate::limits::curve::swing_map::{V2, frame_lanes};
 use crate::limits::{BOUNDARY_TOLERANCE, Ellipse, SwingLimit, TwistLimit, TwistRange};
 use crate::math;
 use crate::swing_twist::{Parametrization, compose_hemisphere, limb_direction_lanes, normalize_lanes};
@@ -30,11 +30,10 @@ const NEAR_SINGULAR: f64 = 0.05 * 0.05;
 /// Newton steps a lane may take (from the tabulated start it takes two or three).
 const NEWTON_STEPS: usize = 12;
 
-type L = F64x8;
-
 /// An ellipse model prepared for the lanes.
 pub struct EllipseLanes<'a> {
     param: Parametrization,
+    /// 1/(r + ε), as the reference's test.
     tolerant: [f64; 2],
     radii: [f64; 2],
     arc: &'a QuarterArc,
@@ -43,16 +42,36 @@ pub struct EllipseLanes<'a> {
 }
 
 /// One group evaluated: the normalized input, its limb direction, parts and verdicts.
-struct Evaluated {
+struct Evaluated<L: Lane> {
     q: [L; 4],
     d: V3<L>,
     swing: [L; 2],
     twist: L,
-    swing_in: M8,
+    swing_in: L::Mask,
     twist_margin: L,
-    twist_in: M8,
+    twist_in: L::Mask,
     /// Lanes the kernel vouches for.
-    ok: M8,
+    ok: L::Mask,
+}
+
+/// What a group gives besides its values: the verdicts, as bit i for lane i, and the lanes
+/// handed back to the reference.
+#[derive(Clone, Copy, Debug)]
+pub struct Verdicts {
+    pub swing_in: u32,
+    pub twist_in: u32,
+    pub handed_back: u32,
+}
+
+impl Verdicts {
+    fn new<L: Lane>(e: &Evaluated<L>, handed_back: L::Mask) -> Verdicts {
+        Verdicts { swing_in: L::bits(e.swing_in), twist_in: L::bits(e.twist_in), handed_back: L::bits(handed_back) }
+    }
+
+    /// Lane i's status code ([`crate::Status`] as u32).
+    pub fn code(&self, i: usize) -> u32 {
+        (self.swing_in >> i & 1 ^ 1) | (self.twist_in >> i & 1 ^ 1) << 1
+    }
 }
 
 impl<'a> EllipseLanes<'a> {
@@ -69,24 +88,36 @@ impl<'a> EllipseLanes<'a> {
             TwistLimit::Constant(r) => Some([r.min, r.max]),
             TwistLimit::Varying(_) => return None,
         };
-        Some(EllipseLanes { param: joint.parametrization, tolerant: e.tolerant_radii(), radii: e.radii(), arc, twist })
+        Some(EllipseLanes {
+            param: joint.parametrization,
+            tolerant: e.tolerant_inverse_radii(),
+            radii: e.radii(),
+            arc,
+            twist,
+        })
     }
 
     /// The reference's evaluation up to the nearest-point search.
     #[inline(always)]
-    fn evaluate(&self, raw: [L; 4]) -> Evaluated {
+    fn evaluate<L: Lane>(&self, raw: [L; 4]) -> Evaluated<L> {
         let zero = L::splat(0.0);
         let scale = raw[0].abs().max(raw[1].abs()).max(raw[2].abs()).max(raw[3].abs());
-        // Finite and nonzero (NaN fails both comparisons).
-        let usable = scale.gt(zero) & scale.lt(L::splat(f64::INFINITY));
-        let safe = |c: L, unit: f64| L::select(usable, c, L::splat(unit));
-        let raw = [safe(raw[0], 0.0), safe(raw[1], 0.0), safe(raw[2], 0.0), safe(raw[3], 1.0)];
-        let q = normalize_lanes(raw, safe(scale, 1.0));
+        // Every component finite (x·0 is NaN for NaN and ±∞, and max may drop a NaN), and
+        // not all zero.
+        let finite = (raw[0] * zero + raw[1] * zero + raw[2] * zero + raw[3] * zero).eq(zero);
+        let usable = finite & scale.gt(zero);
+        let raw = [
+            L::select(usable, raw[0], zero),
+            L::select(usable, raw[1], zero),
+            L::select(usable, raw[2], zero),
+            L::select(usable, raw[3], L::splat(1.0)),
+        ];
+        let q = normalize_lanes(raw, L::select(usable, scale, L::splat(1.0)));
         let [dx, dy, dz] = limb_direction_lanes(q);
         let d = V3::new(dx, dy, dz);
         let ok = usable & !self.near_singular(d);
         let (swing, twist) = self.param.decompose_lanes(q);
-        let swing_in = Ellipse::contains_lanes(self.tolerant.map(L::splat), swing);
+        let swing_in = Ellipse::contains_lanes([L::splat(self.tolerant[0]), L::splat(self.tolerant[1])], swing);
         let twist_margin = match self.twist {
             Some([lo, hi]) => TwistRange::margin_lanes(L::splat(lo), L::splat(hi), twist),
             None => L::splat(f64::INFINITY),
@@ -97,7 +128,7 @@ impl<'a> EllipseLanes<'a> {
 
     /// Lanes whose unit direction lies within [`NEAR_SINGULAR`] of a singular direction.
     #[inline(always)]
-    fn near_singular(&self, d: V3<L>) -> M8 {
+    fn near_singular<L: Lane>(&self, d: V3<L>) -> L::Mask {
         let near = L::splat(NEAR_SINGULAR);
         match self.param {
             Parametrization::AxisAngle => d.z.lt(L::splat(0.0)) & (d.x * d.x + d.y * d.y).lt(near),
@@ -107,9 +138,9 @@ impl<'a> EllipseLanes<'a> {
 
     /// The ellipse's frame at quarter parameters t.
     #[inline(always)]
-    fn frame(&self, t: L) -> [V3<L>; 3] {
+    fn frame<L: Lane>(&self, t: L) -> [V3<L>; 3] {
         let (s, c) = math::sin_cos(t);
-        let [r1, r2] = self.radii.map(L::splat);
+        let (r1, r2) = (L::splat(self.radii[0]), L::splat(self.radii[1]));
         let p = V2 { x: r1 * c, y: r2 * s };
         frame_lanes(self.param, p, V2 { x: -(r1 * s), y: r2 * c }, V2 { x: -p.x, y: -p.y })
     }
@@ -118,12 +149,13 @@ impl<'a> EllipseLanes<'a> {
     /// reference's `QuarterArc::nearest` under its certificate), and the lanes it could not
     /// vouch for.
     #[inline(always)]
-    fn nearest(&self, d: V3<L>, active: M8) -> (V3<L>, M8) {
-        let c = |x: f64| L::splat(x);
-        let zero = c(0.0);
+    fn nearest<L: Lane>(&self, d: V3<L>, active: L::Mask) -> (V3<L>, L::Mask) {
+        let zero = L::splat(0.0);
         let (flip_x, flip_y) = (d.x.lt(zero), d.y.gt(zero));
         let q = V3::new(d.x.abs(), -(d.y.abs()), d.z);
-        let [first, last] = self.arc.end_frames().map(|f: Frame| [V3::splat(f.b), V3::splat(f.b1), V3::splat(f.b2)]);
+        let [first, last] = self.arc.end_frames();
+        let first: [V3<L>; 3] = [V3::splat(first.b), V3::splat(first.b1), V3::splat(first.b2)];
+        let last: [V3<L>; 3] = [V3::splat(last.b), V3::splat(last.b1), V3::splat(last.b2)];
         let (f0, f1) = (q.dot(first[1]), q.dot(last[1]));
         let inside_start = L::select(f0.eq(zero), q.dot(first[2]), f0);
         let inside_end = L::select(f1.eq(zero), -q.dot(last[2]), f1);
@@ -133,11 +165,11 @@ impl<'a> EllipseLanes<'a> {
         // F positive all along: the end; negative all along: the start.
         let mut point = V3::select(falls, last[0], first[0]);
         let mut searching = active & !degenerate & falls & risen;
-        let (mut lo, mut hi) = (zero, c(self.arc.end()));
+        let (mut lo, mut hi) = (zero, L::splat(self.arc.end()));
         let start = self.arc.start_lanes(q);
-        let mut t = L::select(start.gt(lo) & start.lt(hi), start, c(0.5) * (lo + hi));
+        let mut t = L::select(start.gt(lo) & start.lt(hi), start, L::splat(0.5) * (lo + hi));
         for _ in 0..NEWTON_STEPS {
-            if !searching.any() {
+            if !L::any(searching) {
                 break;
             }
             let [b, b1, b2] = self.frame(t);
@@ -147,50 +179,49 @@ impl<'a> EllipseLanes<'a> {
             let exact = rate.eq(zero);
             let step = -rate / slope;
             let newton = t + step;
-            let conditioning = (-slope / b1.dot(b1)).min(c(1.0));
-            let converged = !exact & slope.lt(zero) & step.abs().le(c(NEWTON_DONE) * conditioning);
+            // |step| ≤ NEWTON_DONE·min(−F′/|b′|², 1), the reference's test, without a division.
+            let speed2 = b1.dot(b1);
+            let room = (slope * slope).min(-slope * speed2);
+            let converged = !exact & slope.lt(zero) & (rate.abs() * speed2).le(L::splat(NEWTON_DONE) * room);
             let s = newton.max(lo).min(hi) - t;
-            let carried = b.add(b1.scale(s)).add(b2.scale(c(0.5) * s * s));
-            let carried = carried.scale(c(1.0) / carried.length());
+            // The point, carried to the root by its Taylor expansion (normalized below).
+            let carried = b.add(b1.scale(s)).add(b2.scale(L::splat(0.5) * s * s));
             point = V3::select(searching & exact, b, V3::select(searching & converged, carried, point));
             searching = searching & !exact & !converged;
             let inside = slope.lt(zero) & newton.gt(lo) & newton.lt(hi);
-            t = L::select(searching, L::select(inside, newton, c(0.5) * (lo + hi)), t);
+            t = L::select(searching, L::select(inside, newton, L::splat(0.5) * (lo + hi)), t);
             // A bracket closed below rounding: the reference evaluates once more there.
-            let closed = searching & (hi - lo).le(c(BRACKET_DONE) * (c(1.0) + t.abs()));
+            let closed = searching & (hi - lo).le(L::splat(BRACKET_DONE) * (L::splat(1.0) + t.abs()));
             failed = failed | closed;
             searching = searching & !closed;
         }
         failed = failed | searching;
+        let point = point.scale(L::splat(1.0) / point.length());
         let point = V3::new(L::select(flip_x, -point.x, point.x), L::select(flip_y, -point.y, point.y), point.z);
         (point, failed)
     }
 
     /// Classifications of a group, and the lanes left to the reference.
     #[inline(always)]
-    pub fn classify(&self, raw: [L; 4]) -> ([L; 2], [u32; LANES], M8) {
+    pub fn classify<L: Lane>(&self, raw: [L; 4]) -> ([L; 2], Verdicts) {
         let e = self.evaluate(raw);
         let (b, failed) = self.nearest(e.d, e.ok);
         let distance = math::atan2(e.d.cross(b).length(), e.d.dot(b));
         let swing_margin = L::select(e.swing_in, distance, -distance);
-        (
-            [swing_margin, e.twist_margin],
-            std::array::from_fn(|i| status_code(e.swing_in.0[i], e.twist_in.0[i])),
-            !e.ok | failed,
-        )
+        ([swing_margin, e.twist_margin], Verdicts::new(&e, !e.ok | failed))
     }
 
     /// Status codes of a group, and the lanes left to the reference.
     #[inline(always)]
-    pub fn status(&self, raw: [L; 4]) -> ([u32; LANES], M8) {
+    pub fn status<L: Lane>(&self, raw: [L; 4]) -> Verdicts {
         let e = self.evaluate(raw);
-        (std::array::from_fn(|i| status_code(e.swing_in.0[i], e.twist_in.0[i])), !e.ok)
+        Verdicts::new(&e, !e.ok)
     }
 
     /// Clamps of a group to `precision` (an f64 output; f32 values for F32), its status codes,
     /// and the lanes left to the reference.
     #[inline(always)]
-    pub fn clamp(&self, raw: [L; 4], precision: Precision) -> ([L; 4], [u32; LANES], M8) {
+    pub fn clamp<L: Lane>(&self, raw: [L; 4], precision: Precision) -> ([L; 4], Verdicts) {
         let e = self.evaluate(raw);
         let valid = e.swing_in & e.twist_in;
         let (b, failed) = self.nearest(e.d, e.ok & !e.swing_in);
@@ -198,7 +229,7 @@ impl<'a> EllipseLanes<'a> {
         // The reference's target: the boundary point's swing, or the input's; the twist kept
         // if inside, else the nearer bound.
         let from_b = self.param.swing_from_direction_lanes([b.x, b.y, b.z]);
-        let swing = [0, 1].map(|k| L::select(e.swing_in, e.swing[k], from_b[k]));
+        let swing = [L::select(e.swing_in, e.swing[0], from_b[0]), L::select(e.swing_in, e.swing[1], from_b[1])];
         let twist = match self.twist {
             Some([lo, hi]) => TwistRange::clamp_lanes(L::splat(lo), L::splat(hi), e.twist),
             None => e.twist,
@@ -207,11 +238,16 @@ impl<'a> EllipseLanes<'a> {
         let out = match precision {
             Precision::F64 => out,
             Precision::F32 => {
-                let rounded = out.map(round_to_f32);
+                let r = [round_to_f32(out[0]), round_to_f32(out[1]), round_to_f32(out[2]), round_to_f32(out[3])];
                 // Rounding may tip an output a quarter turn away out of the input's hemisphere.
-                let dot = rounded[0] * e.q[0] + rounded[1] * e.q[1] + rounded[2] * e.q[2] + rounded[3] * e.q[3];
+                let dot = r[0] * e.q[0] + r[1] * e.q[1] + r[2] * e.q[2] + r[3] * e.q[3];
                 let flip = dot.lt(L::splat(0.0));
-                rounded.map(|c| L::select(flip, -c, c))
+                [
+                    L::select(flip, -r[0], r[0]),
+                    L::select(flip, -r[1], r[1]),
+                    L::select(flip, -r[2], r[2]),
+                    L::select(flip, -r[3], r[3]),
+                ]
             }
         };
         // Valid as it stands, by the reference's own test, or left to the reference.
@@ -221,24 +257,31 @@ impl<'a> EllipseLanes<'a> {
         let kept = match precision {
             Precision::F64 => raw,
             Precision::F32 => {
-                let exact = raw.map(|c| round_to_f32(c).eq(c));
-                handed_back = handed_back | (valid & !(exact[0] & exact[1] & exact[2] & exact[3]));
+                let exact = round_to_f32(raw[0]).eq(raw[0])
+                    & round_to_f32(raw[1]).eq(raw[1])
+                    & round_to_f32(raw[2]).eq(raw[2])
+                    & round_to_f32(raw[3]).eq(raw[3]);
+                handed_back = handed_back | (valid & !exact);
                 raw
             }
         };
-        let result = [0, 1, 2, 3].map(|k| L::select(valid, kept[k], out[k]));
-        (result, std::array::from_fn(|i| status_code(e.swing_in.0[i], e.twist_in.0[i])), handed_back)
+        let result = [
+            L::select(valid, kept[0], out[0]),
+            L::select(valid, kept[1], out[1]),
+            L::select(valid, kept[2], out[2]),
+            L::select(valid, kept[3], out[3]),
+        ];
+        (result, Verdicts::new(&e, handed_back))
     }
-}
-
-/// The status code of the verdicts ([`crate::Status`] as u32).
-#[inline(always)]
-fn status_code(swing_in: bool, twist_in: bool) -> u32 {
-    (!swing_in) as u32 | ((!twist_in) as u32) << 1
 }
 
 /// Each lane rounded to the nearest f32, as f64.
 #[inline(always)]
-fn round_to_f32(x: L) -> L {
-    F64x8(x.0.map(|c| c as f32 as f64))
+fn round_to_f32<L: Lane>(x: L) -> L {
+    let mut values = [0.0; crate::lane::MAX_WIDTH];
+    x.store(&mut values[..L::WIDTH]);
+    for v in &mut values {
+        *v = *v as f32 as f64;
+    }
+    L::load(&values[..L::WIDTH])
 }

@@ -9,7 +9,7 @@
 mod ellipse;
 
 use crate::finish::{self, Clamped, Precision};
-use crate::lane::{F64x8, LANES};
+use crate::lane::{Lane, MAX_WIDTH, Pair};
 use crate::{Classification, Joint, Status};
 use ellipse::EllipseLanes;
 use rayon::prelude::*;
@@ -23,24 +23,35 @@ pub struct FastLanes<'a> {
     kernel: EllipseLanes<'a>,
 }
 
-/// What one lane of a group gave: per operation.
+/// One operation's results, as the lanes and the reference give them.
 trait Kernel: Sized + Copy + Send {
-    /// The group's results; `handed_back` marks the lanes the reference must do.
-    fn group(lanes: &FastLanes, precision: Precision, raw: [F64x8; 4], out: &mut [Self; LANES], handed_back: &mut [bool; LANES]);
+    /// The results of a group of `L::WIDTH` orientations into `out`; the lanes the reference
+    /// must do are left to the caller, marked in the returned bits.
+    fn group<L: Lane>(lanes: &FastLanes, precision: Precision, raw: [L; 4], out: &mut [Self]) -> u32;
     /// The reference's result for one orientation.
     fn reference(joint: &Joint, precision: Precision, q: [f64; 4]) -> Self;
     /// A placeholder, overwritten before it is read.
     const EMPTY: Self;
 }
 
+/// The lanes of `x`.
+#[inline(always)]
+fn values<L: Lane>(x: L) -> [f64; MAX_WIDTH] {
+    let mut out = [0.0; MAX_WIDTH];
+    x.store(&mut out[..L::WIDTH]);
+    out
+}
+
 impl Kernel for Classification {
     #[inline(always)]
-    fn group(lanes: &FastLanes, _: Precision, raw: [F64x8; 4], out: &mut [Self; LANES], handed_back: &mut [bool; LANES]) {
-        let ([swing, twist], codes, back) = lanes.kernel.classify(raw);
-        for i in 0..LANES {
-            out[i] = Classification { status: Status::ALL[codes[i] as usize], singular: false, swing_margin: swing.0[i], twist_margin: twist.0[i] };
+    fn group<L: Lane>(lanes: &FastLanes, _: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
+        let ([swing, twist], verdicts) = lanes.kernel.classify(raw);
+        let (swing, twist) = (values(swing), values(twist));
+        for (i, o) in out.iter_mut().enumerate() {
+            let status = Status::ALL[verdicts.code(i) as usize];
+            *o = Classification { status, singular: false, swing_margin: swing[i], twist_margin: twist[i] };
         }
-        *handed_back = back.0;
+        verdicts.handed_back
     }
     fn reference(joint: &Joint, _: Precision, q: [f64; 4]) -> Self {
         joint.classify(q)
@@ -54,13 +65,13 @@ struct StatusOnly(Classification);
 
 impl Kernel for StatusOnly {
     #[inline(always)]
-    fn group(lanes: &FastLanes, _: Precision, raw: [F64x8; 4], out: &mut [Self; LANES], handed_back: &mut [bool; LANES]) {
-        let (codes, back) = lanes.kernel.status(raw);
-        for i in 0..LANES {
-            let status = Status::ALL[codes[i] as usize];
-            out[i] = StatusOnly(Classification { status, singular: false, swing_margin: f64::NAN, twist_margin: f64::NAN });
+    fn group<L: Lane>(lanes: &FastLanes, _: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
+        let verdicts = lanes.kernel.status(raw);
+        for (i, o) in out.iter_mut().enumerate() {
+            let status = Status::ALL[verdicts.code(i) as usize];
+            *o = StatusOnly(Classification { status, singular: false, swing_margin: f64::NAN, twist_margin: f64::NAN });
         }
-        *handed_back = back.0;
+        verdicts.handed_back
     }
     fn reference(joint: &Joint, _: Precision, q: [f64; 4]) -> Self {
         StatusOnly(joint.status_classification(q))
@@ -74,12 +85,13 @@ struct ClampResult(Clamped);
 
 impl Kernel for ClampResult {
     #[inline(always)]
-    fn group(lanes: &FastLanes, precision: Precision, raw: [F64x8; 4], out: &mut [Self; LANES], handed_back: &mut [bool; LANES]) {
-        let (q, codes, back) = lanes.kernel.clamp(raw, precision);
-        for i in 0..LANES {
-            out[i] = ClampResult((Status::ALL[codes[i] as usize], false, [q[0].0[i], q[1].0[i], q[2].0[i], q[3].0[i]]));
+    fn group<L: Lane>(lanes: &FastLanes, precision: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
+        let (q, verdicts) = lanes.kernel.clamp(raw, precision);
+        let q = q.map(values);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = ClampResult((Status::ALL[verdicts.code(i) as usize], false, [q[0][i], q[1][i], q[2][i], q[3][i]]));
         }
-        *handed_back = back.0;
+        verdicts.handed_back
     }
     fn reference(joint: &Joint, precision: Precision, q: [f64; 4]) -> Self {
         ClampResult(finish::reference_clamp(joint, q, precision, None))
@@ -87,19 +99,23 @@ impl Kernel for ClampResult {
     const EMPTY: Self = ClampResult((Status::InvalidInput, false, [f64::NAN; 4]));
 }
 
-/// The results of a block: groups of eight through the lanes, the rest and the handed-back
-/// lanes through the reference.
+/// The results of a block: groups of `L::WIDTH` through the lanes, the rest and the
+/// handed-back lanes through the reference.
 #[inline(always)]
-fn block<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
-    let full = qs.len() / LANES * LANES;
-    for (group, results) in qs[..full].chunks_exact(LANES).zip(out[..full].chunks_exact_mut(LANES)) {
-        let raw = [0, 1, 2, 3].map(|k| F64x8(std::array::from_fn(|i| group[i][k])));
-        let results: &mut [K; LANES] = results.try_into().expect("a full group");
-        let mut back = [false; LANES];
-        K::group(lanes, precision, raw, results, &mut back);
-        for i in 0..LANES {
-            if back[i] {
-                results[i] = K::reference(lanes.joint, precision, group[i]);
+fn block<K: Kernel, L: Lane>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
+    let width = L::WIDTH;
+    let full = qs.len() / width * width;
+    for (group, results) in qs[..full].chunks_exact(width).zip(out[..full].chunks_exact_mut(width)) {
+        let raw = [0, 1, 2, 3].map(|k| {
+            let column: [f64; MAX_WIDTH] = std::array::from_fn(|i| if i < width { group[i][k] } else { 0.0 });
+            L::load(&column[..width])
+        });
+        let back = K::group(lanes, precision, raw, results);
+        if back != 0 {
+            for i in 0..width {
+                if back >> i & 1 == 1 {
+                    results[i] = K::reference(lanes.joint, precision, group[i]);
+                }
             }
         }
     }
@@ -111,13 +127,13 @@ fn block<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], ou
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
 fn block_avx512<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
-    block(lanes, precision, qs, out)
+    block::<K, Pair<crate::lane::avx512::F64x8>>(lanes, precision, qs, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn block_avx2<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
-    block(lanes, precision, qs, out)
+    block::<K, Pair<crate::lane::avx2::F64x4>>(lanes, precision, qs, out)
 }
 
 /// The widest instruction set this CPU runs.
@@ -136,7 +152,10 @@ impl Level {
     pub fn detect() -> Level {
         #[cfg(target_arch = "x86_64")]
         {
-            if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512dq") && is_x86_feature_detected!("avx512vl") {
+            if is_x86_feature_detected!("avx512f")
+                && is_x86_feature_detected!("avx512dq")
+                && is_x86_feature_detected!("avx512vl")
+            {
                 return Level::Avx512;
             }
             if is_x86_feature_detected!("avx2") {
@@ -172,7 +191,7 @@ impl<'a> FastLanes<'a> {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
             Level::Avx2 => unsafe { block_avx2(self, precision, qs, out) },
-            _ => block(self, precision, qs, out),
+            _ => block::<K, f64>(self, precision, qs, out),
         });
         out
     }

@@ -3,10 +3,10 @@
 //! record layout of `swing_data` below is read by `shaders/shared/joint.wgsl` and `src/cpu/`.
 
 use crate::joint::{Classification, Joint};
+use crate::limits::curve::piece::PieceCurve;
 use crate::limits::curve::quarter::QuarterArc;
 use crate::limits::curve::sampled::{Box3, SampledCurve};
 use crate::limits::curve::swing_map::Frame;
-use crate::limits::curve::piece::PieceCurve;
 use crate::limits::{SwingLimit, TwistLimit};
 use bytemuck::{Pod, Zeroable};
 
@@ -236,7 +236,6 @@ pub struct ClampRow {
     /// Unused.
     pub unused: u32,
 }
-
 
 /// `StreamParams` (uniform): which part of which sample stream a dispatch draws.
 #[repr(C)]

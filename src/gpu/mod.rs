@@ -201,7 +201,6 @@ impl Gpu {
         self.run(Stage::Clamp, joint, chunks, sink, options)
     }
 
-
     /// The status words of chunks of orientations, no margins (see `layout::WORD_*`).
     pub fn status(
         &self,

@@ -54,18 +54,19 @@ impl Ellipse {
     /// [`BOUNDARY_TOLERANCE`](super::BOUNDARY_TOLERANCE) outside it (inside the ellipse whose
     /// radii are that much larger).
     pub fn contains(&self, swing: [f64; 2]) -> bool {
-        Self::contains_lanes(self.tolerant_radii(), swing)
+        Self::contains_lanes(self.tolerant_inverse_radii(), swing)
     }
 
-    /// The radii widened by the boundary tolerance, as [`Self::contains`] tests against.
-    pub fn tolerant_radii(&self) -> [f64; 2] {
-        self.radii.map(|r| r + super::BOUNDARY_TOLERANCE)
+    /// 1/(r + ε) for the radii r widened by the boundary tolerance ε, as [`Self::contains`]
+    /// tests against.
+    pub fn tolerant_inverse_radii(&self) -> [f64; 2] {
+        self.radii.map(|r| 1.0 / (r + super::BOUNDARY_TOLERANCE))
     }
 
-    /// [`Self::contains`] over any [`Lane`], given [`Self::tolerant_radii`].
+    /// [`Self::contains`] over any [`Lane`], given [`Self::tolerant_inverse_radii`].
     #[inline(always)]
-    pub fn contains_lanes<L: Lane>([r1, r2]: [L; 2], [s1, s2]: [L; 2]) -> L::Mask {
-        let (u, v) = (s1 / r1, s2 / r2);
+    pub fn contains_lanes<L: Lane>([k1, k2]: [L; 2], [s1, s2]: [L; 2]) -> L::Mask {
+        let (u, v) = (s1 * k1, s2 * k2);
         (u * u + v * v).le(L::splat(1.0))
     }
 

@@ -7,8 +7,8 @@ pub mod param_polygon;
 pub mod spherical_polygon;
 pub mod twist;
 
-pub use ellipse::Ellipse;
 pub use curve::{BoundaryPoint, Place};
+pub use ellipse::Ellipse;
 pub use param_polygon::ParamPolygon;
 pub use spherical_polygon::SphericalPolygon;
 pub use twist::{TwistLimit, TwistRange, TwistSample, VaryingTwist};
@@ -57,7 +57,13 @@ impl SwingLimit {
 
     /// [`Self::query`] with the search started at `seed`, a boundary point believed near the
     /// answer (from an f32 device); the answer is the same, sooner.
-    pub fn query_from(&self, param: Parametrization, swing: [f64; 2], d: DVec3, seed: Option<Place>) -> Option<SwingQuery> {
+    pub fn query_from(
+        &self,
+        param: Parametrization,
+        swing: [f64; 2],
+        d: DVec3,
+        seed: Option<Place>,
+    ) -> Option<SwingQuery> {
         let (nearest, inside) = match self {
             SwingLimit::Unlimited => return None,
             SwingLimit::Ellipse(e) => {
@@ -135,7 +141,9 @@ impl SwingLimit {
         // singular set (β = ±π/2, |s| = π), to half the way there.
         let step = |at: DVec2, u: DVec2| {
             let room = match param {
-                Parametrization::EulerXy if u.y * at.y > 0.0 => 0.5 * (std::f64::consts::FRAC_PI_2 - at.y.abs()) / u.y.abs(),
+                Parametrization::EulerXy if u.y * at.y > 0.0 => {
+                    0.5 * (std::f64::consts::FRAC_PI_2 - at.y.abs()) / u.y.abs()
+                }
                 Parametrization::AxisAngle if u.dot(at) > 0.0 => 0.5 * (PI - at.length()),
                 _ => STEP,
             };

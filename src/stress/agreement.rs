@@ -95,7 +95,10 @@ impl Agreement {
             self.outside_band_agree = agree as usize;
         }
         if !agree {
-            self.fail(format!("{q:?}: status {:?} on the device, {:?} in the reference ({c:?} vs {g:?})", g.status, c.status));
+            self.fail(format!(
+                "{q:?}: status {:?} on the device, {:?} in the reference ({c:?} vs {g:?})",
+                g.status, c.status
+            ));
         }
         if c.singular != g.singular {
             self.fail(format!("{q:?}: singular {} on the device, {} in the reference", g.singular, c.singular));
@@ -207,7 +210,10 @@ fn compare_row(
         let (diff, ok) = margin_difference(c.twist_margin, g.twist_margin);
         r.worst_twist_margin = diff;
         if !ok {
-            r.fail(format!("{q:?}: twist margin {} on the device, {} in the reference", g.twist_margin, c.twist_margin));
+            r.fail(format!(
+                "{q:?}: twist margin {} on the device, {} in the reference",
+                g.twist_margin, c.twist_margin
+            ));
         }
     }
     if let Some((out, precision)) = out {
@@ -266,8 +272,9 @@ fn compare_clamp(
     let optimum = (-c.swing_margin).max(0.0);
     let reached = great_circle_angle(d, limb_direction(b));
     let second_boundary_point = c.swing_margin < 0.0 && reached <= optimum + band;
-    let twist_tie =
-        c.swing_margin >= 0.0 && reached <= band && (orientation_angle(input, a) - orientation_angle(input, b)).abs() <= band;
+    let twist_tie = c.swing_margin >= 0.0
+        && reached <= band
+        && (orientation_angle(input, a) - orientation_angle(input, b)).abs() <= band;
     if second_boundary_point || twist_tie {
         r.non_unique_clamps = 1;
     } else {

@@ -87,7 +87,8 @@ pub fn nearest(j: &Joint, d: DVec3) -> (f64, DVec3) {
         SwingLimit::Ellipse(e) => {
             let [r1, r2] = e.radii();
             let tau = std::f64::consts::TAU;
-            let curve = Curve { at: |t: f64| DVec2::new(r1 * (tau * t).cos(), r2 * (tau * t).sin()), speed: tau * r1.max(r2) };
+            let curve =
+                Curve { at: |t: f64| DVec2::new(r1 * (tau * t).cos(), r2 * (tau * t).sin()), speed: tau * r1.max(r2) };
             curve.search(j, d, start)
         }
         SwingLimit::Polygon(p) => {
@@ -162,7 +163,9 @@ pub fn dense_distance(j: &Joint, d: DVec3, per_curve: usize) -> f64 {
                     if past(mid) == lo_past { lo = mid } else { hi = mid }
                 }
                 let crossing = if lo_past { hi } else { lo };
-                best = best.min(ternary((crossing - 2.0 * h).max(0.0), crossing)).min(ternary(crossing, (crossing + 2.0 * h).min(1.0)));
+                best = best
+                    .min(ternary((crossing - 2.0 * h).max(0.0), crossing))
+                    .min(ternary(crossing, (crossing + 2.0 * h).min(1.0)));
             }
         }
     }

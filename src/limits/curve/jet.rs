@@ -88,7 +88,10 @@ impl<R: Real, const N: usize> Jet<R, N> {
 
     /// Horner evaluation of Σ aₙ xⁿ at this jet.
     pub fn polynomial(self, coefficients: &[f64]) -> Self {
-        coefficients.iter().rev().fold(Jet::constant(R::constant(0.0)), |acc, &a| acc * self + Jet::constant(R::constant(a)))
+        coefficients
+            .iter()
+            .rev()
+            .fold(Jet::constant(R::constant(0.0)), |acc, &a| acc * self + Jet::constant(R::constant(a)))
     }
 }
 
@@ -116,11 +119,7 @@ impl<R: Real, const N: usize> Neg for Jet<R, N> {
 impl<R: Real, const N: usize> Mul for Jet<R, N> {
     type Output = Jet<R, N>;
     fn mul(self, o: Jet<R, N>) -> Jet<R, N> {
-        Jet {
-            c: std::array::from_fn(|k| {
-                (1..=k).fold(self.c[0] * o.c[k], |acc, i| acc + self.c[i] * o.c[k - i])
-            }),
-        }
+        Jet { c: std::array::from_fn(|k| (1..=k).fold(self.c[0] * o.c[k], |acc, i| acc + self.c[i] * o.c[k - i])) }
     }
 }
 

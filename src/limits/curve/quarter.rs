@@ -123,20 +123,22 @@ impl QuarterArc {
     /// [`Self::start`] over any [`Lane`].
     #[inline(always)]
     pub fn start_lanes<L: Lane>(&self, q: V3<L>) -> L {
-        let c = |x: f64| L::splat(x);
+        let (zero, one, half) = (L::splat(0.0), L::splat(1.0), L::splat(0.5));
         let across = q.x - q.y;
-        let positive = across.gt(c(0.0));
-        let a = L::select(positive, q.x / L::select(positive, across, c(1.0)), c(0.5));
-        let fa = a * c((TABLE_AZIMUTHS - 1) as f64);
-        let fz = ((q.z + c(1.0)) * c(0.5) * c((TABLE_HEIGHTS - 1) as f64)).max(c(0.0));
+        let positive = across.gt(zero);
+        let a = L::select(positive, q.x / L::select(positive, across, one), half);
+        let fa = a * L::splat((TABLE_AZIMUTHS - 1) as f64);
+        let fz = ((q.z + one) * half * L::splat((TABLE_HEIGHTS - 1) as f64)).max(zero);
         // The cell: ⌊f⌋ up to rounding (either cell beside an integral f interpolates alike).
-        let cell = |f: L, cells: usize| (f - c(0.5)).round_integer().max(c(0.0)).min(c((cells - 2) as f64));
-        let (i, j) = (cell(fa, TABLE_AZIMUTHS), cell(fz, TABLE_HEIGHTS));
+        let i = (fa - half).round_integer().max(zero).min(L::splat((TABLE_AZIMUTHS - 2) as f64));
+        let j = (fz - half).round_integer().max(zero).min(L::splat((TABLE_HEIGHTS - 2) as f64));
         let (u, v) = (fa - i, fz - j);
-        let at = |i: L, j: L| L::gather(&self.table, j * c(TABLE_AZIMUTHS as f64) + i);
-        let (i1, j1) = (i + c(1.0), j + c(1.0));
-        let low = at(i, j) + u * (at(i1, j) - at(i, j));
-        let high = at(i, j1) + u * (at(i1, j1) - at(i, j1));
+        let row = j * L::splat(TABLE_AZIMUTHS as f64) + i;
+        let next_row = row + L::splat(TABLE_AZIMUTHS as f64);
+        let (a00, a10) = (L::gather(&self.table, row), L::gather(&self.table, row + one));
+        let (a01, a11) = (L::gather(&self.table, next_row), L::gather(&self.table, next_row + one));
+        let low = a00 + u * (a10 - a00);
+        let high = a01 + u * (a11 - a01);
         low + v * (high - low)
     }
 
@@ -154,11 +156,8 @@ impl QuarterArc {
             }
         };
         let corner = t == self.end && self.end < FRAC_PI_2;
-        let point = DVec3::new(
-            if flip_x { -point.x } else { point.x },
-            if flip_y { -point.y } else { point.y },
-            point.z,
-        );
+        let point =
+            DVec3::new(if flip_x { -point.x } else { point.x }, if flip_y { -point.y } else { point.y }, point.z);
         let t = match (flip_x, flip_y) {
             (false, false) => t,
             (false, true) => PI - t,
@@ -179,10 +178,8 @@ impl QuarterArc {
         let inside_start = if f0 != 0.0 { f0 } else { f0_slope };
         let inside_end = if f1 != 0.0 { f1 } else { -f1_slope };
         // An axis-angle circle is a cap's rim: from its axis every point is equally near.
-        let on_axis_of_cap = self.param == Parametrization::AxisAngle
-            && self.radii[0] == self.radii[1]
-            && q.x == 0.0
-            && q.y == 0.0;
+        let on_axis_of_cap =
+            self.param == Parametrization::AxisAngle && self.radii[0] == self.radii[1] && q.x == 0.0 && q.y == 0.0;
         if on_axis_of_cap {
             return Some((0.0, first.b, 0));
         }

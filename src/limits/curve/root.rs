@@ -76,7 +76,13 @@ mod tests {
         // F = cos t − 0.3, falling through its root on (0, π/2).
         let root = 0.3f64.acos();
         for start in [0.0, 0.01, 0.7, 1.2, 1.5707, 9.0] {
-            let r = bracketed_root(0.0, std::f64::consts::FRAC_PI_2, start, DVec3::X, frames(|t| (t.cos() - 0.3, -t.sin())));
+            let r = bracketed_root(
+                0.0,
+                std::f64::consts::FRAC_PI_2,
+                start,
+                DVec3::X,
+                frames(|t| (t.cos() - 0.3, -t.sin())),
+            );
             assert!((r.t - root).abs() < 1e-15, "start {start}: {} vs {root}", r.t);
         }
         // A triple root, where Newton is slow: the bracket still closes.

@@ -66,9 +66,28 @@ impl Box3 {
     /// hundred cycles each on x86).
     fn from_intervals(x: [Interval; 3]) -> Box3 {
         const TINY: f64 = 1e-150;
-        let lo = |v: f64| if v > 0.0 && v < TINY { 0.0 } else if v < 0.0 && v > -TINY { -TINY } else { v };
-        let hi = |v: f64| if v < 0.0 && v > -TINY { 0.0 } else if v > 0.0 && v < TINY { TINY } else { v };
-        Box3 { lo: DVec3::new(lo(x[0].lo), lo(x[1].lo), lo(x[2].lo)), hi: DVec3::new(hi(x[0].hi), hi(x[1].hi), hi(x[2].hi)) }
+        let lo = |v: f64| {
+            if v > 0.0 && v < TINY {
+                0.0
+            } else if v < 0.0 && v > -TINY {
+                -TINY
+            } else {
+                v
+            }
+        };
+        let hi = |v: f64| {
+            if v < 0.0 && v > -TINY {
+                0.0
+            } else if v > 0.0 && v < TINY {
+                TINY
+            } else {
+                v
+            }
+        };
+        Box3 {
+            lo: DVec3::new(lo(x[0].lo), lo(x[1].lo), lo(x[2].lo)),
+            hi: DVec3::new(hi(x[0].hi), hi(x[1].hi), hi(x[2].hi)),
+        }
     }
 
     /// max over the box of |d·x|, rounded up.
@@ -195,7 +214,8 @@ impl SampledCurve {
             }
             let points = &out.samples[first..=first + n];
             let centre = points.iter().map(|s| s.frame.b).sum::<DVec3>().try_normalize().unwrap_or(points[0].frame.b);
-            let spread = points.iter().map(|s| crate::swing_twist::great_circle_angle(centre, s.frame.b)).fold(0.0, f64::max);
+            let spread =
+                points.iter().map(|s| crate::swing_twist::great_circle_angle(centre, s.frame.b)).fold(0.0, f64::max);
             let r = (spread + reach) * (1.0 + 1e-12) + 1e-12;
             let radius = if r >= std::f64::consts::PI { [-1.0, 0.0] } else { [r.cos(), r.sin()] };
             out.pieces.push(SampledPiece { piece, first, count: n + 1, centre, radius });
@@ -229,13 +249,16 @@ impl SampledCurve {
             Some((piece, t)) if piece < self.pieces.len() => (piece, Some(t)),
             _ => {
                 let lead = |p: &SampledPiece| d.dot(p.centre) * p.radius[0] + d.cross(p.centre).length() * p.radius[1];
-                let nearest = (0..self.pieces.len()).max_by(|&a, &b| lead(&self.pieces[a]).total_cmp(&lead(&self.pieces[b])));
+                let nearest =
+                    (0..self.pieces.len()).max_by(|&a, &b| lead(&self.pieces[a]).total_cmp(&lead(&self.pieces[b])));
                 (nearest.expect("a boundary has pieces"), None)
             }
         };
         let p = self.pieces[first];
         let samples = &self.samples[p.first..p.first + p.count];
-        let t = t.unwrap_or_else(|| samples.iter().min_by(|a, b| chord(d, a.frame.b).total_cmp(&chord(d, b.frame.b))).expect("a sample").t);
+        let t = t.unwrap_or_else(|| {
+            samples.iter().min_by(|a, b| chord(d, a.frame.b).total_cmp(&chord(d, b.frame.b))).expect("a sample").t
+        });
         search.consider_sample(first, p.first);
         let mut done = [usize::MAX; 3];
         if p.count >= 2 {

@@ -29,19 +29,29 @@ const SERIES_BELOW: f64 = 0.01;
 /// series below [`SERIES_BELOW`] and the closed forms above (both computed, one selected).
 #[inline(always)]
 fn sinc_derivatives<L: Lane>(v: L) -> [L; 4] {
-    let c = |x: f64| L::splat(x);
-    let k = c(1.0) + v * (c(-1.0 / 6.0) + v * (c(1.0 / 120.0) + v * (c(-1.0 / 5040.0) + v * (c(1.0 / 362_880.0) - v * c(1.0 / 39_916_800.0)))));
-    let k1 = c(-1.0 / 6.0) + v * (c(1.0 / 60.0) + v * (c(-1.0 / 1680.0) + v * (c(1.0 / 90_720.0) - v * c(1.0 / 7_983_360.0))));
-    let k2 = c(1.0 / 60.0) + v * (c(-1.0 / 840.0) + v * (c(1.0 / 30_240.0) - v * c(1.0 / 1_995_840.0)));
-    let cos = c(1.0) + v * (c(-0.5) + v * (c(1.0 / 24.0) + v * (c(-1.0 / 720.0) + v * (c(1.0 / 40_320.0) - v * c(1.0 / 3_628_800.0)))));
-    let series = v.lt(c(SERIES_BELOW));
+    let k = L::splat(1.0)
+        + v * (L::splat(-1.0 / 6.0)
+            + v * (L::splat(1.0 / 120.0)
+                + v * (L::splat(-1.0 / 5040.0) + v * (L::splat(1.0 / 362_880.0) - v * L::splat(1.0 / 39_916_800.0)))));
+    let k1 = L::splat(-1.0 / 6.0)
+        + v * (L::splat(1.0 / 60.0)
+            + v * (L::splat(-1.0 / 1680.0) + v * (L::splat(1.0 / 90_720.0) - v * L::splat(1.0 / 7_983_360.0))));
+    let k2 = L::splat(1.0 / 60.0)
+        + v * (L::splat(-1.0 / 840.0) + v * (L::splat(1.0 / 30_240.0) - v * L::splat(1.0 / 1_995_840.0)));
+    let cos = L::splat(1.0)
+        + v * (L::splat(-0.5)
+            + v * (L::splat(1.0 / 24.0)
+                + v * (L::splat(-1.0 / 720.0) + v * (L::splat(1.0 / 40_320.0) - v * L::splat(1.0 / 3_628_800.0)))));
+    let series = v.lt(L::splat(SERIES_BELOW));
     // The closed forms, at a v where they are defined in the lanes that take the series.
-    let w = L::select(series, c(1.0), v);
+    let w = L::select(series, L::splat(1.0), v);
     let theta = w.sqrt();
+    let inverse = L::splat(1.0) / theta;
+    let half_inverse_w = L::splat(0.5) * inverse * inverse;
     let (sin, cos_closed) = math::sin_cos(theta);
-    let k_closed = sin / theta;
-    let k1_closed = (cos_closed - k_closed) / (c(2.0) * w);
-    let k2_closed = (c(-0.5) * k_closed - c(3.0) * k1_closed) / (c(2.0) * w);
+    let k_closed = sin * inverse;
+    let k1_closed = (cos_closed - k_closed) * half_inverse_w;
+    let k2_closed = (L::splat(-0.5) * k_closed - L::splat(3.0) * k1_closed) * half_inverse_w;
     [
         L::select(series, k, k_closed),
         L::select(series, k1, k1_closed),
@@ -65,18 +75,24 @@ pub struct V2<L> {
     pub y: L,
 }
 
+impl<L: Lane> V2<L> {
+    #[inline(always)]
+    fn dot(self, o: V2<L>) -> L {
+        self.x * o.x + self.y * o.y
+    }
+}
+
 /// [`frame`] over any [`Lane`]: [b, b′, b″].
 #[inline(always)]
 pub fn frame_lanes<L: Lane>(param: Parametrization, p: V2<L>, p1: V2<L>, p2: V2<L>) -> [V3<L>; 3] {
     let two = L::splat(2.0);
-    let dot = |a: V2<L>, b: V2<L>| a.x * b.x + a.y * b.y;
     match param {
         Parametrization::AxisAngle => {
             // d = (k s_y, −k s_x, c) with k = sinc√v, c = cos√v, v = |s|².
-            let v = dot(p, p);
+            let v = p.dot(p);
             let [k, k1, k2, c] = sinc_derivatives(v);
             let (c1, c2) = (L::splat(-0.5) * k, L::splat(-0.5) * k1);
-            let (v1, v2) = (two * dot(p, p1), two * (dot(p1, p1) + dot(p, p2)));
+            let (v1, v2) = (two * p.dot(p1), two * (p1.dot(p1) + p.dot(p2)));
             let (kt, ktt) = (k1 * v1, k2 * v1 * v1 + k1 * v2);
             let (ct, ctt) = (c1 * v1, c2 * v1 * v1 + c1 * v2);
             [

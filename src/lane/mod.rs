@@ -1,8 +1,13 @@
 //! Numbers that computations can be written over once and run either on one f64 (the
-//! reference) or on eight at a time ([`F64x8`], the fast CPU path), with the same IEEE
-//! operations in the same order, so that both give the same bits. Branches become selects
-//! ([`Lane::select`]); no operation is fused (a·b + c rounds twice on every CPU), so results
-//! do not depend on the instruction set the lanes are compiled for.
+//! reference) or on a SIMD register of them (the fast CPU path: four with AVX2, eight with
+//! AVX-512), with the same IEEE operations in the same order, so that every width gives the
+//! same bits. Branches become selects ([`Lane::select`]); no operation is fused (a·b + c
+//! rounds twice on every CPU).
+
+#[cfg(target_arch = "x86_64")]
+pub mod avx2;
+#[cfg(target_arch = "x86_64")]
+pub mod avx512;
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
@@ -12,8 +17,21 @@ pub trait Lane:
 {
     /// A comparison's result: one bool per lane.
     type Mask: Copy + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask> + Not<Output = Self::Mask>;
+    /// Lanes.
+    const WIDTH: usize;
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
+    /// The lanes from `WIDTH` values.
+    fn load(values: &[f64]) -> Self;
+    /// The lanes into `WIDTH` values.
+    fn store(self, out: &mut [f64]);
+    /// Bit i set where lane i is.
+    fn bits(m: Self::Mask) -> u32;
+    /// Whether any lane is set.
+    #[inline(always)]
+    fn any(m: Self::Mask) -> bool {
+        Self::bits(m) != 0
+    }
     /// `a` where `m`, else `b`.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     fn sqrt(self) -> Self;
@@ -30,19 +48,23 @@ pub trait Lane:
     /// The table entries at each lane's index (an integral value, in range).
     fn gather(table: &[f64], index: Self) -> Self;
 
+    #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
         other.lt(self)
     }
+    #[inline(always)]
     fn ge(self, other: Self) -> Self::Mask {
         other.le(self)
     }
     /// The nearest integer (ties to even) for |x| < 2^51, without a library call: adding and
     /// subtracting 1.5·2^52.
+    #[inline(always)]
     fn round_integer(self) -> Self {
         const SHIFT: f64 = 6_755_399_441_055_744.0;
         (self + Self::splat(SHIFT)) - Self::splat(SHIFT)
     }
     /// |self| with the sign of `sign`'s sign bit.
+    #[inline(always)]
     fn with_sign_of(self, sign: Self) -> Self {
         Self::select(sign.sign_bit(), -self.abs(), self.abs())
     }
@@ -50,9 +72,22 @@ pub trait Lane:
 
 impl Lane for f64 {
     type Mask = bool;
+    const WIDTH: usize = 1;
     #[inline(always)]
     fn splat(x: f64) -> f64 {
         x
+    }
+    #[inline(always)]
+    fn load(values: &[f64]) -> f64 {
+        values[0]
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f64]) {
+        out[0] = self;
+    }
+    #[inline(always)]
+    fn bits(m: bool) -> u32 {
+        m as u32
     }
     #[inline(always)]
     fn select(m: bool, a: f64, b: f64) -> f64 {
@@ -96,119 +131,126 @@ impl Lane for f64 {
     }
 }
 
-/// Lanes per [`F64x8`].
-pub const LANES: usize = 8;
+/// The most lanes any [`Lane`] has.
+pub const MAX_WIDTH: usize = 16;
 
-/// Eight f64 computed alike (the compiler vectorizes each operation's loop).
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(align(64))]
-pub struct F64x8(pub [f64; LANES]);
+/// Two registers computed alike: twice the width, and two independent dependency chains that
+/// the CPU overlaps (an iteration's latency, not its work, bounds one register's Newton loop).
+#[derive(Clone, Copy, Debug)]
+pub struct Pair<L>(pub L, pub L);
 
-/// Eight comparison results.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct M8(pub [bool; LANES]);
-
-impl M8 {
-    /// Whether any lane is set.
-    #[inline(always)]
-    pub fn any(self) -> bool {
-        self.0.iter().fold(false, |a, &b| a | b)
-    }
-}
-
-macro_rules! lanewise {
-    ($trait:ident, $f:ident, $op:tt) => {
-        impl $trait for F64x8 {
-            type Output = F64x8;
+macro_rules! pairwise {
+    ($trait:ident, $f:ident) => {
+        impl<L: Lane> $trait for Pair<L> {
+            type Output = Pair<L>;
             #[inline(always)]
-            fn $f(self, o: F64x8) -> F64x8 {
-                F64x8(std::array::from_fn(|i| self.0[i] $op o.0[i]))
+            fn $f(self, o: Pair<L>) -> Pair<L> {
+                Pair(self.0.$f(o.0), self.1.$f(o.1))
             }
         }
     };
 }
-lanewise!(Add, add, +);
-lanewise!(Sub, sub, -);
-lanewise!(Mul, mul, *);
-lanewise!(Div, div, /);
+pairwise!(Add, add);
+pairwise!(Sub, sub);
+pairwise!(Mul, mul);
+pairwise!(Div, div);
 
-impl Neg for F64x8 {
-    type Output = F64x8;
+impl<L: Lane> Neg for Pair<L> {
+    type Output = Pair<L>;
     #[inline(always)]
-    fn neg(self) -> F64x8 {
-        F64x8(self.0.map(|x| -x))
+    fn neg(self) -> Pair<L> {
+        Pair(-self.0, -self.1)
     }
 }
 
-impl BitAnd for M8 {
-    type Output = M8;
+/// A [`Pair`]'s comparison results.
+#[derive(Clone, Copy, Debug)]
+pub struct PairMask<M>(M, M);
+
+impl<M: BitAnd<Output = M>> BitAnd for PairMask<M> {
+    type Output = PairMask<M>;
     #[inline(always)]
-    fn bitand(self, o: M8) -> M8 {
-        M8(std::array::from_fn(|i| self.0[i] & o.0[i]))
+    fn bitand(self, o: PairMask<M>) -> PairMask<M> {
+        PairMask(self.0 & o.0, self.1 & o.1)
     }
 }
 
-impl BitOr for M8 {
-    type Output = M8;
+impl<M: BitOr<Output = M>> BitOr for PairMask<M> {
+    type Output = PairMask<M>;
     #[inline(always)]
-    fn bitor(self, o: M8) -> M8 {
-        M8(std::array::from_fn(|i| self.0[i] | o.0[i]))
+    fn bitor(self, o: PairMask<M>) -> PairMask<M> {
+        PairMask(self.0 | o.0, self.1 | o.1)
     }
 }
 
-impl Not for M8 {
-    type Output = M8;
+impl<M: Not<Output = M>> Not for PairMask<M> {
+    type Output = PairMask<M>;
     #[inline(always)]
-    fn not(self) -> M8 {
-        M8(self.0.map(|b| !b))
+    fn not(self) -> PairMask<M> {
+        PairMask(!self.0, !self.1)
     }
 }
 
-impl Lane for F64x8 {
-    type Mask = M8;
+impl<L: Lane> Lane for Pair<L> {
+    type Mask = PairMask<L::Mask>;
+    const WIDTH: usize = 2 * L::WIDTH;
     #[inline(always)]
-    fn splat(x: f64) -> F64x8 {
-        F64x8([x; LANES])
+    fn splat(x: f64) -> Self {
+        Pair(L::splat(x), L::splat(x))
     }
     #[inline(always)]
-    fn select(m: M8, a: F64x8, b: F64x8) -> F64x8 {
-        F64x8(std::array::from_fn(|i| if m.0[i] { a.0[i] } else { b.0[i] }))
+    fn load(values: &[f64]) -> Self {
+        Pair(L::load(&values[..L::WIDTH]), L::load(&values[L::WIDTH..]))
     }
     #[inline(always)]
-    fn sqrt(self) -> F64x8 {
-        F64x8(self.0.map(f64::sqrt))
+    fn store(self, out: &mut [f64]) {
+        let (low, high) = out.split_at_mut(L::WIDTH);
+        self.0.store(low);
+        self.1.store(high);
     }
     #[inline(always)]
-    fn abs(self) -> F64x8 {
-        F64x8(self.0.map(f64::abs))
+    fn bits(m: Self::Mask) -> u32 {
+        L::bits(m.0) | L::bits(m.1) << L::WIDTH
     }
     #[inline(always)]
-    fn min(self, o: F64x8) -> F64x8 {
-        F64x8(std::array::from_fn(|i| Lane::min(self.0[i], o.0[i])))
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self {
+        Pair(L::select(m.0, a.0, b.0), L::select(m.1, a.1, b.1))
     }
     #[inline(always)]
-    fn max(self, o: F64x8) -> F64x8 {
-        F64x8(std::array::from_fn(|i| Lane::max(self.0[i], o.0[i])))
+    fn sqrt(self) -> Self {
+        Pair(self.0.sqrt(), self.1.sqrt())
     }
     #[inline(always)]
-    fn lt(self, o: F64x8) -> M8 {
-        M8(std::array::from_fn(|i| self.0[i] < o.0[i]))
+    fn abs(self) -> Self {
+        Pair(self.0.abs(), self.1.abs())
     }
     #[inline(always)]
-    fn le(self, o: F64x8) -> M8 {
-        M8(std::array::from_fn(|i| self.0[i] <= o.0[i]))
+    fn min(self, o: Self) -> Self {
+        Pair(self.0.min(o.0), self.1.min(o.1))
     }
     #[inline(always)]
-    fn eq(self, o: F64x8) -> M8 {
-        M8(std::array::from_fn(|i| self.0[i] == o.0[i]))
+    fn max(self, o: Self) -> Self {
+        Pair(self.0.max(o.0), self.1.max(o.1))
     }
     #[inline(always)]
-    fn sign_bit(self) -> M8 {
-        M8(self.0.map(f64::is_sign_negative))
+    fn lt(self, o: Self) -> Self::Mask {
+        PairMask(self.0.lt(o.0), self.1.lt(o.1))
     }
     #[inline(always)]
-    fn gather(table: &[f64], index: F64x8) -> F64x8 {
-        F64x8(index.0.map(|i| table[i as usize]))
+    fn le(self, o: Self) -> Self::Mask {
+        PairMask(self.0.le(o.0), self.1.le(o.1))
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> Self::Mask {
+        PairMask(self.0.eq(o.0), self.1.eq(o.1))
+    }
+    #[inline(always)]
+    fn sign_bit(self) -> Self::Mask {
+        PairMask(self.0.sign_bit(), self.1.sign_bit())
+    }
+    #[inline(always)]
+    fn gather(table: &[f64], index: Self) -> Self {
+        Pair(L::gather(table, index.0), L::gather(table, index.1))
     }
 }
 
