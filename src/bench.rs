@@ -1,12 +1,16 @@
-//! `swingtwist bench`: orientations per second for each limit model and operation on the f64
-//! reference (one thread), the fast CPU path (one thread and all threads) and the GPU (upload,
-//! compute and readback shown apart), with the machine, the adapter and the peak RSS.
+//! `swingtwist bench`: orientations per second for each limit model and operation, as the
+//! library gives them (every result finished to the contract), on the f64 reference (one
+//! thread), the fast CPU path (one thread and all threads) and the GPU (with upload, compute
+//! and readback of its stage shown apart), with the machine, the lanes' instruction set, the
+//! adapter and the peak RSS.
 
 use anyhow::Result;
 use serde_json::{Value, json};
 use std::time::Instant;
 use swingtwist::Joint;
-use swingtwist::cpu::CpuTwin;
+use swingtwist::evaluator::{Device, Evaluator};
+use swingtwist::fast::{FastLanes, Level};
+use swingtwist::finish::Precision;
 use swingtwist::gpu::{Gpu, RunOptions, Timings};
 use swingtwist::sampling::Sampler;
 
@@ -51,17 +55,19 @@ enum Op {
     Status,
     Classify,
     Clamp,
+    ClampF32,
     Volume,
 }
 
 impl Op {
-    const ALL: [Op; 4] = [Op::Status, Op::Classify, Op::Clamp, Op::Volume];
+    const ALL: [Op; 5] = [Op::Status, Op::Classify, Op::Clamp, Op::ClampF32, Op::Volume];
 
     fn name(self) -> &'static str {
         match self {
             Op::Status => "status-only classify",
             Op::Classify => "classify with margins",
-            Op::Clamp => "clamp",
+            Op::Clamp => "clamp, float64",
+            Op::ClampF32 => "clamp, float32",
             Op::Volume => "volume sampling",
         }
     }
@@ -112,37 +118,27 @@ fn rate(min_s: f64, max: usize, mut run: impl FnMut(usize) -> Result<()>) -> Res
     }
 }
 
-/// One figure on the f64 reference, on the calling thread.
-fn reference_rate(joint: &Joint, op: Op, qs: &[[f64; 4]], budget: &Budget) -> Result<f64> {
-    let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
-    one_thread.install(|| {
-        rate(budget.min_s, if op == Op::Volume { 64 * budget.max_rows } else { qs.len() }, |n| {
-            let mut checksum = 0.0;
-            match op {
-                Op::Status => qs[..n].iter().for_each(|q| checksum += joint.status_only(*q) as u8 as f64),
-                Op::Classify => qs[..n].iter().for_each(|q| checksum += joint.classify(*q).swing_margin),
-                Op::Clamp => qs[..n].iter().for_each(|q| checksum += joint.clamp(*q)[3]),
-                Op::Volume => {
-                    checksum +=
-                        swingtwist::volume::tally_cpu(joint, Sampler::Random, 0, 0..n as u64, |_| {})[0][0] as f64
-                }
-            }
-            std::hint::black_box(checksum);
-            Ok(())
-        })
-    })
-}
-
-/// One figure on the fast CPU path, on `threads` threads (0: all).
-fn cpu_rate(twin: &CpuTwin, op: Op, qs: &[[f32; 4]], budget: &Budget, threads: usize) -> Result<f64> {
+/// One figure through `evaluator` on `threads` threads (0: all): `qs` are float64 rows,
+/// `qs32` the same rows as float32 values (the float32 clamp's input).
+fn evaluator_rate(
+    evaluator: &Evaluator,
+    joint: &Joint,
+    op: Op,
+    (qs, qs32): (&[[f64; 4]], &[[f64; 4]]),
+    budget: &Budget,
+    threads: usize,
+) -> Result<f64> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
     pool.install(|| {
         rate(budget.min_s, if op == Op::Volume { 64 * budget.max_rows } else { qs.len() }, |n| {
             match op {
-                Op::Status => drop(std::hint::black_box(twin.status(&qs[..n]))),
-                Op::Classify => drop(std::hint::black_box(twin.classify(&qs[..n]))),
-                Op::Clamp => drop(std::hint::black_box(twin.clamp(&qs[..n]))),
-                Op::Volume => drop(std::hint::black_box(twin.tally(Sampler::Random, 0, 0..n as u64, |_| {}))),
+                Op::Status => drop(std::hint::black_box(evaluator.status_slice(joint, &qs[..n])?)),
+                Op::Classify => drop(std::hint::black_box(evaluator.classify_slice(joint, &qs[..n])?)),
+                Op::Clamp => drop(std::hint::black_box(evaluator.clamp_slice(joint, &qs[..n], Precision::F64)?)),
+                Op::ClampF32 => drop(std::hint::black_box(evaluator.clamp_slice(joint, &qs32[..n], Precision::F32)?)),
+                Op::Volume => {
+                    drop(std::hint::black_box(evaluator.volume(joint, Sampler::Random, 0, 0..n as u64, |_| {})?))
+                }
             }
             Ok(())
         })
@@ -157,7 +153,7 @@ fn gpu_figure(gpu: &Gpu, joint: &Joint, op: Op, qs: &[[f32; 4]], budget: &Budget
         Ok(match op {
             Op::Status => gpu.status(joint, chunks(n), |_| Ok(()), options)?,
             Op::Classify => gpu.classify(joint, chunks(n), |_| Ok(()), options)?,
-            Op::Clamp => gpu.clamp(joint, chunks(n), |_| Ok(()), options)?,
+            Op::Clamp | Op::ClampF32 => gpu.clamp(joint, chunks(n), |_| Ok(()), options)?,
             Op::Volume => {
                 gpu.volume(joint, Sampler::Random, 0, 0..n as u64, |_| {})?;
                 Timings::default()
@@ -189,9 +185,13 @@ fn per_s(v: f64) -> String {
 pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
     let budget =
         if quick { Budget { min_s: 0.2, max_rows: 1 << 20 } } else { Budget { min_s: 1.0, max_rows: 1 << 22 } };
-    let gpu = Gpu::new(adapter);
+    let gpu = Evaluator::new(Device::Gpu, adapter);
+    let (reference, cpu) = (Evaluator::new(Device::Reference, None)?, Evaluator::new(Device::Cpu, None)?);
     let qs = haar(budget.max_rows);
     let qs32 = swingtwist::evaluator::to_f32(&qs);
+    let qs32_values: Vec<[f64; 4]> = qs32.iter().map(|q| q.map(f64::from)).collect();
+    let rows = (&qs[..], &qs32_values[..]);
+    let level = Level::detect().name();
     let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     if !as_json {
         println!(
@@ -206,14 +206,23 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
     }
     let mut results = Vec::new();
     for model in models()? {
-        let twin = CpuTwin::new(&model.joint);
+        let j = &model.joint;
+        let cpu_path =
+            if FastLanes::new(j).is_some() { format!("f64 lanes ({level})") } else { "f32 twin".to_string() };
+        if !as_json {
+            println!("{} (fast CPU path: {cpu_path})", model.label);
+        }
         for op in Op::ALL {
-            let reference = reference_rate(&model.joint, op, &qs, &budget)?;
-            let cpu_one = cpu_rate(&twin, op, &qs32, &budget, 1)?;
-            let cpu_all = cpu_rate(&twin, op, &qs32, &budget, 0)?;
-            let on_gpu = match &gpu {
-                Ok(gpu) => Some(gpu_figure(gpu, &model.joint, op, &qs32, &budget)?),
-                Err(_) => None,
+            let reference = evaluator_rate(&reference, j, op, rows, &budget, 1)?;
+            let cpu_one = evaluator_rate(&cpu, j, op, rows, &budget, 1)?;
+            let cpu_all = evaluator_rate(&cpu, j, op, rows, &budget, 0)?;
+            let on_gpu = match gpu.as_ref().map(|e| (e, e.gpu())) {
+                Ok((e, Some(device))) => {
+                    let mut figure = gpu_figure(device, j, op, &qs32, &budget)?;
+                    figure["per_s"] = json!(evaluator_rate(e, j, op, rows, &budget, 0)?);
+                    Some(figure)
+                }
+                _ => None,
             };
             if !as_json {
                 let g = |k: &str| on_gpu.as_ref().and_then(|v| v[k].as_f64()).unwrap_or(0.0);
@@ -231,7 +240,7 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
                 let gpu_rate = on_gpu.as_ref().map_or("-".to_string(), |_| per_s(g("per_s")));
                 println!(
                     "{:56} {:22} {:>11} {:>11} {:>11} {:>11}  {phases}",
-                    model.label,
+                    "",
                     op.name(),
                     per_s(reference),
                     per_s(cpu_one),
@@ -240,26 +249,24 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
                 );
             }
             results.push(json!({
-                "model": model.label, "op": op.name(), "reference_1_thread_per_s": reference,
+                "model": model.label, "op": op.name(), "cpu_path": cpu_path, "reference_1_thread_per_s": reference,
                 "cpu_1_thread_per_s": cpu_one, "cpu_all_threads_per_s": cpu_all, "gpu": on_gpu,
             }));
         }
     }
-    let best: &dyn Fn(&Joint, Sampler, u64) -> Result<u64> = match &gpu {
-        Ok(gpu) => &|j, s, n| Ok(gpu.volume(j, s, 1, 0..n, |_| {})?.iter().map(|r| r[0]).sum()),
-        Err(_) => &|j, s, n| Ok(CpuTwin::new(j).tally(s, 1, 0..n, |_| {}).iter().map(|r| r[0]).sum()),
-    };
-    let errors = cone_errors(quick, as_json, best)?;
-    let adapter_name = gpu.as_ref().map(|g| g.adapter_name().to_string()).map_err(|e| e.to_string());
+    let best = gpu.as_ref().unwrap_or(&cpu);
+    let errors =
+        cone_errors(quick, as_json, &|j, s, n| Ok(best.volume(j, s, 1, 0..n, |_| {})?.iter().map(|r| r[0]).sum()))?;
+    let adapter_name = gpu.as_ref().map(|g| g.adapter_name().unwrap_or("").to_string()).map_err(|e| e.to_string());
     let summary = json!({
-        "machine": machine(), "adapter": adapter_name.as_ref().ok(), "gpu_error": adapter_name.as_ref().err(),
+        "machine": machine(), "lanes": level, "adapter": adapter_name.as_ref().ok(), "gpu_error": adapter_name.as_ref().err(),
         "peak_rss_mib": peak_rss_mib(), "results": results, "cone_error_vs_n": errors,
     });
     if as_json {
         println!("{summary}");
     } else {
         println!(
-            "machine: {} ({} threads); adapter: {}; peak RSS {:.0} MiB",
+            "machine: {} ({} threads, lanes {level}); adapter: {}; peak RSS {:.0} MiB",
             summary["machine"]["cpu"].as_str().unwrap_or(""),
             threads,
             adapter_name.unwrap_or_else(|e| format!("none ({e})")),

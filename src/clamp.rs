@@ -134,8 +134,17 @@ impl Joint {
         if let Some(v) = beside.map(|q| q - p * q.dot(p)).filter(|v| v.length() > 1e-12) {
             return v.normalize();
         }
-        // Spherical polygons: the geodesic continued, or where `from` is too near to tell,
-        // the normal, to the side a probe finds inside.
+        // Spherical polygons: at (or beside) a vertex, its angle's bisector, which stays
+        // inside where the geodesic continued may miss a sharp wedge; elsewhere the geodesic
+        // continued, or where `from` is too near to tell, the normal, to the side a probe
+        // finds inside.
+        let probe_inside = |v: DVec3| {
+            let probe = (p + v * 1e-7).normalize();
+            self.swing.contains(param.swing_from_direction(probe), probe)
+        };
+        if let Some(bisector) = self.vertex_bisector(b) {
+            return if probe_inside(bisector) { bisector } else { -bisector };
+        }
         let onward = p * from.dot(p) - from;
         if onward.length() > 1e-9 {
             return onward.normalize();
@@ -143,8 +152,24 @@ impl Joint {
         let Some(normal) = self.swing.tangent(param, b.place).and_then(|t| p.cross(t).try_normalize()) else {
             return onward.try_normalize().unwrap_or(DVec3::ZERO);
         };
-        let probe = (p + normal * 1e-7).normalize();
-        if self.swing.contains(param.swing_from_direction(probe), probe) { normal } else { -normal }
+        if probe_inside(normal) { normal } else { -normal }
+    }
+
+    /// The unit tangent bisecting a spherical polygon's angle at the vertex that `b` is (or
+    /// lies within 1e-6 rad of).
+    fn vertex_bisector(&self, b: &BoundaryPoint) -> Option<DVec3> {
+        let crate::limits::SwingLimit::SphericalPolygon(polygon) = &self.swing else { return None };
+        let v = polygon.vertices();
+        let n = v.len();
+        let k = match b.place {
+            Place::Vertex(k) => k,
+            Place::Edge(i) => [i, (i + 1) % n].into_iter().find(|&k| v[k].angle_between(b.point) < 1e-6)?,
+            _ => return None,
+        };
+        let p = v[k];
+        let towards = |q: DVec3| (q - p * q.dot(p)).try_normalize();
+        let (prev, next) = (towards(v[(k + n - 1) % n])?, towards(v[(k + 1) % n])?);
+        (prev + next).try_normalize().or_else(|| p.cross(next).try_normalize())
     }
 
     /// The target moved inward by `step` radians, in the input's hemisphere.

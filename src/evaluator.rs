@@ -19,7 +19,8 @@ pub enum Device {
     Auto,
     /// A GPU adapter, or an error.
     Gpu,
-    /// The fast CPU path: the f32 twin of the shaders on all threads.
+    /// The fast CPU path on all threads: the f64 lanes where the model has them (see
+    /// [`crate::fast`]), else the f32 twin of the shaders, finished on the host.
     Cpu,
     /// The f64 reference on all threads.
     Reference,

@@ -2,7 +2,8 @@
 //! reference, the fast CPU path and the GPU (lavapipe in CI; these tests fail, never skip,
 //! without an adapter; `auto` is one of these), with float64 and float32 clamp output, for
 //! every preset and the hard joints (small cones, euler-xy regions through ±x, ellipses whose
-//! single-root certificate fails, a diamond polygon reaching ±x), on Haar-random orientations
+//! single-root certificate fails, a diamond polygon reaching ±x, a star-shaped spherical
+//! polygon with sharp tips), on Haar-random orientations
 //! and the stress families (boundary-hugging, vertices, twist bounds, singular directions,
 //! scales, invalid values):
 //!
@@ -73,6 +74,18 @@ fn joints() -> Vec<(String, Joint)> {
     ] {
         out.push(ellipse("euler-xy", radii, [-20.0, 100.0]));
     }
+    // A star of sharp convex tips and reflex notches (the bench's 32-vertex polygon).
+    let star: Vec<String> = (0..32)
+        .map(|i| {
+            let polar = if i % 2 == 0 { 60f64 } else { 45f64 }.to_radians();
+            let azimuth = std::f64::consts::TAU * i as f64 / 32.0;
+            format!("[{}, {}, {}]", polar.sin() * azimuth.cos(), polar.sin() * azimuth.sin(), polar.cos())
+        })
+        .collect();
+    out.push((
+        "star of 32 vertices".into(),
+        joint(&format!("name = \"star\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"spherical-polygon\"\nvertices = [{}]\n[twist]\nmin_deg = -50\nmax_deg = 55", star.join(", "))),
+    ));
     out.push((
         "euler-xy diamond".into(),
         joint("name = \"diamond\"\nparametrization = \"euler-xy\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[180, 0], [0, 90], [-180, 0], [0, -90]]\n[twist]\nmin_deg = -30\nmax_deg = 30"),

@@ -201,6 +201,27 @@ impl<'a> EllipseLanes<'a> {
         (point, failed)
     }
 
+    /// At boundary points `b` with swing parameters `swing`, the unit tangent towards the
+    /// image of the point 1e-6 in along the ellipse's inward normal (the reference's
+    /// `inside_near`), and the lanes where it is too short to tell.
+    #[inline(always)]
+    fn inward<L: Lane>(&self, b: V3<L>, swing: [L; 2]) -> (V3<L>, L::Mask) {
+        let (r1, r2) = (L::splat(self.radii[0]), L::splat(self.radii[1]));
+        let n = [-(swing[0] / (r1 * r1)), -(swing[1] / (r2 * r2))];
+        let k = L::splat(1e-6) / (n[0] * n[0] + n[1] * n[1]).sqrt();
+        let inside = [swing[0] + n[0] * k, swing[1] + n[1] * k];
+        let [x, y, z] = limb_direction_lanes(self.param.compose_lanes(inside, L::splat(0.0)));
+        let q = V3::new(x, y, z);
+        let v = q.sub(b.scale(q.dot(b)));
+        let length = v.length();
+        (v.scale(L::splat(1.0) / length), !length.gt(L::splat(1e-12)))
+    }
+
+    /// The twist range's width, radians.
+    fn twist_room(&self) -> f64 {
+        self.twist.map_or(0.0, |[lo, hi]| hi - lo)
+    }
+
     /// Classifications of a group, and the lanes left to the reference.
     #[inline(always)]
     pub fn classify<L: Lane>(&self, raw: [L; 4]) -> ([L; 2], Verdicts) {
@@ -235,24 +256,54 @@ impl<'a> EllipseLanes<'a> {
             None => e.twist,
         };
         let out = compose_hemisphere(self.param, swing, twist, e.q);
+        let valid_as_is = |out: [L; 4]| {
+            let check = self.evaluate(out);
+            check.ok & check.swing_in & check.twist_in
+        };
         let out = match precision {
-            Precision::F64 => out,
+            // Valid as it stands, by the reference's own test, or left to the reference.
+            Precision::F64 => {
+                handed_back = handed_back | (!valid & !valid_as_is(out));
+                out
+            }
             Precision::F32 => {
-                let r = [round_to_f32(out[0]), round_to_f32(out[1]), round_to_f32(out[2]), round_to_f32(out[3])];
-                // Rounding may tip an output a quarter turn away out of the input's hemisphere.
-                let dot = r[0] * e.q[0] + r[1] * e.q[1] + r[2] * e.q[2] + r[3] * e.q[3];
-                let flip = dot.lt(L::splat(0.0));
-                [
-                    L::select(flip, -r[0], r[0]),
-                    L::select(flip, -r[1], r[1]),
-                    L::select(flip, -r[2], r[2]),
-                    L::select(flip, -r[3], r[3]),
-                ]
+                let mut result = rounded_in_hemisphere(out, e.q);
+                let mut accepted = valid | valid_as_is(result);
+                // The reference's inward steps where rounding landed outside: the limb along
+                // the tangent towards a point just inside, the twist off its bound.
+                let (inward, untold) = self.inward(b, from_b);
+                handed_back = handed_back | (!e.swing_in & untold);
+                let mut step = F32_FIRST_STEP;
+                for _ in 0..F32_STEPS {
+                    if !L::any(!accepted & !handed_back) {
+                        break;
+                    }
+                    let (sine, cosine) = step.sin_cos();
+                    let d = b.scale(L::splat(cosine)).add(inward.scale(L::splat(sine)));
+                    let d = d.scale(L::splat(1.0) / d.length());
+                    let moved = self.param.swing_from_direction_lanes([d.x, d.y, d.z]);
+                    let swing =
+                        [L::select(e.swing_in, e.swing[0], moved[0]), L::select(e.swing_in, e.swing[1], moved[1])];
+                    let twist = match self.twist {
+                        Some([lo, hi]) => {
+                            let (lo, hi, shift) =
+                                (L::splat(lo), L::splat(hi), L::splat(step.min(0.5 * self.twist_room())));
+                            let bound = TwistRange::clamp_lanes(lo, hi, e.twist);
+                            let off = L::select(bound.eq(lo), bound + shift, bound - shift);
+                            L::select(e.twist_in, e.twist, math::wrap_angle(off))
+                        }
+                        None => e.twist,
+                    };
+                    let candidate = rounded_in_hemisphere(compose_hemisphere(self.param, swing, twist, e.q), e.q);
+                    let taken = !accepted & valid_as_is(candidate);
+                    result = [0, 1, 2, 3].map(|k| L::select(taken, candidate[k], result[k]));
+                    accepted = accepted | taken;
+                    step *= 2.0;
+                }
+                handed_back = handed_back | !accepted;
+                result
             }
         };
-        // Valid as it stands, by the reference's own test, or left to the reference.
-        let check = self.evaluate(out);
-        handed_back = handed_back | (!valid & !(check.ok & check.swing_in & check.twist_in));
         // A valid input comes back as it is (f32 output: as its f32 values, when they are it).
         let kept = match precision {
             Precision::F64 => raw,
@@ -273,6 +324,21 @@ impl<'a> EllipseLanes<'a> {
         ];
         (result, Verdicts::new(&e, handed_back))
     }
+}
+
+/// The first of the f32 clamp's inward steps (2^-27 rad, the reference's), and how many
+/// doublings the lanes try before handing a lane back.
+const F32_FIRST_STEP: f64 = 7.450_580_596_923_828e-9;
+const F32_STEPS: usize = 14;
+
+/// `q` rounded to f32 values, turned into the hemisphere of `input` (rounding may tip an
+/// output a quarter turn away out of it).
+#[inline(always)]
+fn rounded_in_hemisphere<L: Lane>(q: [L; 4], input: [L; 4]) -> [L; 4] {
+    let r = q.map(round_to_f32);
+    let dot = r[0] * input[0] + r[1] * input[1] + r[2] * input[2] + r[3] * input[3];
+    let flip = dot.lt(L::splat(0.0));
+    r.map(|c| L::select(flip, -c, c))
 }
 
 /// Each lane rounded to the nearest f32, as f64.

@@ -258,7 +258,9 @@ fn compare_clamp(
         r.fail(format!("{q:?}: clamp {out:?} is not valid: {:?}", joint.classify(out)));
         return;
     }
-    if b.dot(input) < 0.0 {
+    // Within 1e-12 of zero the output is a half turn from the input, where both signs are as
+    // near and the sign of the dot product is rounding's.
+    if b.dot(input) < -1e-12 {
         r.fail(format!("{q:?}: clamp {out:?} left the input's hemisphere"));
     }
     let angle = orientation_angle(a, b);
