@@ -131,15 +131,15 @@ fn evaluator_rate(
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
     pool.install(|| {
         rate(budget.min_s, if op == Op::Volume { 64 * budget.max_rows } else { qs.len() }, |n| {
-            match op {
-                Op::Status => drop(std::hint::black_box(evaluator.status_slice(joint, &qs[..n])?)),
-                Op::Classify => drop(std::hint::black_box(evaluator.classify_slice(joint, &qs[..n])?)),
-                Op::Clamp => drop(std::hint::black_box(evaluator.clamp_slice(joint, &qs[..n], Precision::F64)?)),
-                Op::ClampF32 => drop(std::hint::black_box(evaluator.clamp_slice(joint, &qs32[..n], Precision::F32)?)),
-                Op::Volume => {
-                    drop(std::hint::black_box(evaluator.volume(joint, Sampler::Random, 0, 0..n as u64, |_| {})?))
-                }
-            }
+            // The row count keeps the work from being optimized away.
+            let rows = match op {
+                Op::Status => evaluator.status_slice(joint, &qs[..n])?.len(),
+                Op::Classify => evaluator.classify_slice(joint, &qs[..n])?.len(),
+                Op::Clamp => evaluator.clamp_slice(joint, &qs[..n], Precision::F64)?.len(),
+                Op::ClampF32 => evaluator.clamp_slice(joint, &qs32[..n], Precision::F32)?.len(),
+                Op::Volume => evaluator.volume(joint, Sampler::Random, 0, 0..n as u64, |_| {})?.len(),
+            };
+            std::hint::black_box(rows);
             Ok(())
         })
     })

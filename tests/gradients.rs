@@ -129,8 +129,7 @@ fn gradients_match_finite_differences_of_the_reference_on_every_device() {
             for ((q, (c, g)), fd) in qs.iter().zip(&rows).zip(&fd) {
                 assert_ne!(c.status, Status::InvalidInput);
                 let device = e.device_name();
-                for k in 0..3 {
-                    let (swing, twist) = fd[k];
+                for (k, &(swing, twist)) in fd.iter().enumerate() {
                     if c.swing_margin.is_finite() {
                         worst_swing = worst_swing.max((swing - g.swing[k]).abs());
                         assert!(

@@ -43,8 +43,8 @@ pub fn atan2_accurate(y: f32, x: f32) -> f32 {
 const FRAC_2_PI: f32 = std::f32::consts::FRAC_2_PI;
 /// π/2 in three parts (Cody & Waite): k·HI is exact for |k| < 2^16.
 const HALF_PI_HI: f32 = 1.570_312_5;
-const HALF_PI_MID: f32 = 4.837_512_969_970_703e-4;
-const HALF_PI_LO: f32 = 7.549_789_954_891_882e-8;
+const HALF_PI_MID: f32 = 4.837_513e-4;
+const HALF_PI_LO: f32 = 7.549_79e-8;
 
 /// x rounded to the nearest integer (ties to even), for |x| < 2^22: adding and subtracting
 /// 1.5·2²³ does it in two additions, where round() is a library call on baseline x86-64.

@@ -185,7 +185,7 @@ impl<'a> EllipseLanes<'a> {
             let converged = !exact & slope.lt(zero) & (rate.abs() * speed2).le(L::splat(NEWTON_DONE) * room);
             let s = newton.max(lo).min(hi) - t;
             // The point, carried to the root by its Taylor expansion (normalized below).
-            let carried = b.add(b1.scale(s)).add(b2.scale(L::splat(0.5) * s * s));
+            let carried = b + b1.scale(s) + b2.scale(L::splat(0.5) * s * s);
             point = V3::select(searching & exact, b, V3::select(searching & converged, carried, point));
             searching = searching & !exact & !converged;
             let inside = slope.lt(zero) & newton.gt(lo) & newton.lt(hi);
@@ -212,7 +212,7 @@ impl<'a> EllipseLanes<'a> {
         let inside = [swing[0] + n[0] * k, swing[1] + n[1] * k];
         let [x, y, z] = limb_direction_lanes(self.param.compose_lanes(inside, L::splat(0.0)));
         let q = V3::new(x, y, z);
-        let v = q.sub(b.scale(q.dot(b)));
+        let v = q - b.scale(q.dot(b));
         let length = v.length();
         (v.scale(L::splat(1.0) / length), !length.gt(L::splat(1e-12)))
     }
@@ -279,7 +279,7 @@ impl<'a> EllipseLanes<'a> {
                         break;
                     }
                     let (sine, cosine) = step.sin_cos();
-                    let d = b.scale(L::splat(cosine)).add(inward.scale(L::splat(sine)));
+                    let d = b.scale(L::splat(cosine)) + inward.scale(L::splat(sine));
                     let d = d.scale(L::splat(1.0) / d.length());
                     let moved = self.param.swing_from_direction_lanes([d.x, d.y, d.z]);
                     let swing =

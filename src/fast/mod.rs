@@ -227,10 +227,8 @@ impl<'a> FastLanes<'a> {
 
 /// Whether this CPU runs `level`.
 fn level_runs(level: Level) -> bool {
-    match (level, Level::detect()) {
-        (Level::Baseline, _) => true,
-        (Level::Avx2, Level::Avx2 | Level::Avx512) => true,
-        (Level::Avx512, Level::Avx512) => true,
-        _ => false,
-    }
+    matches!(
+        (level, Level::detect()),
+        (Level::Baseline, _) | (Level::Avx2, Level::Avx2 | Level::Avx512) | (Level::Avx512, Level::Avx512)
+    )
 }

@@ -284,19 +284,27 @@ impl<L: Lane> V3<L> {
         V3::new(self.x * k, self.y * k, self.z * k)
     }
     #[inline(always)]
-    pub fn add(self, o: V3<L>) -> V3<L> {
-        V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
-    }
-    #[inline(always)]
-    pub fn sub(self, o: V3<L>) -> V3<L> {
-        V3::new(self.x - o.x, self.y - o.y, self.z - o.z)
-    }
-    #[inline(always)]
     pub fn length(self) -> L {
         self.dot(self).sqrt()
     }
     #[inline(always)]
     pub fn select(m: L::Mask, a: V3<L>, b: V3<L>) -> V3<L> {
         V3::new(L::select(m, a.x, b.x), L::select(m, a.y, b.y), L::select(m, a.z, b.z))
+    }
+}
+
+impl<L: Lane> Add for V3<L> {
+    type Output = V3<L>;
+    #[inline(always)]
+    fn add(self, o: V3<L>) -> V3<L> {
+        V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+}
+
+impl<L: Lane> Sub for V3<L> {
+    type Output = V3<L>;
+    #[inline(always)]
+    fn sub(self, o: V3<L>) -> V3<L> {
+        V3::new(self.x - o.x, self.y - o.y, self.z - o.z)
     }
 }

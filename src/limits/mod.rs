@@ -24,6 +24,9 @@ use std::f64::consts::PI;
 pub const BOUNDARY_TOLERANCE: f64 = 1e-12;
 
 /// The swing part of a joint's limits: the allowed region of limb directions.
+// One per joint: the ellipse carries its quarter arc's tables inline, and boxing it would
+// only add an indirection to every query.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum SwingLimit {
     /// Every direction.

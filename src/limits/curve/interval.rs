@@ -79,7 +79,8 @@ impl Interval {
     /// widen the result) takes the bound to ±1.
     fn sin_shifted(self, shift: f64) -> Interval {
         use std::f64::consts::{FRAC_PI_2, TAU};
-        if !(self.hi - self.lo < TAU - 1e-9) {
+        let width = self.hi - self.lo;
+        if width.is_nan() || width >= TAU - 1e-9 {
             return Interval::new(-1.0, 1.0);
         }
         let value = |x: f64| if shift == 0.0 { x.sin() } else { x.cos() };

@@ -39,8 +39,8 @@ impl<R: Real, const N: usize> Jet<R, N> {
     /// The jet of f′ (its top coefficient unknown, set to zero: use the orders below N − 1).
     pub fn differentiated(&self) -> Self {
         let mut c = [R::constant(0.0); N];
-        for k in 0..N - 1 {
-            c[k] = self.c[k + 1] * R::constant((k + 1) as f64);
+        for (k, (out, next)) in c.iter_mut().zip(&self.c[1..]).enumerate() {
+            *out = *next * R::constant((k + 1) as f64);
         }
         Jet { c }
     }

@@ -75,7 +75,7 @@ mod tests {
     fn converges_from_anywhere_in_the_bracket() {
         // F = cos t − 0.3, falling through its root on (0, π/2).
         let root = 0.3f64.acos();
-        for start in [0.0, 0.01, 0.7, 1.2, 1.5707, 9.0] {
+        for start in [0.0, 0.01, 0.7, 1.2, 1.57, 9.0] {
             let r = bracketed_root(
                 0.0,
                 std::f64::consts::FRAC_PI_2,

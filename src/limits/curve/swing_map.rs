@@ -113,12 +113,12 @@ pub fn frame_lanes<L: Lane>(param: Parametrization, p: V2<L>, p1: V2<L>, p2: V2<
             let d_bb = V3::new(-sb, sa * cb, -(ca * cb));
             [
                 V3::new(sb, -(sa * cb), ca * cb),
-                d_a.scale(p1.x).add(d_b.scale(p1.y)),
+                d_a.scale(p1.x) + d_b.scale(p1.y),
                 d_aa.scale(p1.x * p1.x)
-                    .add(d_ab.scale(two * p1.x * p1.y))
-                    .add(d_bb.scale(p1.y * p1.y))
-                    .add(d_a.scale(p2.x))
-                    .add(d_b.scale(p2.y)),
+                    + d_ab.scale(two * p1.x * p1.y)
+                    + d_bb.scale(p1.y * p1.y)
+                    + d_a.scale(p2.x)
+                    + d_b.scale(p2.y),
             ]
         }
     }
