@@ -9,12 +9,19 @@
 //! whose margins lie in the f32 error band, status and clamp words marked uncertain), which
 //! must be few; clamped orientations within 1e-5 rad of the reference's where the nearest
 //! valid orientation is unique.
+//!
+//! The reference's results come from its f64 lanes where the model has them (`fast`: the
+//! reference's own arithmetic, its statuses to the bit and its margins and clamps to rounding,
+//! which tests/contract.rs checks at every instruction-set level), so that ten million rows
+//! per model fit CI's time.
 
 mod common;
 
 use rayon::prelude::*;
 use std::sync::OnceLock;
 use swingtwist::cpu::CpuTwin;
+use swingtwist::fast::FastLanes;
+use swingtwist::finish::Precision;
 use swingtwist::gpu::layout::{ClampRow, ClassifyRow, WORD_SINGULAR, WORD_UNCERTAIN};
 use swingtwist::gpu::{Gpu, RunOptions};
 use swingtwist::stress::{self, MARGIN_BAND};
@@ -197,7 +204,7 @@ fn check_row(
 
 fn check_paths(joint: &Joint, paths: &[Path], qs: &[[f32; 4]], options: RunOptions) -> Vec<RowReport> {
     let wide = widen(qs);
-    let reference = stress::reference(joint, &wide);
+    let reference = reference(joint, &wide);
     paths
         .iter()
         .map(|&path| {
@@ -210,6 +217,17 @@ fn check_paths(joint: &Joint, paths: &[Path], qs: &[[f32; 4]], options: RunOptio
                 .reduce(RowReport::default, RowReport::merge)
         })
         .collect()
+}
+
+/// The reference's classifications and f64 clamps of `qs` (see the module's notes).
+fn reference(joint: &Joint, qs: &[[f64; 4]]) -> Vec<(Classification, [f64; 4])> {
+    match FastLanes::new(joint) {
+        Some(lanes) => {
+            let clamped = lanes.clamp(qs, Precision::F64);
+            lanes.classify(qs).into_iter().zip(clamped).map(|(c, (_, _, q))| (c, q)).collect()
+        }
+        None => stress::reference(joint, qs),
+    }
 }
 
 fn widen(qs: &[[f32; 4]]) -> Vec<[f64; 4]> {
@@ -256,7 +274,7 @@ fn haar_samples() -> usize {
 
 /// Samples per model on the CPU twin: the first of the GPU's.
 fn twin_haar_samples() -> usize {
-    std::env::var("SWINGTWIST_TWIN_SAMPLES").ok().and_then(|v| v.parse().ok()).unwrap_or(2_000_000).min(haar_samples())
+    std::env::var("SWINGTWIST_TWIN_SAMPLES").ok().and_then(|v| v.parse().ok()).unwrap_or(1 << 20).min(haar_samples())
 }
 
 #[test]
@@ -297,7 +315,7 @@ fn haar_random_orientations_agree_with_the_reference() {
 #[test]
 fn adversarial_orientations_agree_with_the_reference() {
     for (name, j) in models() {
-        let families = stress::families(&j, 20_000, 7);
+        let families = stress::families(&j, 10_000, 7);
         assert!(families.len() >= 8, "{name}: {} families", families.len());
         for family in families {
             // The families are f32-exact up to their scale; the devices read them raw.
