@@ -1,7 +1,7 @@
-//! Eight orientations at a time against an ellipse whose single-root certificate holds (either
-//! parametrization) and a constant or no twist range: the reference's evaluation, clamp target
-//! and validity test in lanes, with the reference's own arithmetic (`crate::lane`), and its
-//! quarter-arc Newton in lock-step.
+//! A group of orientations (the lanes' width) against an ellipse whose single-root
+//! certificate holds (either parametrization) and a constant or no twist range: the
+//! reference's evaluation, clamp target, inward steps and validity test in lanes, with the
+//! reference's own arithmetic (`crate::lane`), and its quarter-arc Newton in lock-step.
 //!
 //! What each lane gives is the reference's to the bit (statuses, and the validity of a clamped
 //! output, which is the reference's test run on it) or to rounding (margins and clamped
@@ -10,8 +10,9 @@
 //! input zero, NaN or infinite; a limb, a boundary point or an output within
 //! [`NEAR_SINGULAR`] of a singular direction (where the reference decomposes by its special
 //! cases); a query on a symmetry plane where F vanishes at an end; Newton not done within
-//! [`NEWTON_STEPS`]; a clamped output not valid as it stands (the reference then steps it
-//! inward).
+//! [`NEWTON_STEPS`]; a float64 clamp not valid as it stands, or a float32 clamp still outside
+//! after [`F32_STEPS`] inward steps (the reference then steps it further); a valid input whose
+//! float32 values are not it.
 
 use crate::Joint;
 use crate::finish::Precision;

@@ -142,7 +142,7 @@ pub fn compare(
     compare_with_reference(joint, qs, &reference(joint, qs), classified, clamped)
 }
 
-/// [`compare`] against reference results computed once (see [`reference`]), so that several
+/// [`compare`] against reference results computed once (see [`reference()`]), so that several
 /// devices can be checked against one reference run; clamps of either precision.
 pub fn compare_with_reference(
     joint: &Joint,

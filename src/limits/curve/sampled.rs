@@ -49,7 +49,7 @@ const SLACK: f64 = 2e-3;
 /// Most frame evaluations one query may spend on bisection and Newton steps beyond the
 /// samples. Never reached in the tests (they check); if it were, the best point so far is
 /// returned and certified only as far as the intervals left allow.
-const WORK_LIMIT: usize = 400;
+pub const WORK_LIMIT: usize = 400;
 
 /// An axis-aligned box in R³.
 #[derive(Clone, Copy, Debug, PartialEq)]
