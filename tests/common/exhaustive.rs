@@ -11,7 +11,9 @@ use swingtwist::limits::SwingLimit;
 use swingtwist::swing_twist::{Parametrization, great_circle_angle};
 
 const SAMPLE_SPACING: f64 = 3.0 * std::f64::consts::PI / 180.0;
-const GOLDEN_STEPS: usize = 90;
+/// Golden-section steps per kept interval: 0.618^40 ≈ 4e-9 of it, where the chord, second order
+/// in the parameter at its minimum, is within 1e-18 of its least value.
+const GOLDEN_STEPS: usize = 40;
 
 struct Curve<F: Fn(f64) -> DVec2> {
     at: F,
