@@ -271,14 +271,16 @@ impl<'a> EllipseLanes<'a> {
                 let mut result = rounded_in_hemisphere(out, e.q);
                 let mut accepted = valid | valid_as_is(result);
                 // The reference's inward steps where rounding landed outside: the limb along
-                // the tangent towards a point just inside, the twist off its bound.
-                let (inward, untold) = self.inward(b, from_b);
-                handed_back = handed_back | (!e.swing_in & untold);
+                // the tangent towards a point just inside, the twist off its bound (the tangent
+                // only when some lane needs it).
+                let mut tangent = None;
                 let mut step = F32_FIRST_STEP;
                 for _ in 0..F32_STEPS {
                     if !L::any(!accepted & !handed_back) {
                         break;
                     }
+                    let (inward, untold) = *tangent.get_or_insert_with(|| self.inward(b, from_b));
+                    handed_back = handed_back | (!accepted & !e.swing_in & untold);
                     let (sine, cosine) = step.sin_cos();
                     let d = b.scale(L::splat(cosine)) + inward.scale(L::splat(sine));
                     let d = d.scale(L::splat(1.0) / d.length());
