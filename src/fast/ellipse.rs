@@ -257,19 +257,15 @@ impl<'a> EllipseLanes<'a> {
             None => e.twist,
         };
         let out = compose_hemisphere(self.param, swing, twist, e.q);
-        let valid_as_is = |out: [L; 4]| {
-            let check = self.evaluate(out);
-            check.ok & check.swing_in & check.twist_in
-        };
         let out = match precision {
             // Valid as it stands, by the reference's own test, or left to the reference.
             Precision::F64 => {
-                handed_back = handed_back | (!valid & !valid_as_is(out));
+                handed_back = handed_back | (!valid & !self.valid_as_is(out));
                 out
             }
             Precision::F32 => {
                 let mut result = rounded_in_hemisphere(out, e.q);
-                let mut accepted = valid | valid_as_is(result);
+                let mut accepted = valid | self.valid_as_is(result);
                 // The reference's inward steps where rounding landed outside: the limb along
                 // the tangent towards a point just inside, the twist off its bound (the tangent
                 // only when some lane needs it).
@@ -279,7 +275,10 @@ impl<'a> EllipseLanes<'a> {
                     if !L::any(!accepted & !handed_back) {
                         break;
                     }
-                    let (inward, untold) = *tangent.get_or_insert_with(|| self.inward(b, from_b));
+                    let (inward, untold) = match tangent {
+                        Some(t) => t,
+                        None => *tangent.insert(self.inward(b, from_b)),
+                    };
                     handed_back = handed_back | (!accepted & !e.swing_in & untold);
                     let (sine, cosine) = step.sin_cos();
                     let d = b.scale(L::splat(cosine)) + inward.scale(L::splat(sine));
@@ -298,8 +297,8 @@ impl<'a> EllipseLanes<'a> {
                         None => e.twist,
                     };
                     let candidate = rounded_in_hemisphere(compose_hemisphere(self.param, swing, twist, e.q), e.q);
-                    let taken = !accepted & valid_as_is(candidate);
-                    result = [0, 1, 2, 3].map(|k| L::select(taken, candidate[k], result[k]));
+                    let taken = !accepted & self.valid_as_is(candidate);
+                    result = select4(taken, candidate, result);
                     accepted = accepted | taken;
                     step *= 2.0;
                 }
@@ -319,13 +318,14 @@ impl<'a> EllipseLanes<'a> {
                 raw
             }
         };
-        let result = [
-            L::select(valid, kept[0], out[0]),
-            L::select(valid, kept[1], out[1]),
-            L::select(valid, kept[2], out[2]),
-            L::select(valid, kept[3], out[3]),
-        ];
-        (result, Verdicts::new(&e, handed_back))
+        (select4(valid, kept, out), Verdicts::new(&e, handed_back))
+    }
+
+    /// Whether the reference's test finds each lane of `out` valid, the kernel vouching for it.
+    #[inline(always)]
+    fn valid_as_is<L: Lane>(&self, out: [L; 4]) -> L::Mask {
+        let check = self.evaluate(out);
+        check.ok & check.swing_in & check.twist_in
     }
 }
 
@@ -338,10 +338,16 @@ const F32_STEPS: usize = 14;
 /// output a quarter turn away out of it).
 #[inline(always)]
 fn rounded_in_hemisphere<L: Lane>(q: [L; 4], input: [L; 4]) -> [L; 4] {
-    let r = q.map(round_to_f32);
+    let r = [round_to_f32(q[0]), round_to_f32(q[1]), round_to_f32(q[2]), round_to_f32(q[3])];
     let dot = r[0] * input[0] + r[1] * input[1] + r[2] * input[2] + r[3] * input[3];
-    let flip = dot.lt(L::splat(0.0));
-    r.map(|c| L::select(flip, -c, c))
+    select4(dot.lt(L::splat(0.0)), [-r[0], -r[1], -r[2], -r[3]], r)
+}
+
+/// `a` where `m`, else `b`, for each component (written out: the kernels use no closures, which
+/// would not inherit their target features).
+#[inline(always)]
+fn select4<L: Lane>(m: L::Mask, a: [L; 4], b: [L; 4]) -> [L; 4] {
+    [L::select(m, a[0], b[0]), L::select(m, a[1], b[1]), L::select(m, a[2], b[2]), L::select(m, a[3], b[3])]
 }
 
 /// Each lane rounded to the nearest f32, as f64.

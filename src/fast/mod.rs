@@ -87,7 +87,7 @@ impl Kernel for ClampResult {
     #[inline(always)]
     fn group<L: Lane>(lanes: &FastLanes, precision: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
         let (q, verdicts) = lanes.kernel.clamp(raw, precision);
-        let q = q.map(values);
+        let q = [values(q[0]), values(q[1]), values(q[2]), values(q[3])];
         for (i, o) in out.iter_mut().enumerate() {
             *o = ClampResult((Status::ALL[verdicts.code(i) as usize], false, [q[0][i], q[1][i], q[2][i], q[3][i]]));
         }
@@ -106,10 +106,14 @@ fn block<K: Kernel, L: Lane>(lanes: &FastLanes, precision: Precision, qs: &[[f64
     let width = L::WIDTH;
     let full = qs.len() / width * width;
     for (group, results) in qs[..full].chunks_exact(width).zip(out[..full].chunks_exact_mut(width)) {
-        let raw = [0, 1, 2, 3].map(|k| {
-            let column: [f64; MAX_WIDTH] = std::array::from_fn(|i| if i < width { group[i][k] } else { 0.0 });
-            L::load(&column[..width])
-        });
+        let rows = group.as_flattened();
+        // No closures here: they would not inherit the caller's target features.
+        let raw = [
+            L::load_strided(rows, 4),
+            L::load_strided(&rows[1..], 4),
+            L::load_strided(&rows[2..], 4),
+            L::load_strided(&rows[3..], 4),
+        ];
         let back = K::group(lanes, precision, raw, results);
         if back != 0 {
             for i in 0..width {

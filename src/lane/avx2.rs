@@ -65,6 +65,15 @@ impl Lane for F64x4 {
         F64x4(unsafe { _mm256_loadu_pd(values.as_ptr()) })
     }
     #[inline(always)]
+    fn load_strided(values: &[f64], stride: usize) -> F64x4 {
+        assert!(values.len() > 3 * stride && stride <= i32::MAX as usize / 4);
+        // SAFETY: the four indices in bounds; AVX2 as above.
+        F64x4(unsafe {
+            let s = stride as i64;
+            _mm256_i64gather_pd::<8>(values.as_ptr(), _mm256_setr_epi64x(0, s, 2 * s, 3 * s))
+        })
+    }
+    #[inline(always)]
     fn store(self, out: &mut [f64]) {
         assert!(out.len() >= 4);
         // SAFETY: as above.

@@ -80,6 +80,16 @@ impl Lane for F64x8 {
         F64x8(unsafe { _mm512_loadu_pd(values.as_ptr()) })
     }
     #[inline(always)]
+    fn load_strided(values: &[f64], stride: usize) -> F64x8 {
+        assert!(values.len() > 7 * stride && stride <= i32::MAX as usize / 8);
+        // SAFETY: the eight indices in bounds; AVX-512 as above.
+        F64x8(unsafe {
+            let s = stride as i64;
+            let index = _mm512_setr_epi64(0, s, 2 * s, 3 * s, 4 * s, 5 * s, 6 * s, 7 * s);
+            _mm512_i64gather_pd::<8>(index, values.as_ptr())
+        })
+    }
+    #[inline(always)]
     fn store(self, out: &mut [f64]) {
         assert!(out.len() >= 8);
         // SAFETY: as above.

@@ -23,6 +23,8 @@ pub trait Lane:
     fn splat(x: f64) -> Self;
     /// The lanes from `WIDTH` values.
     fn load(values: &[f64]) -> Self;
+    /// The lanes from `values[0]`, `values[stride]`, … (`WIDTH` of them): a column of rows.
+    fn load_strided(values: &[f64], stride: usize) -> Self;
     /// The lanes into `WIDTH` values.
     fn store(self, out: &mut [f64]);
     /// Bit i set where lane i is.
@@ -82,6 +84,10 @@ impl Lane for f64 {
         values[0]
     }
     #[inline(always)]
+    fn load_strided(values: &[f64], _: usize) -> f64 {
+        values[0]
+    }
+    #[inline(always)]
     fn store(self, out: &mut [f64]) {
         out[0] = self;
     }
@@ -132,7 +138,7 @@ impl Lane for f64 {
 }
 
 /// The most lanes any [`Lane`] has.
-pub const MAX_WIDTH: usize = 16;
+pub const MAX_WIDTH: usize = 32;
 
 /// Two registers computed alike: twice the width, and two independent dependency chains that
 /// the CPU overlaps (an iteration's latency, not its work, bounds one register's Newton loop).
@@ -201,6 +207,10 @@ impl<L: Lane> Lane for Pair<L> {
     #[inline(always)]
     fn load(values: &[f64]) -> Self {
         Pair(L::load(&values[..L::WIDTH]), L::load(&values[L::WIDTH..]))
+    }
+    #[inline(always)]
+    fn load_strided(values: &[f64], stride: usize) -> Self {
+        Pair(L::load_strided(values, stride), L::load_strided(&values[L::WIDTH * stride..], stride))
     }
     #[inline(always)]
     fn store(self, out: &mut [f64]) {
