@@ -138,12 +138,8 @@ impl Joint {
         // inside where the geodesic continued may miss a sharp wedge; elsewhere the geodesic
         // continued, or where `from` is too near to tell, the normal, to the side a probe
         // finds inside.
-        let probe_inside = |v: DVec3| {
-            let probe = (p + v * 1e-7).normalize();
-            self.swing.contains(param.swing_from_direction(probe), probe)
-        };
-        if let Some(bisector) = self.vertex_bisector(b) {
-            return if probe_inside(bisector) { bisector } else { -bisector };
+        if let Some(bisector) = self.vertex_inward(b) {
+            return bisector;
         }
         let onward = p * from.dot(p) - from;
         if onward.length() > 1e-9 {
@@ -152,7 +148,20 @@ impl Joint {
         let Some(normal) = self.swing.tangent(param, b.place).and_then(|t| p.cross(t).try_normalize()) else {
             return onward.try_normalize().unwrap_or(DVec3::ZERO);
         };
-        if probe_inside(normal) { normal } else { -normal }
+        if self.probe_inside(p, normal) { normal } else { -normal }
+    }
+
+    /// Whether the limb 1e-7 rad from `p` along the unit tangent `v` is allowed.
+    fn probe_inside(&self, p: DVec3, v: DVec3) -> bool {
+        let probe = (p + v * 1e-7).normalize();
+        self.swing.contains(self.parametrization.swing_from_direction(probe), probe)
+    }
+
+    /// At (or within 1e-6 rad of) a spherical polygon's vertex, the unit tangent along its
+    /// angle's bisector into the region: [`Self::inward_at`]'s rule there.
+    pub(crate) fn vertex_inward(&self, b: &BoundaryPoint) -> Option<DVec3> {
+        let bisector = self.vertex_bisector(b)?;
+        Some(if self.probe_inside(b.point, bisector) { bisector } else { -bisector })
     }
 
     /// The unit tangent bisecting a spherical polygon's angle at the vertex that `b` is (or

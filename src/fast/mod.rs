@@ -1,18 +1,23 @@
 //! The fast CPU path in f64, for the models whose every step has a lane-wise form (see
-//! `ellipse`): 16 orientations at a time (two AVX-512 registers; 8 with AVX2) with the
-//! reference's own arithmetic, so that the results are the reference's (statuses and validity
-//! to the bit, margins and clamps to rounding), and the lanes the kernel cannot vouch for are
-//! done by the scalar reference. The kernels are compiled for AVX-512, for AVX2 and for
-//! baseline x86-64, and the best the CPU runs is chosen at run time (the lanes' arithmetic is
-//! unfused, so all three give the same bits).
+//! `kernel`: certified ellipses and spherical polygons, with a constant twist range): 16
+//! orientations at a time (two AVX-512 registers; 8 with AVX2) with the reference's own
+//! arithmetic, so that the results are the reference's (statuses and validity to the bit,
+//! margins and clamps to rounding), and the lanes the kernel cannot vouch for are done by the
+//! scalar reference. The kernels are compiled for AVX-512, for AVX2 and for baseline x86-64,
+//! and the best the CPU runs is chosen at run time (the lanes' arithmetic is unfused, so all
+//! three give the same bits).
 
 mod ellipse;
+mod kernel;
+mod spherical_polygon;
 
 use crate::finish::{self, Clamped, Precision};
 use crate::lane::{Lane, MAX_WIDTH, Pair};
 use crate::{Classification, Joint, Status};
-use ellipse::EllipseLanes;
+use ellipse::EllipseSwing;
+use kernel::{ModelLanes, SwingLanes};
 use rayon::prelude::*;
+use spherical_polygon::PolygonSwing;
 
 /// Orientations per parallel task.
 const BLOCK: usize = 4096;
@@ -20,14 +25,21 @@ const BLOCK: usize = 4096;
 /// A joint whose model the lanes cover.
 pub struct FastLanes<'a> {
     joint: &'a Joint,
-    kernel: EllipseLanes<'a>,
+    model: Model<'a>,
+}
+
+/// The lanes of each model.
+enum Model<'a> {
+    Ellipse(ModelLanes<EllipseSwing<'a>>),
+    SphericalPolygon(ModelLanes<PolygonSwing<'a>>),
 }
 
 /// One operation's results, as the lanes and the reference give them.
 trait Kernel: Sized + Copy + Send {
     /// The results of a group of `L::WIDTH` orientations into `out`; the lanes the reference
     /// must do are left to the caller, marked in the returned bits.
-    fn group<L: Lane>(lanes: &FastLanes, precision: Precision, raw: [L; 4], out: &mut [Self]) -> u32;
+    fn group<L: Lane, S: SwingLanes>(lanes: &ModelLanes<S>, precision: Precision, raw: [L; 4], out: &mut [Self])
+    -> u32;
     /// The reference's result for one orientation.
     fn reference(joint: &Joint, precision: Precision, q: [f64; 4]) -> Self;
     /// A placeholder, overwritten before it is read.
@@ -44,8 +56,8 @@ fn values<L: Lane>(x: L) -> [f64; MAX_WIDTH] {
 
 impl Kernel for Classification {
     #[inline(always)]
-    fn group<L: Lane>(lanes: &FastLanes, _: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
-        let ([swing, twist], verdicts) = lanes.kernel.classify(raw);
+    fn group<L: Lane, S: SwingLanes>(lanes: &ModelLanes<S>, _: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
+        let ([swing, twist], verdicts) = lanes.classify(raw);
         let (swing, twist) = (values(swing), values(twist));
         for (i, o) in out.iter_mut().enumerate() {
             let status = Status::ALL[verdicts.code(i) as usize];
@@ -65,8 +77,8 @@ struct StatusOnly(Classification);
 
 impl Kernel for StatusOnly {
     #[inline(always)]
-    fn group<L: Lane>(lanes: &FastLanes, _: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
-        let verdicts = lanes.kernel.status(raw);
+    fn group<L: Lane, S: SwingLanes>(lanes: &ModelLanes<S>, _: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
+        let verdicts = lanes.status(raw);
         for (i, o) in out.iter_mut().enumerate() {
             let status = Status::ALL[verdicts.code(i) as usize];
             *o = StatusOnly(Classification { status, singular: false, swing_margin: f64::NAN, twist_margin: f64::NAN });
@@ -85,8 +97,13 @@ struct ClampResult(Clamped);
 
 impl Kernel for ClampResult {
     #[inline(always)]
-    fn group<L: Lane>(lanes: &FastLanes, precision: Precision, raw: [L; 4], out: &mut [Self]) -> u32 {
-        let (q, verdicts) = lanes.kernel.clamp(raw, precision);
+    fn group<L: Lane, S: SwingLanes>(
+        lanes: &ModelLanes<S>,
+        precision: Precision,
+        raw: [L; 4],
+        out: &mut [Self],
+    ) -> u32 {
+        let (q, verdicts) = lanes.clamp(raw, precision);
         let q = [values(q[0]), values(q[1]), values(q[2]), values(q[3])];
         for (i, o) in out.iter_mut().enumerate() {
             *o = ClampResult((Status::ALL[verdicts.code(i) as usize], false, [q[0][i], q[1][i], q[2][i], q[3][i]]));
@@ -102,7 +119,13 @@ impl Kernel for ClampResult {
 /// The results of a block: groups of `L::WIDTH` through the lanes, the rest and the
 /// handed-back lanes through the reference.
 #[inline(always)]
-fn block<K: Kernel, L: Lane>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
+fn block<K: Kernel, S: SwingLanes, L: Lane>(
+    joint: &Joint,
+    lanes: &ModelLanes<S>,
+    precision: Precision,
+    qs: &[[f64; 4]],
+    out: &mut [K],
+) {
     let width = L::WIDTH;
     let full = qs.len() / width * width;
     for (group, results) in qs[..full].chunks_exact(width).zip(out[..full].chunks_exact_mut(width)) {
@@ -118,26 +141,59 @@ fn block<K: Kernel, L: Lane>(lanes: &FastLanes, precision: Precision, qs: &[[f64
         if back != 0 {
             for i in 0..width {
                 if back >> i & 1 == 1 {
-                    results[i] = K::reference(lanes.joint, precision, group[i]);
+                    results[i] = K::reference(joint, precision, group[i]);
                 }
             }
         }
     }
     for (q, result) in qs[full..].iter().zip(&mut out[full..]) {
-        *result = K::reference(lanes.joint, precision, *q);
+        *result = K::reference(joint, precision, *q);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
-fn block_avx512<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
-    block::<K, Pair<crate::lane::avx512::F64x8>>(lanes, precision, qs, out)
+fn block_avx512<K: Kernel, S: SwingLanes>(
+    joint: &Joint,
+    lanes: &ModelLanes<S>,
+    precision: Precision,
+    qs: &[[f64; 4]],
+    out: &mut [K],
+) {
+    block::<K, S, Pair<crate::lane::avx512::F64x8>>(joint, lanes, precision, qs, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn block_avx2<K: Kernel>(lanes: &FastLanes, precision: Precision, qs: &[[f64; 4]], out: &mut [K]) {
-    block::<K, Pair<crate::lane::avx2::F64x4>>(lanes, precision, qs, out)
+fn block_avx2<K: Kernel, S: SwingLanes>(
+    joint: &Joint,
+    lanes: &ModelLanes<S>,
+    precision: Precision,
+    qs: &[[f64; 4]],
+    out: &mut [K],
+) {
+    block::<K, S, Pair<crate::lane::avx2::F64x4>>(joint, lanes, precision, qs, out)
+}
+
+/// A block at `level`.
+fn block_at<K: Kernel, S: SwingLanes>(
+    joint: &Joint,
+    lanes: &ModelLanes<S>,
+    precision: Precision,
+    qs: &[[f64; 4]],
+    out: &mut [K],
+    level: Level,
+) {
+    match level {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the level was detected on this CPU (or asked for by a caller that checked
+        // it, see `Level::detect`).
+        Level::Avx512 => unsafe { block_avx512(joint, lanes, precision, qs, out) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Level::Avx2 => unsafe { block_avx2(joint, lanes, precision, qs, out) },
+        _ => block::<K, S, f64>(joint, lanes, precision, qs, out),
+    }
 }
 
 /// The widest instruction set this CPU runs.
@@ -182,20 +238,19 @@ impl Level {
 impl<'a> FastLanes<'a> {
     /// The lanes for `joint`, when its model has a lane-wise form.
     pub fn new(joint: &'a Joint) -> Option<FastLanes<'a>> {
-        Some(FastLanes { joint, kernel: EllipseLanes::new(joint)? })
+        let model = if let Some(swing) = EllipseSwing::new(joint) {
+            Model::Ellipse(ModelLanes::new(joint, swing)?)
+        } else {
+            Model::SphericalPolygon(ModelLanes::new(joint, PolygonSwing::new(joint)?)?)
+        };
+        Some(FastLanes { joint, model })
     }
 
     fn run<K: Kernel>(&self, qs: &[[f64; 4]], precision: Precision, level: Level) -> Vec<K> {
         let mut out = vec![K::EMPTY; qs.len()];
-        out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| match level {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: the level was detected on this CPU (or asked for by a caller that
-            // checked it, see `Level::detect`).
-            Level::Avx512 => unsafe { block_avx512(self, precision, qs, out) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as above.
-            Level::Avx2 => unsafe { block_avx2(self, precision, qs, out) },
-            _ => block::<K, f64>(self, precision, qs, out),
+        out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| match &self.model {
+            Model::Ellipse(lanes) => block_at(self.joint, lanes, precision, qs, out, level),
+            Model::SphericalPolygon(lanes) => block_at(self.joint, lanes, precision, qs, out, level),
         });
         out
     }

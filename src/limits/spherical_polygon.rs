@@ -1,6 +1,8 @@
 //! Korein's spherical polygon: great-arc edges, inside on the left, convex or concave.
 
 use super::curve::{BoundaryPoint, Place};
+use crate::lane::{Lane, V3};
+use crate::math;
 use crate::swing_twist::great_circle_angle;
 use crate::{Error, Result};
 use glam::DVec3;
@@ -138,34 +140,62 @@ impl SphericalPolygon {
     /// inner side there: left of the edge's great circle for an edge point; for a vertex, left
     /// of both edges at a convex vertex and of either at a reflex one.
     pub fn nearest_boundary(&self, d: DVec3) -> (BoundaryPoint, bool) {
-        let n = self.vertices.len();
-        let mut best = BoundaryPoint { distance: f64::INFINITY, point: d, place: Place::Vertex(0) };
-        for i in 0..n {
-            best = best.nearer(self.nearest_on_edge(i, d));
-        }
-        let left = |edge: usize| self.normals[edge].dot(d) >= 0.0;
-        let inside = match best.place {
-            Place::Vertex(i) => {
-                let (before, after) = (left((i + n - 1) % n), left(i));
-                if self.turning[i] >= 0.0 { before && after } else { before || after }
-            }
-            Place::Edge(i) => left(i),
-            Place::Curve { .. } | Place::Corner { .. } => unreachable!("a spherical polygon has edges and vertices"),
+        let hit = self.nearest_lanes(V3::new(d.x, d.y, d.z));
+        let place = if hit.feature >= 0.0 {
+            Place::Edge(hit.feature as usize)
+        } else {
+            Place::Vertex((-hit.feature - 1.0) as usize)
         };
-        (best, inside)
+        let point = DVec3::new(hit.point.x, hit.point.y, hit.point.z);
+        (BoundaryPoint { distance: hit.distance, point, place }, hit.inside)
     }
 
-    fn nearest_on_edge(&self, i: usize, d: DVec3) -> BoundaryPoint {
-        let (a, b, normal) = self.arc(i);
-        let foot = d - normal * normal.dot(d);
-        if foot.length() > 1e-300 && on_arc(a, b, normal, foot.normalize()) {
-            // The angle to the great circle, well-conditioned even where d is near its pole.
-            let distance = normal.dot(d).abs().atan2(foot.length());
-            return BoundaryPoint { distance, point: foot.normalize(), place: Place::Edge(i) };
+    /// [`Self::nearest_boundary`] over any [`Lane`] (the reference is its one-lane case).
+    ///
+    /// Each feature's angle from `d` is known by its sine and cosine (an edge's foot: |n·d| and
+    /// the foot's length; a vertex v: |d × v| and d·v), and two are compared without their
+    /// arctangents (θ₁ < θ₂ ⟺ s₁c₂ < s₂c₁ on [0, π]): one atan2, for the nearest.
+    #[inline(always)]
+    pub fn nearest_lanes<L: Lane>(&self, d: V3<L>) -> PolygonHit<L> {
+        // No closures: in the fast path's kernels they would not inherit its target features.
+        let n = self.vertices.len();
+        let first = sine_cosine(d, V3::splat(self.vertices[0]));
+        let (mut at_a, mut best) = (first, first);
+        let (mut point, mut feature) = (V3::splat(self.vertices[0]), L::splat(-1.0));
+        for i in 0..n {
+            let j = (i + 1) % n;
+            let (a, b, normal) = (V3::splat(self.vertices[i]), V3::splat(self.vertices[j]), V3::splat(self.normals[i]));
+            let at_b = if j == 0 { first } else { sine_cosine(d, b) };
+            let across = normal.dot(d);
+            let foot = d - normal.scale(across);
+            let length = foot.length();
+            let unit = foot.scale(L::splat(1.0) / length);
+            let on_edge = length.gt(L::splat(1e-300)) & on_arc_lanes(a, b, normal, unit);
+            // The edge's candidate: its foot, else the nearer end (the first on ties); the
+            // first edge's is taken as it is.
+            let b_nearer = nearer(at_b, at_a);
+            let end = (L::select(b_nearer, at_b.0, at_a.0), L::select(b_nearer, at_b.1, at_a.1));
+            let candidate = (L::select(on_edge, across.abs(), end.0), L::select(on_edge, length, end.1));
+            let taken = if i == 0 { L::splat(0.0).eq(L::splat(0.0)) } else { nearer(candidate, best) };
+            let end_feature = L::select(b_nearer, L::splat(-(j as f64) - 1.0), L::splat(-(i as f64) - 1.0));
+            point = V3::select(taken, V3::select(on_edge, unit, V3::select(b_nearer, b, a)), point);
+            feature = L::select(taken, L::select(on_edge, L::splat(i as f64), end_feature), feature);
+            best = (L::select(taken, candidate.0, best.0), L::select(taken, candidate.1, best.1));
+            at_a = at_b;
         }
-        let to_a = BoundaryPoint::measured(d, a, Place::Vertex(i));
-        let to_b = BoundaryPoint::measured(d, b, Place::Vertex((i + 1) % self.vertices.len()));
-        to_a.nearer(to_b)
+        // The side, by the nearest feature.
+        let zero = L::splat(0.0);
+        let mut left_before = V3::splat(self.normals[n - 1]).dot(d).ge(zero);
+        let mut inside = zero.lt(zero);
+        for k in 0..n {
+            let left_after = V3::splat(self.normals[k]).dot(d).ge(zero);
+            let at_vertex = if self.turning[k] >= 0.0 { left_before & left_after } else { left_before | left_after };
+            inside = inside
+                | (feature.eq(L::splat(k as f64)) & left_after)
+                | (feature.eq(L::splat(-(k as f64) - 1.0)) & at_vertex);
+            left_before = left_after;
+        }
+        PolygonHit { distance: math::atan2(best.0, best.1), point, feature, inside }
     }
 
     /// Area of the inside, steradians: 2π minus the total turning (Gauss–Bonnet).
@@ -174,8 +204,41 @@ impl SphericalPolygon {
     }
 }
 
+/// The nearest feature a spherical polygon's search found, per lane.
+#[derive(Clone, Copy, Debug)]
+pub struct PolygonHit<L: Lane> {
+    /// Great-circle angle to it, radians.
+    pub distance: L,
+    /// The nearest boundary point, a unit vector.
+    pub point: V3<L>,
+    /// Edge i as i, vertex k as −(k + 1).
+    pub feature: L,
+    /// Whether the query lies on the inner side there.
+    pub inside: L::Mask,
+}
+
+/// The sine and cosine of the angle between unit vectors `d` and `v`.
+#[inline(always)]
+fn sine_cosine<L: Lane>(d: V3<L>, v: V3<L>) -> (L, L) {
+    (d.cross(v).length(), d.dot(v))
+}
+
+/// Whether the angle whose sine and cosine are (proportional to) `a` is smaller than `b`'s,
+/// both in [0, π].
+#[inline(always)]
+fn nearer<L: Lane>(a: (L, L), b: (L, L)) -> L::Mask {
+    (a.0 * b.1).lt(b.0 * a.1)
+}
+
 /// Whether a unit vector `p` on the great circle with normal `normal` lies on the arc from `a`
 /// to `b` (shorter than π), ends included.
 fn on_arc(a: DVec3, b: DVec3, normal: DVec3, p: DVec3) -> bool {
-    a.cross(p).dot(normal) >= 0.0 && p.cross(b).dot(normal) >= 0.0 && p.dot(normal).abs() < 1e-12
+    on_arc_lanes::<f64>(V3::splat(a), V3::splat(b), V3::splat(normal), V3::splat(p))
+}
+
+/// [`on_arc`] over any [`Lane`].
+#[inline(always)]
+fn on_arc_lanes<L: Lane>(a: V3<L>, b: V3<L>, normal: V3<L>, p: V3<L>) -> L::Mask {
+    let zero = L::splat(0.0);
+    a.cross(p).dot(normal).ge(zero) & p.cross(b).dot(normal).ge(zero) & p.dot(normal).abs().lt(L::splat(1e-12))
 }

@@ -1,0 +1,295 @@
+//! A group of orientations (the lanes' width) against a joint whose swing limit has a
+//! lane-wise search ([`SwingLanes`]: an ellipse under its single-root certificate, a spherical
+//! polygon) and a constant or no twist range: the reference's evaluation, clamp target,
+//! inward steps and validity test in lanes, with the reference's own arithmetic
+//! (`crate::lane`).
+//!
+//! What each lane gives is the reference's to the bit (statuses, and the validity of a clamped
+//! output, which is the reference's test run on it) or to rounding (margins and clamped
+//! orientations). A lane is handed back to the scalar reference where that does not hold:
+//! input zero, NaN or infinite; a limb, a boundary point or an output within
+//! [`NEAR_SINGULAR`] of a singular direction (where the reference decomposes by its special
+//! cases); a search the swing limit cannot vouch for; a float64 clamp not valid as it stands,
+//! or a float32 clamp still outside after [`F32_STEPS`] inward steps (the reference then steps
+//! it further), or one whose inward direction the lanes cannot tell; a valid input whose
+//! float32 values are not it.
+//!
+//! The kernels use no closures: a closure does not inherit its caller's target features, so
+//! its intrinsics would run out of line.
+
+use crate::Joint;
+use crate::finish::Precision;
+use crate::lane::{Lane, V3};
+use crate::limits::{BOUNDARY_TOLERANCE, TwistLimit, TwistRange};
+use crate::math;
+use crate::swing_twist::{Parametrization, compose_hemisphere, limb_direction_lanes, normalize_lanes};
+
+/// sin² of the distance from a singular direction within which lanes are handed back (0.05
+/// rad): there the decomposition's rounding grows as 1/δ and the reference takes special cases.
+const NEAR_SINGULAR: f64 = 0.05 * 0.05;
+
+/// What a swing limit's search needs to find for a group.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Want {
+    /// Whether each swing is allowed.
+    Side,
+    /// That, and the nearest boundary point of every lane.
+    Margin,
+    /// That, and the nearest boundary point of the lanes outside.
+    Clamp,
+}
+
+/// A swing limit's answer for a group.
+#[derive(Clone, Copy)]
+pub struct SwingHit<L: Lane> {
+    /// Whether the swing is allowed, by the reference's test.
+    pub inside: L::Mask,
+    /// The nearest boundary point (where searched), a unit vector.
+    pub point: V3<L>,
+    /// Great-circle angle to it.
+    pub distance: L,
+    /// The limit's own note of where on the boundary it lies.
+    pub feature: L,
+    /// Lanes the search cannot vouch for.
+    pub failed: L::Mask,
+}
+
+/// A swing limit with a lane-wise form of the reference's test and nearest-point search.
+pub trait SwingLanes: Sync {
+    /// The allowed side of each lane (swing parameters `swing`, unit limb direction `d`), and
+    /// the nearest boundary point as `want` asks, for the lanes in `ok`.
+    fn query<L: Lane>(&self, swing: [L; 2], d: V3<L>, ok: L::Mask, want: Want) -> SwingHit<L>;
+    /// At a boundary point `hit` (swing parameters `swing`) reached from the limb direction
+    /// `from`, the unit tangent pointing into the region (the reference's `inward_at`), and the
+    /// lanes where the lanes cannot tell it.
+    fn inward<L: Lane>(&self, hit: &SwingHit<L>, swing: [L; 2], from: V3<L>) -> (V3<L>, L::Mask);
+}
+
+/// A joint prepared for the lanes.
+pub struct ModelLanes<S> {
+    param: Parametrization,
+    swing: S,
+    /// The twist range, when it limits anything.
+    twist: Option<[f64; 2]>,
+}
+
+/// One group evaluated: the normalized input, its limb direction, parts and verdicts.
+struct Evaluated<L: Lane> {
+    q: [L; 4],
+    d: V3<L>,
+    swing: [L; 2],
+    twist: L,
+    hit: SwingHit<L>,
+    twist_margin: L,
+    twist_in: L::Mask,
+    /// Lanes the kernel vouches for.
+    ok: L::Mask,
+}
+
+/// What a group gives besides its values: the verdicts, as bit i for lane i, and the lanes
+/// handed back to the reference.
+#[derive(Clone, Copy, Debug)]
+pub struct Verdicts {
+    pub swing_in: u32,
+    pub twist_in: u32,
+    pub handed_back: u32,
+}
+
+impl Verdicts {
+    fn new<L: Lane>(e: &Evaluated<L>, handed_back: L::Mask) -> Verdicts {
+        Verdicts { swing_in: L::bits(e.hit.inside), twist_in: L::bits(e.twist_in), handed_back: L::bits(handed_back) }
+    }
+
+    /// Lane i's status code ([`crate::Status`] as u32).
+    pub fn code(&self, i: usize) -> u32 {
+        (self.swing_in >> i & 1 ^ 1) | (self.twist_in >> i & 1 ^ 1) << 1
+    }
+}
+
+impl<S: SwingLanes> ModelLanes<S> {
+    /// The lanes for `joint` with its swing limit's lane-wise form, or `None` when its twist
+    /// limit has none (a twist range that varies with the swing).
+    pub fn new(joint: &Joint, swing: S) -> Option<ModelLanes<S>> {
+        let twist = match &joint.twist {
+            TwistLimit::Unlimited => None,
+            TwistLimit::Constant(r) if r.is_full() => None,
+            TwistLimit::Constant(r) => Some([r.min, r.max]),
+            TwistLimit::Varying(_) => return None,
+        };
+        Some(ModelLanes { param: joint.parametrization, swing, twist })
+    }
+
+    /// The reference's evaluation, the swing's search as `want` asks.
+    #[inline(always)]
+    fn evaluate<L: Lane>(&self, raw: [L; 4], want: Want) -> Evaluated<L> {
+        let zero = L::splat(0.0);
+        let scale = raw[0].abs().max(raw[1].abs()).max(raw[2].abs()).max(raw[3].abs());
+        // Every component finite (x·0 is NaN for NaN and ±∞, and max may drop a NaN), and
+        // not all zero.
+        let finite = (raw[0] * zero + raw[1] * zero + raw[2] * zero + raw[3] * zero).eq(zero);
+        let usable = finite & scale.gt(zero);
+        let raw = [
+            L::select(usable, raw[0], zero),
+            L::select(usable, raw[1], zero),
+            L::select(usable, raw[2], zero),
+            L::select(usable, raw[3], L::splat(1.0)),
+        ];
+        let q = normalize_lanes(raw, L::select(usable, scale, L::splat(1.0)));
+        let [dx, dy, dz] = limb_direction_lanes(q);
+        let d = V3::new(dx, dy, dz);
+        let ok = usable & !self.near_singular(d);
+        let (swing, twist) = self.param.decompose_lanes(q);
+        let hit = self.swing.query(swing, d, ok, want);
+        let twist_margin = match self.twist {
+            Some([lo, hi]) => TwistRange::margin_lanes(L::splat(lo), L::splat(hi), twist),
+            None => L::splat(f64::INFINITY),
+        };
+        let twist_in = twist_margin.ge(L::splat(-BOUNDARY_TOLERANCE));
+        Evaluated { q, d, swing, twist, hit, twist_margin, twist_in, ok }
+    }
+
+    /// Lanes whose unit direction lies within [`NEAR_SINGULAR`] of a singular direction.
+    #[inline(always)]
+    fn near_singular<L: Lane>(&self, d: V3<L>) -> L::Mask {
+        let near = L::splat(NEAR_SINGULAR);
+        match self.param {
+            Parametrization::AxisAngle => d.z.lt(L::splat(0.0)) & (d.x * d.x + d.y * d.y).lt(near),
+            Parametrization::EulerXy => (d.y * d.y + d.z * d.z).lt(near),
+        }
+    }
+
+    /// The twist range's width, radians.
+    fn twist_room(&self) -> f64 {
+        self.twist.map_or(0.0, |[lo, hi]| hi - lo)
+    }
+
+    /// Classifications of a group, and the lanes left to the reference.
+    #[inline(always)]
+    pub fn classify<L: Lane>(&self, raw: [L; 4]) -> ([L; 2], Verdicts) {
+        let e = self.evaluate(raw, Want::Margin);
+        let swing_margin = L::select(e.hit.inside, e.hit.distance, -e.hit.distance);
+        ([swing_margin, e.twist_margin], Verdicts::new(&e, !e.ok | e.hit.failed))
+    }
+
+    /// Status codes of a group, and the lanes left to the reference.
+    #[inline(always)]
+    pub fn status<L: Lane>(&self, raw: [L; 4]) -> Verdicts {
+        let e = self.evaluate(raw, Want::Side);
+        Verdicts::new(&e, !e.ok | e.hit.failed)
+    }
+
+    /// Clamps of a group to `precision` (an f64 output; f32 values for F32), its status codes,
+    /// and the lanes left to the reference.
+    #[inline(always)]
+    pub fn clamp<L: Lane>(&self, raw: [L; 4], precision: Precision) -> ([L; 4], Verdicts) {
+        let e = self.evaluate(raw, Want::Clamp);
+        let swing_in = e.hit.inside;
+        let valid = swing_in & e.twist_in;
+        let b = e.hit.point;
+        let mut handed_back = !e.ok | e.hit.failed | (!swing_in & self.near_singular(b));
+        // The reference's target: the boundary point's swing, or the input's; the twist kept
+        // if inside, else the nearer bound.
+        let from_b = self.param.swing_from_direction_lanes([b.x, b.y, b.z]);
+        let swing = [L::select(swing_in, e.swing[0], from_b[0]), L::select(swing_in, e.swing[1], from_b[1])];
+        let twist = match self.twist {
+            Some([lo, hi]) => TwistRange::clamp_lanes(L::splat(lo), L::splat(hi), e.twist),
+            None => e.twist,
+        };
+        let out = compose_hemisphere(self.param, swing, twist, e.q);
+        let out = match precision {
+            // Valid as it stands, by the reference's own test, or left to the reference.
+            Precision::F64 => {
+                handed_back = handed_back | (!valid & !self.valid_as_is(out));
+                out
+            }
+            Precision::F32 => {
+                let mut result = rounded_in_hemisphere(out, e.q);
+                let mut accepted = valid | self.valid_as_is(result);
+                // The reference's inward steps where rounding landed outside: the limb along
+                // the tangent into the region, the twist off its bound (the tangent only when
+                // some lane needs it).
+                let mut tangent = None;
+                let mut step = F32_FIRST_STEP;
+                for _ in 0..F32_STEPS {
+                    if !L::any(!accepted & !handed_back) {
+                        break;
+                    }
+                    let (inward, untold) = match tangent {
+                        Some(t) => t,
+                        None => *tangent.insert(self.swing.inward(&e.hit, from_b, e.d)),
+                    };
+                    handed_back = handed_back | (!accepted & !swing_in & untold);
+                    let (sine, cosine) = step.sin_cos();
+                    let d = b.scale(L::splat(cosine)) + inward.scale(L::splat(sine));
+                    let d = d.scale(L::splat(1.0) / d.length());
+                    let moved = self.param.swing_from_direction_lanes([d.x, d.y, d.z]);
+                    let swing = [L::select(swing_in, e.swing[0], moved[0]), L::select(swing_in, e.swing[1], moved[1])];
+                    let twist = match self.twist {
+                        Some([lo, hi]) => {
+                            let (lo, hi, shift) =
+                                (L::splat(lo), L::splat(hi), L::splat(step.min(0.5 * self.twist_room())));
+                            let bound = TwistRange::clamp_lanes(lo, hi, e.twist);
+                            let off = L::select(bound.eq(lo), bound + shift, bound - shift);
+                            L::select(e.twist_in, e.twist, math::wrap_angle(off))
+                        }
+                        None => e.twist,
+                    };
+                    let candidate = rounded_in_hemisphere(compose_hemisphere(self.param, swing, twist, e.q), e.q);
+                    let taken = !accepted & self.valid_as_is(candidate);
+                    result = select4(taken, candidate, result);
+                    accepted = accepted | taken;
+                    step *= 2.0;
+                }
+                handed_back = handed_back | !accepted;
+                result
+            }
+        };
+        // A valid input comes back as it is (f32 output: as its f32 values, when they are it).
+        if precision == Precision::F32 {
+            let exact = round_to_f32(raw[0]).eq(raw[0])
+                & round_to_f32(raw[1]).eq(raw[1])
+                & round_to_f32(raw[2]).eq(raw[2])
+                & round_to_f32(raw[3]).eq(raw[3]);
+            handed_back = handed_back | (valid & !exact);
+        }
+        (select4(valid, raw, out), Verdicts::new(&e, handed_back))
+    }
+
+    /// Whether the reference's test finds each lane of `out` valid, the kernel vouching for it.
+    #[inline(always)]
+    fn valid_as_is<L: Lane>(&self, out: [L; 4]) -> L::Mask {
+        let check = self.evaluate(out, Want::Side);
+        check.ok & !check.hit.failed & check.hit.inside & check.twist_in
+    }
+}
+
+/// The first of the f32 clamp's inward steps (2^-27 rad, the reference's), and how many
+/// doublings the lanes try before handing a lane back.
+const F32_FIRST_STEP: f64 = 7.450_580_596_923_828e-9;
+const F32_STEPS: usize = 14;
+
+/// `q` rounded to f32 values, turned into the hemisphere of `input` (rounding may tip an
+/// output a quarter turn away out of it).
+#[inline(always)]
+fn rounded_in_hemisphere<L: Lane>(q: [L; 4], input: [L; 4]) -> [L; 4] {
+    let r = [round_to_f32(q[0]), round_to_f32(q[1]), round_to_f32(q[2]), round_to_f32(q[3])];
+    let dot = r[0] * input[0] + r[1] * input[1] + r[2] * input[2] + r[3] * input[3];
+    select4(dot.lt(L::splat(0.0)), [-r[0], -r[1], -r[2], -r[3]], r)
+}
+
+/// `a` where `m`, else `b`, for each component.
+#[inline(always)]
+fn select4<L: Lane>(m: L::Mask, a: [L; 4], b: [L; 4]) -> [L; 4] {
+    [L::select(m, a[0], b[0]), L::select(m, a[1], b[1]), L::select(m, a[2], b[2]), L::select(m, a[3], b[3])]
+}
+
+/// Each lane rounded to the nearest f32, as f64.
+#[inline(always)]
+fn round_to_f32<L: Lane>(x: L) -> L {
+    let mut values = [0.0; crate::lane::MAX_WIDTH];
+    x.store(&mut values[..L::WIDTH]);
+    for v in &mut values {
+        *v = *v as f32 as f64;
+    }
+    L::load(&values[..L::WIDTH])
+}
