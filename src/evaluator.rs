@@ -200,8 +200,27 @@ impl Evaluator {
         precision: Precision,
         mut sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
+        // The device's rows finished on the host; the rows the device's values cannot give
+        // are the reference's, from its f64 lanes where the model has them.
+        let lanes = FastLanes::new(joint);
         let finish = |raw: &[[f64; 4]], rows: &[O::Device]| -> Vec<O::Host> {
-            raw.par_iter().zip(rows).with_min_len(256).map(|(q, row)| O::finish(joint, *q, row, precision)).collect()
+            let Some(lanes) = &lanes else {
+                return raw
+                    .par_iter()
+                    .zip(rows)
+                    .with_min_len(256)
+                    .map(|(q, row)| O::finish(joint, *q, row, precision))
+                    .collect();
+            };
+            let as_is: Vec<Option<O::Host>> = raw
+                .par_iter()
+                .zip(rows)
+                .with_min_len(256)
+                .map(|(q, row)| O::finish_as_is(joint, *q, row, precision))
+                .collect();
+            let left: Vec<[f64; 4]> = as_is.iter().zip(raw).filter(|(h, _)| h.is_none()).map(|(_, q)| *q).collect();
+            let mut done = O::on_lanes(lanes, &left, precision).into_iter();
+            as_is.into_iter().map(|h| h.or_else(|| done.next()).expect("a lanes result for every row left")).collect()
         };
         match &self.backend {
             Backend::Reference => {
@@ -214,9 +233,9 @@ impl Evaluator {
             Backend::Twin => {
                 // The f64 lanes where the model has them: the reference's results, faster
                 // than the f32 twin and its finishing.
-                if let Some(lanes) = FastLanes::new(joint) {
+                if let Some(lanes) = &lanes {
                     for chunk in chunks {
-                        sink(O::on_lanes(&lanes, &chunk?, precision))?;
+                        sink(O::on_lanes(lanes, &chunk?, precision))?;
                     }
                     return Ok(Timings::default());
                 }
@@ -316,6 +335,9 @@ trait Op {
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Device>;
     fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Self::Host>;
     fn finish(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Self::Host;
+    /// [`Self::finish`] where the device's row stands, `None` where the reference must give
+    /// the result.
+    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Option<Self::Host>;
 }
 
 struct ClassifyOp;
@@ -335,6 +357,9 @@ impl Op for ClassifyOp {
     }
     fn finish(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Classification {
         finish::classify(joint, q, row)
+    }
+    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Option<Classification> {
+        finish::classify_as_is(joint, q, row)
     }
 }
 
@@ -356,6 +381,9 @@ impl Op for ClampOp {
     fn finish(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
         finish::clamp(joint, q, row, precision)
     }
+    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Option<Clamped> {
+        finish::clamp_as_is(joint, q, row, precision)
+    }
 }
 
 struct StatusOp;
@@ -376,6 +404,9 @@ impl Op for StatusOp {
     fn finish(joint: &Joint, q: [f64; 4], word: &u32, _: Precision) -> Classification {
         finish::status_word(joint, q, *word)
     }
+    fn finish_as_is(_: &Joint, _: [f64; 4], word: &u32, _: Precision) -> Option<Classification> {
+        finish::status_word_as_is(*word)
+    }
 }
 
 /// The f32 quaternions the f32 devices evaluate: each scaled by the power of two that brings
@@ -385,7 +416,7 @@ impl Op for StatusOp {
 /// (rounding it would move the twist by about 6e-8/δ at δ rad from an euler-xy singularity).
 /// Zero, NaN and infinite quaternions pass unchanged and stay invalid.
 pub fn to_f32(chunk: &[[f64; 4]]) -> Vec<[f32; 4]> {
-    chunk.iter().map(|q| scaled_to_unit_exponent(*q).map(|c| c as f32)).collect()
+    chunk.par_iter().with_min_len(4096).map(|q| scaled_to_unit_exponent(*q).map(|c| c as f32)).collect()
 }
 
 /// q times 2^−e, 2^e ≤ its largest component < 2^(e+1); unchanged when zero or not finite.

@@ -9,12 +9,17 @@
 //! - margins are the device's (within 1e-6 of the reference's) except within 0.2 rad of a
 //!   singular direction, where the f32 twist is coarser and the reference gives them;
 //! - a clamp's validity of its input is the reference's (the same rule), a valid input comes
-//!   back bit for bit (float32 output: as its f32 values, where they are valid too), and every output classifies valid by the reference: for float64 output
-//!   the device's result is polished in f64 (the reference's clamp, its search started at the
-//!   device's boundary point, so that a few Newton steps suffice); for float32 output the
+//!   back bit for bit (float32 output: as its f32 values, where they are valid too), and every
+//!   output classifies valid by the reference: for float64 output the device's result is
+//!   polished in f64 (the reference's clamp, its search started at the device's boundary
+//!   point, so that a few Newton steps suffice); for float32 output the
 //!   device's result is kept where the reference finds it valid, and otherwise replaced by the
 //!   reference's f32 clamp (the f64 clamp rounded, moved inward by the least step that makes
-//!   it valid);
+//!   it valid).
+//!
+//! The `_as_is` forms give a row where the device's values stand and `None` where the
+//! reference must: the evaluator then does those rows in the f64 lanes, where the model has
+//! them, a chunk's worth at a time.
 
 use crate::gpu::layout::{
     ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR,
@@ -68,31 +73,43 @@ fn status(code: u32) -> Status {
 
 /// A classify row, finished.
 pub fn classify(joint: &Joint, raw: [f64; 4], row: &ClassifyRow) -> Classification {
-    let Some(q) = normalize_quat(raw) else { return Classification::INVALID };
+    classify_as_is(joint, raw, row).unwrap_or_else(|| joint.classify(raw))
+}
+
+/// A classify row finished where the device's values stand, `None` where the reference's
+/// classification must be taken.
+pub fn classify_as_is(joint: &Joint, raw: [f64; 4], row: &ClassifyRow) -> Option<Classification> {
+    let Some(q) = normalize_quat(raw) else { return Some(Classification::INVALID) };
     let coarse = singular_sine(joint.parametrization, q) < COARSE;
     if row.status == STATUS_INVALID || coarse || uncertain(joint, q, row.swing_margin, row.twist_margin) {
-        return joint.classify(raw);
+        return None;
     }
     // Not uncertain: the limb is over 2·SINGULAR_BAND from a singular direction.
-    Classification {
+    Some(Classification {
         status: status(row.status),
         singular: false,
         swing_margin: row.swing_margin as f64,
         twist_margin: row.twist_margin as f64,
-    }
+    })
 }
 
 /// A status word, finished.
 pub fn status_word(joint: &Joint, raw: [f64; 4], word: u32) -> Classification {
+    status_word_as_is(word).unwrap_or_else(|| joint.status_classification(raw))
+}
+
+/// A status word finished where the device's verdict stands, `None` where the reference's
+/// must be taken.
+pub fn status_word_as_is(word: u32) -> Option<Classification> {
     if word & WORD_UNCERTAIN != 0 || word & 0xff == STATUS_INVALID {
-        return joint.status_classification(raw);
+        return None;
     }
-    Classification {
+    Some(Classification {
         status: status(word),
         singular: word & WORD_SINGULAR != 0,
         swing_margin: f64::NAN,
         twist_margin: f64::NAN,
-    }
+    })
 }
 
 /// The boundary point a clamp row found, as a seed for the reference's search.
@@ -127,30 +144,41 @@ pub fn reference_clamp(joint: &Joint, raw: [f64; 4], precision: Precision, seed:
 
 /// A clamp row, finished.
 pub fn clamp(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
+    clamp_as_is(joint, raw, row, precision).unwrap_or_else(|| {
+        let (c, singular, q) = reference_clamp(joint, raw, precision, seed(joint, row));
+        // The device's status where certain (the reference's, then), else the reference's.
+        if row.word & WORD_UNCERTAIN != 0 { (c, singular, q) } else { (status(row.word & 0xff), singular, q) }
+    })
+}
+
+/// A clamp row finished where the device's result (or the input itself) stands, `None` where
+/// the reference's clamp must give it.
+pub fn clamp_as_is(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Option<Clamped> {
     let code = row.word & 0xff;
     let Some(q) = normalize_quat(raw).filter(|_| code != STATUS_INVALID) else {
-        return (Status::InvalidInput, false, [f64::NAN; 4]);
+        return Some((Status::InvalidInput, false, [f64::NAN; 4]));
     };
     if row.word & WORD_UNCERTAIN != 0 {
-        return reference_clamp(joint, raw, precision, None);
+        return None;
     }
     let singular = row.word & WORD_SINGULAR != 0;
     if code == STATUS_VALID {
         // As the reference's clamp_f32: the input's f32 values when they are valid too.
         let rounded = raw.map(|c| c as f32 as f64);
         return match precision {
-            Precision::F64 => (Status::Valid, singular, raw),
-            Precision::F32 if rounded.map(f64::to_bits) == raw.map(f64::to_bits) => (Status::Valid, singular, raw),
-            Precision::F32 => reference_clamp(joint, raw, precision, None),
+            Precision::F64 => Some((Status::Valid, singular, raw)),
+            Precision::F32 if rounded.map(f64::to_bits) == raw.map(f64::to_bits) => {
+                Some((Status::Valid, singular, raw))
+            }
+            Precision::F32 => None,
         };
     }
     if precision == Precision::F32 {
         let device = row.q.map(f64::from);
         let device = if DQuat::from_array(device).dot(q) < 0.0 { device.map(|c| -c) } else { device };
         if joint.status_only(device) == Status::Valid {
-            return (status(code), singular, device);
+            return Some((status(code), singular, device));
         }
     }
-    let (_, _, q) = reference_clamp(joint, raw, precision, seed(joint, row));
-    (status(code), singular, q)
+    None
 }

@@ -246,10 +246,10 @@ impl<S: SwingLanes> ModelLanes<S> {
         };
         // A valid input comes back as it is (f32 output: as its f32 values, when they are it).
         if precision == Precision::F32 {
-            let exact = round_to_f32(raw[0]).eq(raw[0])
-                & round_to_f32(raw[1]).eq(raw[1])
-                & round_to_f32(raw[2]).eq(raw[2])
-                & round_to_f32(raw[3]).eq(raw[3]);
+            let exact = raw[0].round_to_f32().eq(raw[0])
+                & raw[1].round_to_f32().eq(raw[1])
+                & raw[2].round_to_f32().eq(raw[2])
+                & raw[3].round_to_f32().eq(raw[3]);
             handed_back = handed_back | (valid & !exact);
         }
         (select4(valid, raw, out), Verdicts::new(&e, handed_back))
@@ -272,7 +272,7 @@ const F32_STEPS: usize = 14;
 /// output a quarter turn away out of it).
 #[inline(always)]
 fn rounded_in_hemisphere<L: Lane>(q: [L; 4], input: [L; 4]) -> [L; 4] {
-    let r = [round_to_f32(q[0]), round_to_f32(q[1]), round_to_f32(q[2]), round_to_f32(q[3])];
+    let r = [q[0].round_to_f32(), q[1].round_to_f32(), q[2].round_to_f32(), q[3].round_to_f32()];
     let dot = r[0] * input[0] + r[1] * input[1] + r[2] * input[2] + r[3] * input[3];
     select4(dot.lt(L::splat(0.0)), [-r[0], -r[1], -r[2], -r[3]], r)
 }
@@ -281,15 +281,4 @@ fn rounded_in_hemisphere<L: Lane>(q: [L; 4], input: [L; 4]) -> [L; 4] {
 #[inline(always)]
 fn select4<L: Lane>(m: L::Mask, a: [L; 4], b: [L; 4]) -> [L; 4] {
     [L::select(m, a[0], b[0]), L::select(m, a[1], b[1]), L::select(m, a[2], b[2]), L::select(m, a[3], b[3])]
-}
-
-/// Each lane rounded to the nearest f32, as f64.
-#[inline(always)]
-fn round_to_f32<L: Lane>(x: L) -> L {
-    let mut values = [0.0; crate::lane::MAX_WIDTH];
-    x.store(&mut values[..L::WIDTH]);
-    for v in &mut values {
-        *v = *v as f32 as f64;
-    }
-    L::load(&values[..L::WIDTH])
 }

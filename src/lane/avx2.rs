@@ -137,4 +137,10 @@ impl Lane for F64x4 {
         index.store(&mut i);
         F64x4::load(&i.map(|k| table[k as usize]))
     }
+    #[inline(always)]
+    fn round_to_f32(self) -> F64x4 {
+        // vcvtpd2ps rounds by MXCSR, to nearest (ties to even) as Rust's `as f32`.
+        // SAFETY: as above.
+        F64x4(unsafe { _mm256_cvtps_pd(_mm256_cvtpd_ps(self.0)) })
+    }
 }

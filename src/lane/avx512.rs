@@ -155,4 +155,10 @@ impl Lane for F64x8 {
         // SAFETY: every index in bounds; AVX-512 as above.
         F64x8(unsafe { _mm512_i64gather_pd::<8>(_mm512_cvttpd_epi64(index.0), table.as_ptr()) })
     }
+    #[inline(always)]
+    fn round_to_f32(self) -> F64x8 {
+        // vcvtpd2ps rounds by MXCSR, to nearest (ties to even) as Rust's `as f32`.
+        // SAFETY: as above.
+        F64x8(unsafe { _mm512_cvtps_pd(_mm512_cvtpd_ps(self.0)) })
+    }
 }

@@ -49,6 +49,8 @@ pub trait Lane:
     fn sign_bit(self) -> Self::Mask;
     /// The table entries at each lane's index (an integral value, in range).
     fn gather(table: &[f64], index: Self) -> Self;
+    /// Each lane rounded to the nearest f32 (ties to even), as f64.
+    fn round_to_f32(self) -> Self;
 
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
@@ -134,6 +136,10 @@ impl Lane for f64 {
     #[inline(always)]
     fn gather(table: &[f64], index: f64) -> f64 {
         table[index as usize]
+    }
+    #[inline(always)]
+    fn round_to_f32(self) -> f64 {
+        self as f32 as f64
     }
 }
 
@@ -261,6 +267,10 @@ impl<L: Lane> Lane for Pair<L> {
     #[inline(always)]
     fn gather(table: &[f64], index: Self) -> Self {
         Pair(L::gather(table, index.0), L::gather(table, index.1))
+    }
+    #[inline(always)]
+    fn round_to_f32(self) -> Self {
+        Pair(self.0.round_to_f32(), self.1.round_to_f32())
     }
 }
 

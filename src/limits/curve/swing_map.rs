@@ -26,9 +26,31 @@ pub struct Frame {
 const SERIES_BELOW: f64 = 0.01;
 
 /// sinc(√v), its first two derivatives in v, and cos(√v) (d/dv cos√v = −sinc√v / 2), by the
-/// series below [`SERIES_BELOW`] and the closed forms above (both computed, one selected).
+/// series below [`SERIES_BELOW`] and the closed forms above (each computed only where some
+/// lane takes it).
 #[inline(always)]
 fn sinc_derivatives<L: Lane>(v: L) -> [L; 4] {
+    let series = v.lt(L::splat(SERIES_BELOW));
+    if !L::any(series) {
+        return sinc_closed(v);
+    }
+    let by_series = sinc_series(v);
+    if !L::any(!series) {
+        return by_series;
+    }
+    // The closed forms at a v where they are defined in the lanes that take the series.
+    let closed = sinc_closed(L::select(series, L::splat(1.0), v));
+    [
+        L::select(series, by_series[0], closed[0]),
+        L::select(series, by_series[1], closed[1]),
+        L::select(series, by_series[2], closed[2]),
+        L::select(series, by_series[3], closed[3]),
+    ]
+}
+
+/// [`sinc_derivatives`] by its series (for v below [`SERIES_BELOW`]).
+#[inline(always)]
+fn sinc_series<L: Lane>(v: L) -> [L; 4] {
     let k = L::splat(1.0)
         + v * (L::splat(-1.0 / 6.0)
             + v * (L::splat(1.0 / 120.0)
@@ -42,22 +64,20 @@ fn sinc_derivatives<L: Lane>(v: L) -> [L; 4] {
         + v * (L::splat(-0.5)
             + v * (L::splat(1.0 / 24.0)
                 + v * (L::splat(-1.0 / 720.0) + v * (L::splat(1.0 / 40_320.0) - v * L::splat(1.0 / 3_628_800.0)))));
-    let series = v.lt(L::splat(SERIES_BELOW));
-    // The closed forms, at a v where they are defined in the lanes that take the series.
-    let w = L::select(series, L::splat(1.0), v);
-    let theta = w.sqrt();
+    [k, k1, k2, cos]
+}
+
+/// [`sinc_derivatives`] by its closed forms (for v > 0).
+#[inline(always)]
+fn sinc_closed<L: Lane>(v: L) -> [L; 4] {
+    let theta = v.sqrt();
     let inverse = L::splat(1.0) / theta;
     let half_inverse_w = L::splat(0.5) * inverse * inverse;
-    let (sin, cos_closed) = math::sin_cos(theta);
-    let k_closed = sin * inverse;
-    let k1_closed = (cos_closed - k_closed) * half_inverse_w;
-    let k2_closed = (L::splat(-0.5) * k_closed - L::splat(3.0) * k1_closed) * half_inverse_w;
-    [
-        L::select(series, k, k_closed),
-        L::select(series, k1, k1_closed),
-        L::select(series, k2, k2_closed),
-        L::select(series, cos, cos_closed),
-    ]
+    let (sin, cos) = math::sin_cos(theta);
+    let k = sin * inverse;
+    let k1 = (cos - k) * half_inverse_w;
+    let k2 = (L::splat(-0.5) * k - L::splat(3.0) * k1) * half_inverse_w;
+    [k, k1, k2, cos]
 }
 
 /// b, b′, b″ of the image of a parameter-plane curve with p(t) = `p`, p′ = `p1`, p″ = `p2`.
