@@ -116,7 +116,8 @@ impl Kernel for ClampResult {
     const EMPTY: Self = ClampResult((Status::InvalidInput, false, [f64::NAN; 4]));
 }
 
-/// The results of a block: groups of `L::WIDTH` through the lanes, the rest and the
+/// The results of a block: groups of `L::WIDTH` through the lanes (the last one padded with
+/// the identity, so that every row gets the lanes' result whatever their width), the
 /// handed-back lanes through the reference.
 #[inline(always)]
 fn block<K: Kernel, S: SwingLanes, L: Lane>(
@@ -129,25 +130,42 @@ fn block<K: Kernel, S: SwingLanes, L: Lane>(
     let width = L::WIDTH;
     let full = qs.len() / width * width;
     for (group, results) in qs[..full].chunks_exact(width).zip(out[..full].chunks_exact_mut(width)) {
-        let rows = group.as_flattened();
-        // No closures here: they would not inherit the caller's target features.
-        let raw = [
-            L::load_strided(rows, 4),
-            L::load_strided(&rows[1..], 4),
-            L::load_strided(&rows[2..], 4),
-            L::load_strided(&rows[3..], 4),
-        ];
-        let back = K::group(lanes, precision, raw, results);
-        if back != 0 {
-            for i in 0..width {
-                if back >> i & 1 == 1 {
-                    results[i] = K::reference(joint, precision, group[i]);
-                }
+        group_of::<K, S, L>(joint, lanes, precision, group, results);
+    }
+    if full < qs.len() {
+        let mut group = [[0.0, 0.0, 0.0, 1.0]; MAX_WIDTH];
+        let mut results = [K::EMPTY; MAX_WIDTH];
+        let tail = qs.len() - full;
+        group[..tail].copy_from_slice(&qs[full..]);
+        group_of::<K, S, L>(joint, lanes, precision, &group[..width], &mut results[..width]);
+        out[full..].copy_from_slice(&results[..tail]);
+    }
+}
+
+/// The results of one group of `L::WIDTH` rows.
+#[inline(always)]
+fn group_of<K: Kernel, S: SwingLanes, L: Lane>(
+    joint: &Joint,
+    lanes: &ModelLanes<S>,
+    precision: Precision,
+    group: &[[f64; 4]],
+    results: &mut [K],
+) {
+    let rows = group.as_flattened();
+    // No closures here: they would not inherit the caller's target features.
+    let raw = [
+        L::load_strided(rows, 4),
+        L::load_strided(&rows[1..], 4),
+        L::load_strided(&rows[2..], 4),
+        L::load_strided(&rows[3..], 4),
+    ];
+    let back = K::group(lanes, precision, raw, results);
+    if back != 0 {
+        for i in 0..L::WIDTH {
+            if back >> i & 1 == 1 {
+                results[i] = K::reference(joint, precision, group[i]);
             }
         }
-    }
-    for (q, result) in qs[full..].iter().zip(&mut out[full..]) {
-        *result = K::reference(joint, precision, *q);
     }
 }
 
