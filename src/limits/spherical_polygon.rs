@@ -21,6 +21,9 @@ pub struct SphericalPolygon {
     normals: Vec<DVec3>,
     /// Signed turning angle at each vertex, positive for a left (convex) turn.
     turning: Vec<f64>,
+    /// Each edge's bounding planes, n × a and b × n: a point p of its great circle lies on
+    /// the arc from a to b where it is on the positive side of both.
+    bounds: Vec<[DVec3; 2]>,
 }
 
 impl SphericalPolygon {
@@ -65,7 +68,8 @@ impl SphericalPolygon {
                 t_in.cross(t_out).dot(v).atan2(t_in.dot(t_out))
             })
             .collect();
-        let polygon = SphericalPolygon { vertices: unit, normals, turning };
+        let bounds = (0..n).map(|i| arc_bounds(unit[i], unit[(i + 1) % n], normals[i])).collect();
+        let polygon = SphericalPolygon { vertices: unit, normals, turning, bounds };
         polygon.check_simple()?;
         Ok(polygon)
     }
@@ -165,12 +169,14 @@ impl SphericalPolygon {
         for i in 0..n {
             let j = (i + 1) % n;
             let (a, b, normal) = (V3::splat(self.vertices[i]), V3::splat(self.vertices[j]), V3::splat(self.normals[i]));
+            let [after_a, before_b] = self.bounds[i];
             let at_b = if j == 0 { first } else { sine_cosine(d, b) };
             let across = normal.dot(d);
             let foot = d - normal.scale(across);
             let length = foot.length();
             let unit = foot.scale(L::splat(1.0) / length);
-            let on_edge = length.gt(L::splat(1e-300)) & on_arc_lanes(a, b, normal, unit);
+            let on_edge =
+                length.gt(L::splat(1e-300)) & on_arc_lanes(V3::splat(after_a), V3::splat(before_b), normal, unit);
             // The edge's candidate: its foot, else the nearer end (the first on ties); the
             // first edge's is taken as it is.
             let b_nearer = nearer(at_b, at_a);
@@ -230,15 +236,22 @@ fn nearer<L: Lane>(a: (L, L), b: (L, L)) -> L::Mask {
     (a.0 * b.1).lt(b.0 * a.1)
 }
 
+/// An arc's bounding planes (see `SphericalPolygon::bounds`).
+fn arc_bounds(a: DVec3, b: DVec3, normal: DVec3) -> [DVec3; 2] {
+    [normal.cross(a), b.cross(normal)]
+}
+
 /// Whether a unit vector `p` on the great circle with normal `normal` lies on the arc from `a`
 /// to `b` (shorter than π), ends included.
 fn on_arc(a: DVec3, b: DVec3, normal: DVec3, p: DVec3) -> bool {
-    on_arc_lanes::<f64>(V3::splat(a), V3::splat(b), V3::splat(normal), V3::splat(p))
+    let [after_a, before_b] = arc_bounds(a, b, normal);
+    on_arc_lanes::<f64>(V3::splat(after_a), V3::splat(before_b), V3::splat(normal), V3::splat(p))
 }
 
-/// [`on_arc`] over any [`Lane`].
+/// [`on_arc`] over any [`Lane`], given the arc's bounding planes: the sign of a × p · n is
+/// that of p · (n × a), and of p × b · n that of p · (b × n).
 #[inline(always)]
-fn on_arc_lanes<L: Lane>(a: V3<L>, b: V3<L>, normal: V3<L>, p: V3<L>) -> L::Mask {
+fn on_arc_lanes<L: Lane>(after_a: V3<L>, before_b: V3<L>, normal: V3<L>, p: V3<L>) -> L::Mask {
     let zero = L::splat(0.0);
-    a.cross(p).dot(normal).ge(zero) & p.cross(b).dot(normal).ge(zero) & p.dot(normal).abs().lt(L::splat(1e-12))
+    p.dot(after_a).ge(zero) & p.dot(before_b).ge(zero) & p.dot(normal).abs().lt(L::splat(1e-12))
 }
