@@ -184,9 +184,9 @@ mod tests {
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
     }
 
-    /// sin, cos, atan2 and wrap of lanes, stored.
+    /// sin, cos, atan2 and wrap of lanes, and their rounding to f32, stored.
     #[inline(always)]
-    fn on_lanes<L: Lane>(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 4] {
+    fn on_lanes<L: Lane>(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 5] {
         let store = |x: L| {
             let mut v = vec![0.0; L::WIDTH];
             x.store(&mut v);
@@ -194,18 +194,18 @@ mod tests {
         };
         let (a, b, c) = (L::load(a), L::load(b), L::load(c));
         let (s, co) = sin_cos(a);
-        [store(s), store(co), store(atan2(b, c)), store(wrap_angle(a))]
+        [store(s), store(co), store(atan2(b, c)), store(wrap_angle(a)), store(b.round_to_f32())]
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn on_avx2(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 4] {
+    fn on_avx2(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 5] {
         on_lanes::<crate::lane::avx2::F64x4>(a, b, c)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
-    fn on_avx512(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 4] {
+    fn on_avx512(a: &[f64], b: &[f64], c: &[f64]) -> [Vec<f64>; 5] {
         on_lanes::<crate::lane::avx512::F64x8>(a, b, c)
     }
 
@@ -215,21 +215,28 @@ mod tests {
         let level = crate::fast::Level::detect();
         for chunk in v.chunks(24) {
             let (a, b, c) = (&chunk[..8], &chunk[8..16], &chunk[16..]);
-            let scalar: [Vec<f64>; 4] = [
+            let scalar: [Vec<f64>; 5] = [
                 a.iter().map(|&x| sin_cos(x).0).collect(),
                 a.iter().map(|&x| sin_cos(x).1).collect(),
                 b.iter().zip(c).map(|(&y, &x)| atan2(y, x)).collect(),
                 a.iter().map(|&x| wrap_angle(x)).collect(),
+                b.iter().map(|&x| x as f32 as f64).collect(),
             ];
-            let mut widths: Vec<[Vec<f64>; 4]> = Vec::new();
+            let mut widths: Vec<[Vec<f64>; 5]> = Vec::new();
             #[cfg(target_arch = "x86_64")]
             {
                 use crate::fast::Level;
                 if level != Level::Baseline {
                     // SAFETY: the CPU runs AVX2 (detected).
-                    let [s, co, at, w] = unsafe { on_avx2(&a[..4], &b[..4], &c[..4]) };
-                    let [s2, co2, at2, w2] = unsafe { on_avx2(&a[4..], &b[4..], &c[4..]) };
-                    widths.push([[s, s2].concat(), [co, co2].concat(), [at, at2].concat(), [w, w2].concat()]);
+                    let [s, co, at, w, r] = unsafe { on_avx2(&a[..4], &b[..4], &c[..4]) };
+                    let [s2, co2, at2, w2, r2] = unsafe { on_avx2(&a[4..], &b[4..], &c[4..]) };
+                    widths.push([
+                        [s, s2].concat(),
+                        [co, co2].concat(),
+                        [at, at2].concat(),
+                        [w, w2].concat(),
+                        [r, r2].concat(),
+                    ]);
                 }
                 if level == Level::Avx512 {
                     // SAFETY: the CPU runs AVX-512 (detected).
