@@ -20,10 +20,9 @@ pub struct PolygonSwing<'a> {
     /// Each vertex's and its successor's coordinates, by edge.
     starts: [Vec<f64>; 3],
     ends: [Vec<f64>; 3],
-    /// Each vertex's inward bisector, and 1 where it has one (0 where the reference would
-    /// fall back to another rule).
+    /// Each vertex's inward bisector; zero where it has none (the reference would fall back
+    /// to another rule).
     bisectors: [Vec<f64>; 3],
-    told: Vec<f64>,
 }
 
 impl<'a> PolygonSwing<'a> {
@@ -45,7 +44,6 @@ impl<'a> PolygonSwing<'a> {
             starts: [column(0, 0), column(1, 0), column(2, 0)],
             ends: [column(0, 1), column(1, 1), column(2, 1)],
             bisectors: [bisector(0), bisector(1), bisector(2)],
-            told: inward.iter().map(|b| if b.is_some() { 1.0 } else { 0.0 }).collect(),
         })
     }
 }
@@ -73,7 +71,7 @@ impl SwingLanes for PolygonSwing<'_> {
         let vertex = (-hit.feature - L::splat(1.0)).max(zero);
         let edge = hit.feature.max(zero);
         let bisector = gather3(&self.bisectors, vertex);
-        let has_bisector = L::gather(&self.told, vertex).gt(zero);
+        let has_bisector = bisector.dot(bisector).gt(zero);
         // On an edge: beside either end the reference takes that vertex's bisector.
         let near = L::splat(NEAR_VERTEX);
         let beside_end = gather3(&self.starts, edge).dot(p).gt(near) | gather3(&self.ends, edge).dot(p).gt(near);
