@@ -1,9 +1,9 @@
 //! The spherical polygon's nearest feature (one arctangent, features compared by sine and
 //! cosine) against every feature measured on its own with libm's atan2, and its side against
 //! the polygon's winding number about the query: on Haar-random directions and the hard ones
-//! (at and 1e-7 beside each vertex, either side of each edge's midpoint, the axes, the
-//! vertices' antipodes), for a convex polygon, a concave star and a region larger than a
-//! hemisphere.
+//! (at and 1e-7 beside each vertex, either side of each edge's midpoint, near the poles of each
+//! edge's great circle, the axes, the vertices' antipodes), for a convex polygon, a concave
+//! star and a region larger than a hemisphere.
 
 mod common;
 
@@ -74,6 +74,15 @@ fn directions(vertices: &[DVec3], rng: &mut Rng) -> Vec<DVec3> {
         out.extend([a, -a, middle, (middle + normal * 1e-7).normalize(), (middle - normal * 1e-7).normalize()]);
         for _ in 0..20 {
             out.push((a + rng.direction() * 1e-7).normalize());
+        }
+        // Near the poles of the edge's great circle, where every point of it is about π/2
+        // away and the foot is short: the foot must still be found on the edge.
+        for pole in [normal, -normal] {
+            for tilt in [1e-3, 1e-4, 1e-6, 1e-8] {
+                for _ in 0..8 {
+                    out.push((pole + rng.direction().cross(pole).normalize() * tilt).normalize());
+                }
+            }
         }
     }
     out

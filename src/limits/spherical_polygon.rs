@@ -172,11 +172,13 @@ impl SphericalPolygon {
             let [after_a, before_b] = self.bounds[i];
             let at_b = if j == 0 { first } else { sine_cosine(d, b) };
             let across = normal.dot(d);
-            let foot = d - normal.scale(across);
+            // Projected twice: near the edge's pole the first projection leaves a part along
+            // the normal that is large beside the short foot (and would tilt the point).
+            let once = d - normal.scale(across);
+            let foot = once - normal.scale(normal.dot(once));
             let length = foot.length();
             let unit = foot.scale(L::splat(1.0) / length);
-            let on_edge =
-                length.gt(L::splat(1e-300)) & on_arc_lanes(V3::splat(after_a), V3::splat(before_b), normal, unit);
+            let on_edge = length.gt(L::splat(1e-300)) & within_arc(V3::splat(after_a), V3::splat(before_b), foot);
             // The edge's candidate: its foot, else the nearer end (the first on ties); the
             // first edge's is taken as it is.
             let b_nearer = nearer(at_b, at_a);
@@ -245,13 +247,14 @@ fn arc_bounds(a: DVec3, b: DVec3, normal: DVec3) -> [DVec3; 2] {
 /// to `b` (shorter than π), ends included.
 fn on_arc(a: DVec3, b: DVec3, normal: DVec3, p: DVec3) -> bool {
     let [after_a, before_b] = arc_bounds(a, b, normal);
-    on_arc_lanes::<f64>(V3::splat(after_a), V3::splat(before_b), V3::splat(normal), V3::splat(p))
+    within_arc::<f64>(V3::splat(after_a), V3::splat(before_b), V3::splat(p)) && p.dot(normal).abs() < 1e-12
 }
 
-/// [`on_arc`] over any [`Lane`], given the arc's bounding planes: the sign of a × p · n is
-/// that of p · (n × a), and of p × b · n that of p · (b × n).
+/// Whether `p`, on an arc's great circle or projected onto it along the normal, lies within the
+/// arc's bounding planes: the sign of a × p · n is that of p · (n × a), and of p × b · n that
+/// of p · (b × n) (both planes contain the normal, so that its part in `p` changes neither).
 #[inline(always)]
-fn on_arc_lanes<L: Lane>(after_a: V3<L>, before_b: V3<L>, normal: V3<L>, p: V3<L>) -> L::Mask {
+fn within_arc<L: Lane>(after_a: V3<L>, before_b: V3<L>, p: V3<L>) -> L::Mask {
     let zero = L::splat(0.0);
-    p.dot(after_a).ge(zero) & p.dot(before_b).ge(zero) & p.dot(normal).abs().lt(L::splat(1e-12))
+    p.dot(after_a).ge(zero) & p.dot(before_b).ge(zero)
 }
