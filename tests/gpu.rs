@@ -18,7 +18,7 @@
 mod common;
 
 use rayon::prelude::*;
-use std::sync::OnceLock;
+use std::sync::{Mutex, MutexGuard, OnceLock};
 use swingtwist::cpu::CpuTwin;
 use swingtwist::fast::FastLanes;
 use swingtwist::finish::Precision;
@@ -35,6 +35,14 @@ fn gpu() -> &'static Gpu {
             panic!("the GPU tests need an adapter (scripts/test.sh installs lavapipe, mesa-vulkan-drivers): {e}")
         })
     })
+}
+
+/// Held by every test for its whole run: the tests share one adapter and, in CI, two cores that
+/// lavapipe and the reference's threads both fill, so that running them side by side is slower
+/// than one after another (312 s against 231 s measured).
+fn one_at_a_time() -> MutexGuard<'static, ()> {
+    static LOCK: Mutex<()> = Mutex::new(());
+    LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 fn collect<T: bytemuck::Pod>(
@@ -133,11 +141,12 @@ fn check_row(
     (c, reference): &(Classification, [f64; 4]),
     row: &ClassifyRow,
     word: u32,
-    clamp: &ClampRow,
+    clamp: Option<&ClampRow>,
 ) -> RowReport {
     let mut r = RowReport { samples: 1, ..RowReport::default() };
     let Some(unit) = normalize_quat(q) else {
-        if row.status != Status::InvalidInput as u32 || word & 0xff != row.status || clamp.word & 0xff != row.status {
+        let clamp_word = clamp.map_or(row.status, |c| c.word & 0xff);
+        if row.status != Status::InvalidInput as u32 || word & 0xff != row.status || clamp_word != row.status {
             r.fail(format!("{q:?}: invalid input, rows {row:?} {word:#x} {clamp:?}"));
         }
         return r;
@@ -169,10 +178,11 @@ fn check_row(
     if sure(word) && (word & 0xff != status || (word & WORD_SINGULAR != 0) != c.singular) {
         r.fail(format!("{q:?}: status word {word:#x} not marked uncertain, reference {c:?}"));
     }
+    r.redecided = (redecide || !sure(word)) as usize;
+    let Some(clamp) = clamp else { return r };
     if sure(clamp.word) && clamp.word & 0xff != status {
         r.fail(format!("{q:?}: clamp word {:#x} not marked uncertain, reference {c:?}", clamp.word));
     }
-    r.redecided = (redecide || !sure(word)) as usize;
     // The raw f32 clamp, where the device found the input invalid and was sure of it.
     if sure(clamp.word) && c.status != Status::Valid {
         let (Some(a), Some(b)) = (normalize_quat(*reference), normalize_quat(clamp.q.map(f64::from))) else {
@@ -213,7 +223,7 @@ fn check_paths(joint: &Joint, paths: &[Path], qs: &[[f32; 4]], options: RunOptio
             (0..qs.len())
                 .into_par_iter()
                 .with_min_len(256)
-                .map(|i| check_row(joint, wide[i], &reference[i], &rows.classified[i], rows.words[i], &rows.clamped[i]))
+                .map(|i| check_row(joint, wide[i], &reference[i], &rows.classified[i], rows.words[i], Some(&rows.clamped[i])))
                 .reduce(RowReport::default, RowReport::merge)
         })
         .collect()
@@ -279,6 +289,7 @@ fn twin_haar_samples() -> usize {
 
 #[test]
 fn haar_random_orientations_agree_with_the_reference() {
+    let _turn = one_at_a_time();
     let (total, twin_total) = (haar_samples(), twin_haar_samples());
     let chunk = 1 << 20;
     for (seed, (name, j)) in models().into_iter().enumerate() {
@@ -314,6 +325,7 @@ fn haar_random_orientations_agree_with_the_reference() {
 
 #[test]
 fn adversarial_orientations_agree_with_the_reference() {
+    let _turn = one_at_a_time();
     for (name, j) in models() {
         let families = stress::families(&j, 10_000, 7);
         assert!(families.len() >= 8, "{name}: {} families", families.len());
@@ -332,6 +344,7 @@ fn adversarial_orientations_agree_with_the_reference() {
 
 #[test]
 fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
+    let _turn = one_at_a_time();
     let mut rng = common::Rng::new(8);
     for (name, j) in models() {
         let unit: Vec<[f32; 4]> = (0..20_000).map(|_| rng.quat().to_array().map(|c| c as f32)).collect();
@@ -357,41 +370,36 @@ fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
 
 #[test]
 fn every_size_comes_back_whole_and_right() {
+    let _turn = one_at_a_time();
     // The spherical-polygon model has a fast reference; the largest size needs several
-    // dispatches at the adapter's largest chunk.
+    // dispatches at the adapter's largest chunk (its clamp rows are left out: classify and
+    // status cover the dispatch logic they share).
     let (_, j) = models().into_iter().find(|(n, _)| *n == "spherical aa").unwrap();
     let options = RunOptions { chunk_rows: Some(usize::MAX), poison: true, ..RunOptions::default() };
     for n in [0usize, 1, 255, 256, 257, (1 << 23) + 1] {
         let qs = haar_chunk(99, 0, n);
         let wide = widen(&qs);
-        let reference = stress::reference(&j, &wide);
+        let reference = reference(&j, &wide);
         let rows = run_classify(&j, &qs, options);
         assert_eq!(rows.len(), n);
         let words = run_status(&j, &qs, options);
         assert_eq!(words.len(), n);
         let clamped = if n <= 1 << 16 { run_clamp(&j, &qs, options) } else { Vec::new() };
+        assert!(clamped.is_empty() || clamped.len() == n, "{} clamp rows for {n}", clamped.len());
         let report = (0..n)
             .into_par_iter()
-            .map(|i| {
-                let unwritten = ClampRow { word: 0, ..ClampRow::default() };
-                let clamp = clamped.get(i).copied().unwrap_or(unwritten);
-                check_row(&j, wide[i], &reference[i], &rows[i], words[i], &clamp)
-            })
+            .map(|i| check_row(&j, wide[i], &reference[i], &rows[i], words[i], clamped.get(i)))
             .reduce(RowReport::default, RowReport::merge);
         assert!(clamped.iter().all(|r| r.word != u32::MAX), "unwritten clamp output");
         assert!(rows.iter().all(|r| r.status != u32::MAX) && words.iter().all(|w| *w != u32::MAX), "unwritten output");
-        if n > 1 << 16 {
-            // No clamp rows were computed for the largest size: only its classify and status
-            // rows count.
-            assert!(report.failures == 0 || report.examples.iter().all(|e| e.contains("clamp")), "{report:?}");
-        } else {
-            assert_clean(&report, &format!("size {n}"));
-        }
+        assert_clean(&report, &format!("size {n}"));
+        assert_eq!(report.samples, n);
     }
 }
 
 #[test]
 fn chunks_are_sized_by_the_adapter_limits() {
+    let _turn = one_at_a_time();
     assert_eq!(swingtwist::gpu::chunk_rows(128 << 20, 65535, 16), 65535 * 64);
     assert_eq!(swingtwist::gpu::chunk_rows(1 << 20, 65535, 16), 1 << 16);
     assert!(gpu().max_chunk_rows() >= 1 << 16);
@@ -405,6 +413,7 @@ fn chunks_are_sized_by_the_adapter_limits() {
 
 #[test]
 fn a_missing_adapter_is_a_clear_error() {
+    let _turn = one_at_a_time();
     let err = Gpu::new(Some("no-such-adapter-anywhere")).err().expect("no adapter by that name");
     let text = err.to_string();
     assert!(text.contains("no-such-adapter-anywhere") && text.contains("the adapters are"), "{text}");
@@ -412,6 +421,7 @@ fn a_missing_adapter_is_a_clear_error() {
 
 #[test]
 fn limits_the_adapter_cannot_give_are_a_clear_error() {
+    let _turn = one_at_a_time();
     let too_much = wgpu::Limits { max_storage_buffer_binding_size: u64::MAX, ..wgpu::Limits::default() };
     let err = Gpu::with_limits(None, Some(too_much)).err().expect("no adapter gives an unbounded binding");
     let text = err.to_string();
@@ -420,6 +430,7 @@ fn limits_the_adapter_cannot_give_are_a_clear_error() {
 
 #[test]
 fn stress_command_runs_every_family_on_the_gpu() {
+    let _turn = one_at_a_time();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_swingtwist"))
         .args(["stress", "--joint", "shoulder-polygon", "--samples", "5000", "--device", "gpu", "--json"])
         .output()
