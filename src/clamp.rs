@@ -10,7 +10,7 @@
 //! result classifies valid.
 
 use crate::joint::{Classification, Evaluation, Joint, Status};
-use crate::limits::{BoundaryPoint, Place};
+use crate::limits::{Aim, BoundaryPoint, Place};
 use crate::swing_twist::{compose_hemisphere, wrap_angle};
 use glam::{DQuat, DVec3};
 
@@ -61,7 +61,7 @@ impl Joint {
     /// [`Self::classify_and_clamp`] with the nearest-point search started at `seed` (the
     /// boundary point an f32 device found): the same result, from an almost exact start.
     pub fn clamp_from(&self, q: [f64; 4], seed: Option<Place>) -> (Classification, [f64; 4]) {
-        let Some(e) = self.evaluate(q, seed) else { return (Classification::INVALID, [f64::NAN; 4]) };
+        let Some(e) = self.evaluate(q, seed, Aim::Point) else { return (Classification::INVALID, [f64::NAN; 4]) };
         if e.classification.status == Status::Valid {
             return (e.classification, q);
         }
@@ -77,7 +77,7 @@ impl Joint {
     /// step that makes the f32 values classify valid. A valid input comes back as its own f32
     /// values; invalid input gives NaN. `seed` as in [`Self::clamp_from`].
     pub fn clamp_f32(&self, q: [f64; 4], seed: Option<Place>) -> (Classification, [f32; 4]) {
-        let Some(e) = self.evaluate(q, seed) else { return (Classification::INVALID, [f32::NAN; 4]) };
+        let Some(e) = self.evaluate(q, seed, Aim::Point) else { return (Classification::INVALID, [f32::NAN; 4]) };
         let rounded = q.map(|c| c as f32);
         if e.classification.status == Status::Valid && self.status_only(rounded.map(f64::from)) == Status::Valid {
             return (e.classification, rounded);

@@ -42,7 +42,9 @@ const NEAR: f64 = 1e-7;
 impl Joint {
     /// [`Self::classify`] and the margins' gradients (see the module's header).
     pub fn classify_with_gradients(&self, q: [f64; 4]) -> (Classification, Gradients) {
-        let Some(e) = self.evaluate(q, None) else { return (Classification::INVALID, Gradients::INVALID) };
+        let Some(e) = self.evaluate(q, None, crate::limits::Aim::Point) else {
+            return (Classification::INVALID, Gradients::INVALID);
+        };
         (e.classification, Gradients { swing: self.swing_gradient(&e), twist: self.twist_gradient(&e) })
     }
 

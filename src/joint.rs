@@ -1,6 +1,6 @@
 //! A ball-and-socket joint model and the f64 reference evaluation of orientations against it.
 
-use crate::limits::{SwingLimit, TwistLimit};
+use crate::limits::{Aim, SwingLimit, TwistLimit};
 use crate::swing_twist::{Parametrization, SwingTwist, limb_direction, normalize_quat};
 use crate::{Error, Result};
 use glam::{DQuat, DVec3};
@@ -138,13 +138,14 @@ impl Joint {
     }
 
     /// The evaluation of a raw quaternion, the swing's nearest-point search started at `seed`
-    /// where one is given (see [`SwingLimit::query_from`]); `None` for invalid input.
-    pub(crate) fn evaluate(&self, raw: [f64; 4], seed: Option<crate::limits::Place>) -> Option<Evaluation> {
+    /// where one is given and carried as far as `aim` asks (see [`SwingLimit::query_from`]);
+    /// `None` for invalid input.
+    pub(crate) fn evaluate(&self, raw: [f64; 4], seed: Option<crate::limits::Place>, aim: Aim) -> Option<Evaluation> {
         let q = normalize_quat(raw)?;
         let param = self.parametrization;
         let parts = param.decompose(q);
         let direction = limb_direction(q);
-        let swing = self.swing.query_from(param, parts.swing, direction, seed);
+        let swing = self.swing.query_from(param, parts.swing, direction, seed, aim);
         let swing_margin = swing.map_or(f64::INFINITY, |s| s.margin);
         let twist_margin = self.twist.range_at(direction).map_or(f64::INFINITY, |r| r.margin(parts.twist));
         let status = status_of(swing.is_none_or(|s| s.allowed), twist_margin >= -BOUNDARY_TOLERANCE);
@@ -155,7 +156,7 @@ impl Joint {
 
     /// Classifies one `[x, y, z, w]` quaternion (any nonzero scale).
     pub fn classify(&self, q: [f64; 4]) -> Classification {
-        self.evaluate(q, None).map_or(Classification::INVALID, |e| e.classification)
+        self.evaluate(q, None, Aim::Distance).map_or(Classification::INVALID, |e| e.classification)
     }
 
     /// The status alone, without margins: the swing by its shape's direct test (no

@@ -223,7 +223,9 @@ fn check_paths(joint: &Joint, paths: &[Path], qs: &[[f32; 4]], options: RunOptio
             (0..qs.len())
                 .into_par_iter()
                 .with_min_len(256)
-                .map(|i| check_row(joint, wide[i], &reference[i], &rows.classified[i], rows.words[i], Some(&rows.clamped[i])))
+                .map(|i| {
+                    check_row(joint, wide[i], &reference[i], &rows.classified[i], rows.words[i], Some(&rows.clamped[i]))
+                })
                 .reduce(RowReport::default, RowReport::merge)
         })
         .collect()

@@ -12,7 +12,7 @@ use common::{Rng, exhaustive, haar, joint};
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 use swingtwist::Joint;
-use swingtwist::limits::SwingLimit;
+use swingtwist::limits::{Aim, SwingLimit};
 use swingtwist::swing_twist::limb_direction;
 
 /// Agreement of the two distances (the oracle's golden-section search ends within about 1e-13).
@@ -31,16 +31,16 @@ fn polygon(param: &str, name: &str, vertices: &str) -> Joint {
     ))
 }
 
-/// The search's distance and whether it is certified.
-fn search(j: &Joint, d: DVec3) -> (f64, bool) {
+/// The search's distance and whether it is certified, carried as far as `aim` asks.
+fn search(j: &Joint, d: DVec3, aim: Aim) -> (f64, bool) {
     let param = j.parametrization;
     match &j.swing {
         SwingLimit::Ellipse(e) => {
-            let hit = e.arc(param).nearest(d, None);
+            let hit = e.arc(param).nearest(d, None, aim);
             (swingtwist::swing_twist::great_circle_angle(d, hit.point), hit.certified)
         }
         SwingLimit::Polygon(p) => {
-            let hit = p.sampled(param).nearest(d, None);
+            let hit = p.sampled(param).nearest(d, None, aim);
             (swingtwist::swing_twist::great_circle_angle(d, hit.point), hit.certified)
         }
         _ => unreachable!(),
@@ -52,15 +52,21 @@ fn check(j: &Joint, directions: &[DVec3]) -> usize {
     let failures: Vec<String> = directions
         .par_iter()
         .filter_map(|&d| {
-            let (found, certified) = search(j, d);
+            let (found, certified) = search(j, d, Aim::Point);
+            // A margin's search (which stops Newton sooner) gives the same distance.
+            let (margin, _) = search(j, d, Aim::Distance);
             let (oracle, _) = exhaustive::nearest(j, d);
             // Never farther than the oracle; where it is nearer by more than the oracle's own
             // error, dense sampling decides which is right.
             let agree = found <= oracle + 1e-12
-                && (oracle - found <= AGREE || (found - exhaustive::dense_distance(j, d, 20_000)).abs() <= 1e-11);
+                && (oracle - found <= AGREE || (found - exhaustive::dense_distance(j, d, 20_000)).abs() <= 1e-11)
+                && (margin - found).abs() <= 1e-13;
             (!agree || !certified).then(|| {
                 let dense = exhaustive::dense_distance(j, d, 20_000);
-                format!("{d:?}: search {found:.15} (certified {certified}), oracle {oracle:.15}, dense {dense:.15}")
+                format!(
+                    "{d:?}: search {found:.15} (certified {certified}; for a margin {margin:.15}), \
+                     oracle {oracle:.15}, dense {dense:.15}"
+                )
             })
         })
         .collect();

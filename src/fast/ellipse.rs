@@ -8,7 +8,7 @@ use super::kernel::{SwingHit, SwingLanes, Want};
 use crate::Joint;
 use crate::lane::{Lane, V3};
 use crate::limits::curve::quarter::QuarterArc;
-use crate::limits::curve::root::{BRACKET_DONE, NEWTON_DONE};
+use crate::limits::curve::root::{Aim, BRACKET_DONE};
 use crate::limits::curve::swing_map::{V2, frame_lanes};
 use crate::limits::{Ellipse, SwingLimit};
 use crate::math;
@@ -16,12 +16,6 @@ use crate::swing_twist::{Parametrization, limb_direction_lanes};
 
 /// Newton steps a lane may take (from the tabulated start it takes two or three).
 const NEWTON_STEPS: usize = 12;
-
-/// The Newton step below which a margin's search stops (the reference's clamp stops at
-/// `NEWTON_DONE`, 1e-8): the distance is stationary at the root, so the root's error after
-/// that step, about (F″/2F′)·step², moves it by the square of that (the Taylor carry of the
-/// point adds below 1e-16).
-const MARGIN_DONE: f64 = 1e-5;
 
 /// An ellipse prepared for the lanes.
 pub struct EllipseSwing<'a> {
@@ -56,7 +50,7 @@ impl<'a> EllipseSwing<'a> {
     /// reference's `QuarterArc::nearest` under its certificate), and the lanes it could not
     /// vouch for.
     #[inline(always)]
-    fn nearest<L: Lane>(&self, d: V3<L>, active: L::Mask, done: f64) -> (V3<L>, L::Mask) {
+    fn nearest<L: Lane>(&self, d: V3<L>, active: L::Mask, aim: Aim) -> (V3<L>, L::Mask) {
         let zero = L::splat(0.0);
         let (flip_x, flip_y) = (d.x.lt(zero), d.y.gt(zero));
         let q = V3::new(d.x.abs(), -(d.y.abs()), d.z);
@@ -89,7 +83,8 @@ impl<'a> EllipseSwing<'a> {
             // |step| ≤ done·min(−F′/|b′|², 1), the reference's test, without a division.
             let speed2 = b1.dot(b1);
             let room = (slope * slope).min(-slope * speed2);
-            let converged = !exact & slope.lt(zero) & (rate.abs() * speed2).le(L::splat(done) * room);
+            let done = aim.newton_done(q.dot(b));
+            let converged = !exact & slope.lt(zero) & (rate.abs() * speed2).le(done * room);
             let s = newton.max(lo).min(hi) - t;
             // The point, carried to the root by its Taylor expansion (normalized below).
             let carried = b + b1.scale(s) + b2.scale(L::splat(0.5) * s * s);
@@ -122,8 +117,8 @@ impl SwingLanes for EllipseSwing<'_> {
         if !L::any(active) {
             return SwingHit { inside, point: d, distance: zero, feature: zero, failed: active };
         }
-        let done = if want == Want::Margin { MARGIN_DONE } else { NEWTON_DONE };
-        let (point, failed) = self.nearest(d, active, done);
+        let aim = if want == Want::Margin { Aim::Distance } else { Aim::Point };
+        let (point, failed) = self.nearest(d, active, aim);
         let distance = math::atan2(d.cross(point).length(), d.dot(point));
         SwingHit { inside, point, distance, feature: zero, failed }
     }

@@ -3,6 +3,7 @@
 use super::curve::area::{AREA_PIECES, area_integral};
 use super::curve::piece::{Piece, PieceCurve};
 use super::curve::quarter::QuarterArc;
+use super::curve::root::Aim;
 use super::curve::{BoundaryPoint, Place};
 use crate::lane::Lane;
 use crate::swing_twist::Parametrization;
@@ -77,8 +78,8 @@ impl Ellipse {
 
     /// The boundary point nearest to the unit limb direction `d`; `seed`, the ellipse angle
     /// of a point believed near it, starts the search.
-    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3, seed: Option<f64>) -> BoundaryPoint {
-        let hit = self.arc(param).nearest(d, seed);
+    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3, seed: Option<f64>, aim: Aim) -> BoundaryPoint {
+        let hit = self.arc(param).nearest(d, seed, aim);
         let place = if hit.corner { Place::Corner { piece: 0, t: hit.t } } else { Place::Curve { piece: 0, t: hit.t } };
         BoundaryPoint::measured(d, hit.point, place)
     }

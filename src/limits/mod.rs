@@ -7,6 +7,7 @@ pub mod param_polygon;
 pub mod spherical_polygon;
 pub mod twist;
 
+pub use curve::root::Aim;
 pub use curve::{BoundaryPoint, Place};
 pub use ellipse::Ellipse;
 pub use param_polygon::ParamPolygon;
@@ -55,17 +56,19 @@ impl SwingLimit {
     /// Signed margin and nearest boundary point for a limb direction `d` whose swing parameters
     /// under `param` are `swing`; `None` when the swing is unlimited.
     pub fn query(&self, param: Parametrization, swing: [f64; 2], d: DVec3) -> Option<SwingQuery> {
-        self.query_from(param, swing, d, None)
+        self.query_from(param, swing, d, None, Aim::Point)
     }
 
     /// [`Self::query`] with the search started at `seed`, a boundary point believed near the
-    /// answer (from an f32 device); the answer is the same, sooner.
+    /// answer (from an f32 device), and carried as far as `aim` asks: the answer is the same,
+    /// sooner.
     pub fn query_from(
         &self,
         param: Parametrization,
         swing: [f64; 2],
         d: DVec3,
         seed: Option<Place>,
+        aim: Aim,
     ) -> Option<SwingQuery> {
         let (nearest, inside) = match self {
             SwingLimit::Unlimited => return None,
@@ -74,14 +77,14 @@ impl SwingLimit {
                     Some(Place::Curve { t, .. } | Place::Corner { t, .. }) => Some(t),
                     _ => None,
                 };
-                (e.nearest_boundary(param, d, t), e.contains(swing))
+                (e.nearest_boundary(param, d, t, aim), e.contains(swing))
             }
             SwingLimit::Polygon(p) => {
                 let at = match seed {
                     Some(Place::Curve { piece, t } | Place::Corner { piece, t }) => Some((piece, t)),
                     _ => None,
                 };
-                (p.nearest_boundary(param, d, at), p.contains(swing))
+                (p.nearest_boundary(param, d, at, aim), p.contains(swing))
             }
             SwingLimit::SphericalPolygon(p) => {
                 let (nearest, inside) = p.nearest_boundary(d);

@@ -2,6 +2,7 @@
 
 use super::curve::area::{AREA_PIECES, area_integral};
 use super::curve::piece::{Piece, PieceCurve};
+use super::curve::root::Aim;
 use super::curve::sampled::SampledCurve;
 use super::curve::{BoundaryPoint, Place};
 use crate::swing_twist::Parametrization;
@@ -123,8 +124,14 @@ impl ParamPolygon {
 
     /// The boundary point nearest to the unit limb direction `d`; `seed` (edge, t) is a point
     /// believed near it, searched first.
-    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3, seed: Option<(usize, f64)>) -> BoundaryPoint {
-        let hit = self.sampled(param).nearest(d, seed);
+    pub fn nearest_boundary(
+        &self,
+        param: Parametrization,
+        d: DVec3,
+        seed: Option<(usize, f64)>,
+        aim: Aim,
+    ) -> BoundaryPoint {
+        let hit = self.sampled(param).nearest(d, seed, aim);
         let place = if hit.t == 0.0 || hit.t == 1.0 {
             Place::Corner { piece: hit.piece, t: hit.t }
         } else {

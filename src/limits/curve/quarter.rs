@@ -9,7 +9,7 @@
 
 use super::focal::quarter_has_single_root;
 use super::piece::{Piece, PieceCurve};
-use super::root::bracketed_root;
+use super::root::{Aim, bracketed_root};
 use super::sampled::SampledCurve;
 use super::swing_map::Frame;
 use crate::lane::{Lane, V3};
@@ -79,7 +79,7 @@ impl QuarterArc {
                 let a = i as f64 / (TABLE_AZIMUTHS - 1) as f64;
                 let z = -1.0 + 2.0 * j as f64 / (TABLE_HEIGHTS - 1) as f64;
                 let k = ((1.0 - z * z).max(0.0) / (a * a + (1.0 - a) * (1.0 - a))).sqrt();
-                arc.sampled.nearest(DVec3::new(a * k, -(1.0 - a) * k, z), None).t
+                arc.sampled.nearest(DVec3::new(a * k, -(1.0 - a) * k, z), None, Aim::Point).t
             })
             .collect();
         arc
@@ -144,14 +144,14 @@ impl QuarterArc {
 
     /// The boundary point nearest to the unit direction `d`; `seed` is the whole-ellipse
     /// parameter of a point believed near the answer (used as Newton's start).
-    pub fn nearest(&self, d: DVec3, seed: Option<f64>) -> EllipseHit {
+    pub fn nearest(&self, d: DVec3, seed: Option<f64>, aim: Aim) -> EllipseHit {
         let (flip_x, flip_y) = (d.x < 0.0, d.y > 0.0);
         let q = DVec3::new(d.x.abs(), -d.y.abs(), d.z);
         let seed = seed.map(|t| quarter_parameter(t, flip_x, flip_y));
-        let (t, point, certified, work) = match self.single_root.then(|| self.newton(q, seed)).flatten() {
+        let (t, point, certified, work) = match self.single_root.then(|| self.newton(q, seed, aim)).flatten() {
             Some((t, point, work)) => (t, point, true, work),
             None => {
-                let hit = self.sampled.nearest(q, seed.map(|t| (0, t)));
+                let hit = self.sampled.nearest(q, seed.map(|t| (0, t)), aim);
                 (hit.t, hit.point, hit.certified, hit.work)
             }
         };
@@ -169,7 +169,7 @@ impl QuarterArc {
 
     /// The nearest point on the quarter arc for a reflected query, under the certificate:
     /// `None` for the cases it rules out (left to the sampled search).
-    fn newton(&self, q: DVec3, seed: Option<f64>) -> Option<(f64, DVec3, usize)> {
+    fn newton(&self, q: DVec3, seed: Option<f64>, aim: Aim) -> Option<(f64, DVec3, usize)> {
         let [first, last] = &self.ends;
         // F's sign just inside each end; a zero end (q on a symmetry plane) takes the side F′
         // gives it.
@@ -188,7 +188,7 @@ impl QuarterArc {
             (true, true) => {
                 let curve = PieceCurve::Ellipse { radii: self.radii };
                 let start = seed.unwrap_or_else(|| self.start(q));
-                let root = bracketed_root(0.0, self.end, start, q, |t| curve.frame(self.param, t));
+                let root = bracketed_root(0.0, self.end, start, q, aim, |t| curve.frame(self.param, t));
                 Some((root.t, root.point, root.work))
             }
             // F positive all along: the chord shrinks up to the end.

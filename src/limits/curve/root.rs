@@ -4,6 +4,7 @@
 //! whatever the start; from a good start it takes two or three steps.
 
 use super::swing_map::Frame;
+use crate::lane::Lane;
 use glam::DVec3;
 
 /// Bisection alone needs 54 steps to take a bracket of π/2 below one ulp.
@@ -12,6 +13,40 @@ const MAX_STEPS: usize = 64;
 /// A Newton step this small, relative to how well the root is conditioned (|F′|/|b′|²), ends
 /// the iteration: the error after it is about |F″/2F′| times its square, below 1e-16.
 pub(crate) const NEWTON_DONE: f64 = 1e-8;
+
+/// The Newton step below which a search for a distance alone (a margin) stops, where the query
+/// lies farther than [`MARGIN_FAR`] from the point: the distance is stationary at the root, so
+/// the root's error after that step, about (F″/2F′)·step², changes it by about its square over
+/// the distance (below 1e-15), and the Taylor carry of the point adds below 1e-15.
+pub(crate) const MARGIN_DONE: f64 = 1e-5;
+
+/// The chord c = 1 − d·b (a distance of about 1.4e-3 rad) beyond which a margin's search may
+/// stop at [`MARGIN_DONE`]: nearer the boundary the distance is no longer stationary in the
+/// root's error (on the boundary it grows linearly with it), and Newton goes on to
+/// [`NEWTON_DONE`].
+pub(crate) const MARGIN_FAR: f64 = 1e-6;
+
+/// What a nearest-point search must get right.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Aim {
+    /// The distance alone (a margin): Newton stops at [`MARGIN_DONE`].
+    Distance,
+    /// The point too (a clamp's target, a gradient's direction): Newton stops at [`NEWTON_DONE`].
+    Point,
+}
+
+impl Aim {
+    /// The relative Newton step that ends the iteration at a point b with d·b = `along`, over
+    /// any [`Lane`].
+    #[inline(always)]
+    pub fn newton_done<L: Lane>(self, along: L) -> L {
+        let point = L::splat(NEWTON_DONE);
+        match self {
+            Aim::Point => point,
+            Aim::Distance => L::select((L::splat(1.0) - along).gt(L::splat(MARGIN_FAR)), L::splat(MARGIN_DONE), point),
+        }
+    }
+}
 
 /// A bracket this narrow ends it too (where F′ vanishes at the root, near a focal point).
 pub(crate) const BRACKET_DONE: f64 = 4e-16;
@@ -29,12 +64,21 @@ pub struct Root {
 }
 
 /// A root of F in (lo, hi), given F(lo) > 0 > F(hi) in effect (zero ends taken by their side),
-/// starting from `start`; `frame(t)` gives b, b′, b″ and F = d·b′, F′ = d·b″.
-pub fn bracketed_root(mut lo: f64, mut hi: f64, start: f64, d: DVec3, mut frame: impl FnMut(f64) -> Frame) -> Root {
+/// starting from `start`; `frame(t)` gives b, b′, b″ and F = d·b′, F′ = d·b″; `aim` says when
+/// Newton is done.
+pub fn bracketed_root(
+    mut lo: f64,
+    mut hi: f64,
+    start: f64,
+    d: DVec3,
+    aim: Aim,
+    mut frame: impl FnMut(f64) -> Frame,
+) -> Root {
     let mut t = if start > lo && start < hi { start } else { 0.5 * (lo + hi) };
     for work in 1..=MAX_STEPS {
         let f = frame(t);
         let (rate, slope) = (d.dot(f.b1), d.dot(f.b2));
+        let done = aim.newton_done(d.dot(f.b));
         if rate > 0.0 {
             lo = t;
         } else if rate < 0.0 {
@@ -44,7 +88,7 @@ pub fn bracketed_root(mut lo: f64, mut hi: f64, start: f64, d: DVec3, mut frame:
         }
         let step = -rate / slope;
         let newton = t + step;
-        if slope < 0.0 && step.abs() <= NEWTON_DONE * (-slope / f.b1.length_squared()).min(1.0) {
+        if slope < 0.0 && step.abs() <= done * (-slope / f.b1.length_squared()).min(1.0) {
             // Converged (a step below rounding may land on a bracket end: keep it inside).
             let t_end = newton.clamp(lo, hi);
             let s = t_end - t;
@@ -81,12 +125,20 @@ mod tests {
                 std::f64::consts::FRAC_PI_2,
                 start,
                 DVec3::X,
+                Aim::Point,
                 frames(|t| (t.cos() - 0.3, -t.sin())),
             );
             assert!((r.t - root).abs() < 1e-15, "start {start}: {} vs {root}", r.t);
         }
         // A triple root, where Newton is slow: the bracket still closes.
-        let r = bracketed_root(-1.0, 2.0, 1.9, DVec3::X, frames(|t| (-(t - 0.4).powi(3), -3.0 * (t - 0.4).powi(2))));
+        let r = bracketed_root(
+            -1.0,
+            2.0,
+            1.9,
+            DVec3::X,
+            Aim::Point,
+            frames(|t| (-(t - 0.4).powi(3), -3.0 * (t - 0.4).powi(2))),
+        );
         assert!((r.t - 0.4).abs() < 1e-5, "{}", r.t);
     }
 }

@@ -26,7 +26,7 @@
 
 use super::interval::Interval;
 use super::piece::Piece;
-use super::root::bracketed_root;
+use super::root::{Aim, bracketed_root};
 use super::swing_map::Frame;
 use crate::swing_twist::Parametrization;
 use glam::DVec3;
@@ -240,9 +240,9 @@ impl SampledCurve {
 
     /// The boundary point nearest to the unit direction `d`; `seed` (piece, t) is a point
     /// believed near the answer (from an f32 device, or an earlier query), searched first so
-    /// that the bounds rule out the rest at once.
-    pub fn nearest(&self, d: DVec3, seed: Option<(usize, f64)>) -> CurveHit {
-        let mut search = Search { curve: self, d, best: None, work: 0, unresolved: f64::INFINITY };
+    /// that the bounds rule out the rest at once; `aim` says when Newton is done.
+    pub fn nearest(&self, d: DVec3, seed: Option<(usize, f64)>, aim: Aim) -> CurveHit {
+        let mut search = Search { curve: self, d, aim, best: None, work: 0, unresolved: f64::INFINITY };
         // The seed's piece, or else the piece whose cap is nearest; there the interval of the
         // seed (or of the nearest sample) and its neighbours first.
         let (first, t) = match seed {
@@ -367,6 +367,7 @@ fn floor(a: End, b: End, [m2, m3]: [f64; 2]) -> f64 {
 struct Search<'a> {
     curve: &'a SampledCurve,
     d: DVec3,
+    aim: Aim,
     best: Option<CurveHit>,
     work: usize,
     /// The lowest floor of the intervals left unsearched past [`WORK_LIMIT`].
@@ -467,7 +468,7 @@ impl Search<'_> {
         let curve = self.curve.pieces[piece].piece.curve;
         let (param, d) = (self.curve.param, self.d);
         let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
-        let root = bracketed_root(a.t, b.t, start, d, |t| curve.frame(param, t));
+        let root = bracketed_root(a.t, b.t, start, d, self.aim, |t| curve.frame(param, t));
         self.work += root.work;
         self.offer(piece, root.t, root.point);
     }
