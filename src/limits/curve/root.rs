@@ -29,9 +29,11 @@ pub(crate) const MARGIN_FAR: f64 = 1e-6;
 /// What a nearest-point search must get right.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Aim {
-    /// The distance alone (a margin): Newton stops at [`MARGIN_DONE`].
+    /// The distance alone (a margin): Newton stops at a relative step of 1e-5 where the query
+    /// lies farther than about 1.4e-3 rad from the point, else as for `Point`.
     Distance,
-    /// The point too (a clamp's target, a gradient's direction): Newton stops at [`NEWTON_DONE`].
+    /// The point too (a clamp's target, a gradient's direction): Newton stops at a relative
+    /// step of 1e-8.
     Point,
 }
 
