@@ -1,16 +1,18 @@
 //! The test oracle for nearest points on parameter-plane boundaries: the exhaustive search
 //! the library used before its certified one. Both swing maps are 1-Lipschitz from the
 //! parameter plane to the sphere, so over a sample interval the chord |d − b(t)| is at least
-//! (c_a + c_b − speed·h)/2; the curve is sampled every 3° of parameter length and every
-//! interval that bound cannot rule out is refined by golden-section search. Slow (hundreds of
-//! map evaluations a query) and independent of the library's search.
+//! (c_a + c_b − speed·h)/2; the curve is sampled every 6° of parameter length, every interval
+//! that bound cannot rule out is halved, and every half it still cannot rule out is refined by
+//! golden-section search (so golden section only ever runs on 3° of the curve, as when the
+//! oracle sampled every 3°, from half the samples). Slow (a hundred or more map evaluations a
+//! query) and independent of the library's search.
 
 use glam::{DVec2, DVec3};
 use swingtwist::Joint;
 use swingtwist::limits::SwingLimit;
 use swingtwist::swing_twist::{Parametrization, great_circle_angle};
 
-const SAMPLE_SPACING: f64 = 3.0 * std::f64::consts::PI / 180.0;
+const SAMPLE_SPACING: f64 = 6.0 * std::f64::consts::PI / 180.0;
 /// Golden-section steps per kept interval: 0.618^40 ≈ 4e-9 of it, where the chord, second order
 /// in the parameter at its minimum, is within 1e-18 of its least value.
 const GOLDEN_STEPS: usize = 40;
@@ -42,11 +44,22 @@ impl<F: Fn(f64) -> DVec2> Curve<F> {
                 best = s.1;
             }
         }
-        let mut kept: Vec<(f64, f64, f64)> = samples
-            .windows(2)
-            .map(|w| (0.5 * (w[0].1.chord + w[1].1.chord - reach), w[0].0, w[1].0))
-            .filter(|k| k.0 <= best.chord)
-            .collect();
+        // The intervals the bound keeps, halved, and the halves it still keeps.
+        let mut kept: Vec<(f64, f64, f64)> = Vec::new();
+        for w in samples.windows(2) {
+            if 0.5 * (w[0].1.chord + w[1].1.chord - reach) > best.chord {
+                continue;
+            }
+            let t = 0.5 * (w[0].0 + w[1].0);
+            let middle = self.eval(j, d, t);
+            if middle.chord < best.chord {
+                best = middle;
+            }
+            for (a, b) in [(w[0], (t, middle)), ((t, middle), w[1])] {
+                kept.push((0.5 * (a.1.chord + b.1.chord - 0.5 * reach), a.0, b.0));
+            }
+        }
+        kept.retain(|k| k.0 <= best.chord);
         kept.sort_by(|a, b| a.0.total_cmp(&b.0));
         for (bound, lo, hi) in kept {
             if bound <= best.chord {
