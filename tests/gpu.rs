@@ -39,7 +39,7 @@ fn gpu() -> &'static Gpu {
 
 /// Held by every test for its whole run: the tests share one adapter and, in CI, two cores that
 /// lavapipe and the reference's threads both fill, so that running them side by side is slower
-/// than one after another (312 s against 231 s measured).
+/// than one after another (312 s side by side; run one by one, their times added up to 231 s).
 fn one_at_a_time() -> MutexGuard<'static, ()> {
     static LOCK: Mutex<()> = Mutex::new(());
     LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
