@@ -12,6 +12,9 @@ pub use crate::limits::BOUNDARY_TOLERANCE;
 /// of the parametrization are flagged `singular`.
 pub const SINGULAR_BAND: f64 = 1e-6;
 
+/// tan²([`SINGULAR_BAND`]), for the flag's test without atan2 (a test checks it).
+const SINGULAR_TAN_SQUARED: f64 = 1.000_000_000_000_666_6e-12;
+
 /// A joint: a swing parametrization and limits on swing and twist.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
@@ -149,7 +152,7 @@ impl Joint {
         let swing_margin = swing.map_or(f64::INFINITY, |s| s.margin);
         let twist_margin = self.twist.range_at(direction).map_or(f64::INFINITY, |r| r.margin(parts.twist));
         let status = status_of(swing.is_none_or(|s| s.allowed), twist_margin >= -BOUNDARY_TOLERANCE);
-        let singular = param.singularity_distance(direction) < SINGULAR_BAND;
+        let singular = param.within_singular(direction, SINGULAR_TAN_SQUARED);
         let classification = Classification { status, singular, swing_margin, twist_margin };
         Some(Evaluation { q, parts, direction, swing, classification })
     }
@@ -179,7 +182,7 @@ impl Joint {
             return Classification::INVALID;
         }
         let d = limb_direction(normalize_quat(q).expect("a usable quaternion"));
-        let singular = self.parametrization.singularity_distance(d) < SINGULAR_BAND;
+        let singular = self.parametrization.within_singular(d, SINGULAR_TAN_SQUARED);
         Classification { status, singular, swing_margin: f64::NAN, twist_margin: f64::NAN }
     }
 
@@ -196,5 +199,35 @@ impl Joint {
     /// Area of the allowed region of limb directions, steradians.
     pub fn swing_area(&self) -> f64 {
         self.swing.area(self.parametrization)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The flag's test against the angle it stands for, just inside and outside the band
+    /// around every singular direction and at random directions.
+    #[test]
+    fn singular_flag_is_the_band_of_the_angle() {
+        assert_eq!(SINGULAR_TAN_SQUARED, SINGULAR_BAND.tan().powi(2));
+        for param in [Parametrization::AxisAngle, Parametrization::EulerXy] {
+            let mut directions = Vec::new();
+            for &s in param.singular_directions() {
+                let across = s.any_orthonormal_vector();
+                for factor in [0.0, 0.5, 1.0 - 1e-6, 1.0 + 1e-6, 2.0, 1e3] {
+                    let angle = SINGULAR_BAND * factor;
+                    directions.push(s * angle.cos() + across * angle.sin());
+                }
+            }
+            directions.extend((0..1000).map(|i| {
+                let q = crate::sampling::Sampler::Random.sample(7, i);
+                limb_direction(q)
+            }));
+            for d in directions {
+                let by_angle = param.singularity_distance(d) < SINGULAR_BAND;
+                assert_eq!(param.within_singular(d, SINGULAR_TAN_SQUARED), by_angle, "{param:?} d = {d}");
+            }
+        }
     }
 }

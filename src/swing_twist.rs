@@ -211,6 +211,16 @@ impl Parametrization {
         }
     }
 
+    /// Whether the unit limb direction `d` lies within the angle β of a singular direction,
+    /// given tan²β (β in (0, π/2)): [`Self::singularity_distance`] `< β` without its atan2 and
+    /// square root (the angle atan2(s, c) is below β where c > 0 and s² < c²·tan²β).
+    pub fn within_singular(self, d: DVec3, tan_squared: f64) -> bool {
+        match self {
+            Parametrization::AxisAngle => d.z < 0.0 && d.x * d.x + d.y * d.y < tan_squared * (d.z * d.z),
+            Parametrization::EulerXy => d.y * d.y + d.z * d.z < tan_squared * (d.x * d.x),
+        }
+    }
+
     /// The singular limb directions.
     pub fn singular_directions(self) -> &'static [DVec3] {
         match self {

@@ -133,9 +133,17 @@ impl Lane for F64x4 {
     }
     #[inline(always)]
     fn gather(table: &[f64], index: F64x4) -> F64x4 {
-        let mut i = [0.0; 4];
-        index.store(&mut i);
-        F64x4::load(&i.map(|k| table[k as usize]))
+        let len = i32::try_from(table.len()).expect("a table of fewer than 2^31 entries");
+        // Truncated to i32 (out of range: i32::MIN, which the test below refuses).
+        // SAFETY: AVX2 as above.
+        let i = unsafe { _mm256_cvttpd_epi32(index.0) };
+        // SAFETY: as above (SSE2 within AVX2).
+        let inside =
+            unsafe { _mm_and_si128(_mm_cmpgt_epi32(i, _mm_set1_epi32(-1)), _mm_cmplt_epi32(i, _mm_set1_epi32(len))) };
+        // SAFETY: as above.
+        assert_eq!(unsafe { _mm_movemask_ps(_mm_castsi128_ps(inside)) }, 0xf, "a table index out of bounds");
+        // SAFETY: every index in bounds; AVX2 as above.
+        F64x4(unsafe { _mm256_i32gather_pd::<8>(table.as_ptr(), i) })
     }
     #[inline(always)]
     fn round_to_f32(self) -> F64x4 {

@@ -149,11 +149,13 @@ impl Lane for F64x8 {
     }
     #[inline(always)]
     fn gather(table: &[f64], index: F64x8) -> F64x8 {
-        let mut i = [0.0; 8];
-        index.store(&mut i);
-        assert!(i.iter().all(|&k| (k as usize) < table.len()));
+        // SAFETY: AVX-512 as above.
+        let (i, len) = unsafe { (_mm512_cvttpd_epi64(index.0), _mm512_set1_epi64(table.len() as i64)) };
+        // Below the length as unsigned numbers: in bounds (a negative index is a huge one).
+        // SAFETY: as above.
+        assert_eq!(unsafe { _mm512_cmplt_epu64_mask(i, len) }, 0xff, "a table index out of bounds");
         // SAFETY: every index in bounds; AVX-512 as above.
-        F64x8(unsafe { _mm512_i64gather_pd::<8>(_mm512_cvttpd_epi64(index.0), table.as_ptr()) })
+        F64x8(unsafe { _mm512_i64gather_pd::<8>(i, table.as_ptr()) })
     }
     #[inline(always)]
     fn round_to_f32(self) -> F64x8 {
