@@ -146,7 +146,9 @@ pub fn sin_cos<L: Lane>(x: L) -> (L, L) {
 #[inline(always)]
 pub fn wrap_angle<L: Lane>(a: L) -> L {
     let tau = L::splat(std::f64::consts::TAU);
-    let r = a - tau * (a / tau).round_integer();
+    // The turns by a product, not a division (which costs a vector unit 16 cycles): where it
+    // rounds the other way, at an odd multiple of π, the range's fix-ups below agree.
+    let r = a - tau * (a * L::splat(1.0 / std::f64::consts::TAU)).round_integer();
     let r = L::select(r.le(L::splat(-PI_HI)), r + tau, r);
     L::select(r.gt(L::splat(PI_HI)), r - tau, r)
 }

@@ -92,8 +92,9 @@ impl Parametrization {
                 let cos_half_swing = (z * z + w * w).sqrt();
                 let sin_half_swing = (x * x + y * y).sqrt();
                 let theta = two * math::atan2(sin_half_swing, cos_half_swing);
+                // |c + i·s| = |b·a| = |b|·|a|: no third square root.
                 let (c, s) = (x * w - y * z, y * w + x * z);
-                let norm = (c * c + s * s).sqrt();
+                let norm = sin_half_swing * cos_half_swing;
                 let none = norm.eq(L::splat(0.0));
                 let k = L::select(none, L::splat(0.0), theta / L::select(none, L::splat(1.0), norm));
                 ([k * c, k * s], math::wrap_angle(two * math::atan2(z, w)))
@@ -248,12 +249,14 @@ pub fn normalize_quat(q: [f64; 4]) -> Option<DQuat> {
 /// [`Lane`].
 #[inline(always)]
 pub fn normalize_lanes<L: Lane>(q: [L; 4], scale: L) -> [L; 4] {
-    // A subnormal scale is first brought up, exactly, so that its reciprocal is finite.
-    let tiny = scale.lt(L::splat(f64::MIN_POSITIVE));
-    let up = L::select(tiny, L::splat(2f64.powi(600)), L::splat(1.0));
-    let (q, scale) = ([q[0] * up, q[1] * up, q[2] * up, q[3] * up], scale * up);
-    let down = L::splat(1.0) / scale;
-    let v = [q[0] * down, q[1] * down, q[2] * down, q[3] * down];
+    // Scaled by a power of two (exactly) into [2^−474, 2^424], where the sum of squares
+    // neither overflows nor underflows: one division in all, not one for 1/scale as well.
+    let factor = L::select(
+        scale.lt(L::splat(2f64.powi(-400))),
+        L::splat(2f64.powi(600)),
+        L::select(scale.gt(L::splat(2f64.powi(400))), L::splat(2f64.powi(-600)), L::splat(1.0)),
+    );
+    let v = [q[0] * factor, q[1] * factor, q[2] * factor, q[3] * factor];
     let inverse = L::splat(1.0) / (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]).sqrt();
     [v[0] * inverse, v[1] * inverse, v[2] * inverse, v[3] * inverse]
 }
