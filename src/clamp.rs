@@ -6,7 +6,7 @@
 //! force there. That target lies on the boundary up to rounding; where rounding leaves it
 //! outside (in f64, rarely, near an euler-xy singularity; in f32, about half the time), it is
 //! moved inward, the limb along the geodesic it arrived by and the twist off its bound, by the
-//! least step of a doubling sequence (from 1e-15 rad in f64, 2^-27 rad ≈ 7.5e-9 in f32) whose
+//! least step of a doubling sequence (from 1e-15 rad in f64, 2^-25 rad ≈ 3e-8 in f32) whose
 //! result classifies valid.
 
 use crate::joint::{Classification, Evaluation, Joint, Status};
@@ -16,8 +16,11 @@ use glam::{DQuat, DVec3};
 
 /// First inward step of an f64 output, radians.
 const F64_STEP: f64 = 1e-15;
-/// First inward step of an f32 output: 2^-27 rad, below f32's resolution of a unit vector.
-const F32_STEP: f64 = 7.450_580_596_923_828e-9;
+/// First inward step of an f32 output: 2^-25 rad, half f32's resolution of a unit vector
+/// (smaller steps are mostly undone by the rounding that follows them: starting at 2^-27
+/// moved a Haar-random shoulder clamp 3.5% less on average and cost the lanes a fifth to a
+/// quarter of their speed).
+pub(crate) const F32_STEP: f64 = 2.980_232_238_769_531_25e-8;
 /// No inward step is larger (a result needing more is not expected: the loop returns the
 /// last candidate).
 const LARGEST_STEP: f64 = 1e-2;

@@ -209,7 +209,7 @@ impl<S: SwingLanes> ModelLanes<S> {
                 // the tangent into the region, the twist off its bound (the tangent only when
                 // some lane needs it).
                 let mut tangent = None;
-                let mut step = F32_FIRST_STEP;
+                let mut step = crate::clamp::F32_STEP;
                 for _ in 0..F32_STEPS {
                     if !L::any(!accepted & !handed_back) {
                         break;
@@ -263,9 +263,8 @@ impl<S: SwingLanes> ModelLanes<S> {
     }
 }
 
-/// The first of the f32 clamp's inward steps (2^-27 rad, the reference's), and how many
-/// doublings the lanes try before handing a lane back.
-const F32_FIRST_STEP: f64 = 7.450_580_596_923_828e-9;
+/// How many doublings of the reference's first float32 inward step
+/// ([`crate::clamp::F32_STEP`]) the lanes try before handing a lane back.
 const F32_STEPS: usize = 14;
 
 /// `q` rounded to f32 values, turned into the hemisphere of `input` (rounding may tip an
