@@ -20,7 +20,7 @@ const F64_STEP: f64 = 1e-15;
 /// (smaller steps are mostly undone by the rounding that follows them: starting at 2^-27
 /// moved a Haar-random shoulder clamp 3.5% less on average and cost the lanes a fifth to a
 /// quarter of their speed).
-pub(crate) const F32_STEP: f64 = 2.980_232_238_769_531_25e-8;
+pub(crate) const F32_STEP: f64 = 2.980_232_238_769_531_2e-8;
 /// No inward step is larger (a result needing more is not expected: the loop returns the
 /// last candidate).
 const LARGEST_STEP: f64 = 1e-2;
