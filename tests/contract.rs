@@ -74,6 +74,12 @@ fn joints() -> Vec<(String, Joint)> {
     ] {
         out.push(ellipse("euler-xy", radii, [-20.0, 100.0]));
     }
+    // A parameter polygon with a reflex notch, for the lanes' sampled search at a concave
+    // vertex.
+    out.push((
+        "notched polygon".into(),
+        joint("name = \"notch\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[60, -40], [60, 40], [10, 5], [-50, 45], [-50, -45]]\n[twist]\nmin_deg = -50\nmax_deg = 55"),
+    ));
     // A star of sharp convex tips and reflex notches (the bench's 32-vertex polygon).
     let star: Vec<String> = (0..32)
         .map(|i| {

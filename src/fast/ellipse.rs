@@ -8,7 +8,7 @@ use super::kernel::{SwingHit, SwingLanes, Want};
 use crate::Joint;
 use crate::lane::{Lane, V3};
 use crate::limits::curve::quarter::QuarterArc;
-use crate::limits::curve::root::{Aim, BRACKET_DONE};
+use crate::limits::curve::root::{Aim, LaneCurve, bracketed_root_lanes};
 use crate::limits::curve::swing_map::{V2, frame_lanes};
 use crate::limits::{Ellipse, SwingLimit};
 use crate::math;
@@ -36,16 +36,20 @@ impl<'a> EllipseSwing<'a> {
         }
         Some(EllipseSwing { param: joint.parametrization, tolerant: e.tolerant_inverse_radii(), radii: e.radii(), arc })
     }
+}
 
+impl<L: Lane> LaneCurve<L> for EllipseSwing<'_> {
     /// The ellipse's frame at quarter parameters t.
     #[inline(always)]
-    fn frame<L: Lane>(&self, t: L) -> [V3<L>; 3] {
+    fn frame(&self, t: L) -> [V3<L>; 3] {
         let (s, c) = math::sin_cos(t);
         let (r1, r2) = (L::splat(self.radii[0]), L::splat(self.radii[1]));
         let p = V2 { x: r1 * c, y: r2 * s };
         frame_lanes(self.param, p, V2 { x: -(r1 * s), y: r2 * c }, V2 { x: -p.x, y: -p.y })
     }
+}
 
+impl EllipseSwing<'_> {
     /// The nearest boundary point to each unit direction `d` of the `active` lanes (the
     /// reference's `QuarterArc::nearest` under its certificate), and the lanes it could not
     /// vouch for.
@@ -62,42 +66,13 @@ impl<'a> EllipseSwing<'a> {
         let inside_end = L::select(f1.eq(zero), -q.dot(last[2]), f1);
         let (falls, risen) = (inside_start.gt(zero), inside_end.lt(zero));
         let degenerate = inside_start.eq(zero) | inside_end.eq(zero) | (!falls & !risen);
-        let mut failed = active & degenerate;
+        let failed = active & degenerate;
         // F positive all along: the end; negative all along: the start.
-        let mut point = V3::select(falls, last[0], first[0]);
-        let mut searching = active & !degenerate & falls & risen;
-        let (mut lo, mut hi) = (zero, L::splat(self.arc.end()));
-        let start = self.arc.start_lanes(q);
-        let mut t = L::select(start.gt(lo) & start.lt(hi), start, L::splat(0.5) * (lo + hi));
-        for _ in 0..NEWTON_STEPS {
-            if !L::any(searching) {
-                break;
-            }
-            let [b, b1, b2] = self.frame(t);
-            let (rate, slope) = (q.dot(b1), q.dot(b2));
-            lo = L::select(searching & rate.gt(zero), t, lo);
-            hi = L::select(searching & rate.lt(zero), t, hi);
-            let exact = rate.eq(zero);
-            let step = -rate / slope;
-            let newton = t + step;
-            // |step| ≤ done·min(−F′/|b′|², 1), the reference's test, without a division.
-            let speed2 = b1.dot(b1);
-            let room = (slope * slope).min(-slope * speed2);
-            let done = aim.newton_done(q.dot(b));
-            let converged = !exact & slope.lt(zero) & (rate.abs() * speed2).le(done * room);
-            let s = newton.max(lo).min(hi) - t;
-            // The point, carried to the root by its Taylor expansion (normalized below).
-            let carried = b + b1.scale(s) + b2.scale(L::splat(0.5) * s * s);
-            point = V3::select(searching & exact, b, V3::select(searching & converged, carried, point));
-            searching = searching & !exact & !converged;
-            let inside = slope.lt(zero) & newton.gt(lo) & newton.lt(hi);
-            t = L::select(searching, L::select(inside, newton, L::splat(0.5) * (lo + hi)), t);
-            // A bracket closed below rounding: the reference evaluates once more there.
-            let closed = searching & (hi - lo).le(L::splat(BRACKET_DONE) * (L::splat(1.0) + t.abs()));
-            failed = failed | closed;
-            searching = searching & !closed;
-        }
-        failed = failed | searching;
+        let point = V3::select(falls, last[0], first[0]);
+        let searching = active & !degenerate & falls & risen;
+        let bracket = [zero, L::splat(self.arc.end())];
+        let root = bracketed_root_lanes(self, q, bracket, self.arc.start_lanes(q), searching, aim, point, NEWTON_STEPS);
+        let (point, failed) = (root.point, failed | root.failed);
         let point = point.scale(L::splat(1.0) / point.length());
         let point = V3::new(L::select(flip_x, -point.x, point.x), L::select(flip_y, -point.y, point.y), point.z);
         (point, failed)
@@ -115,12 +90,12 @@ impl SwingLanes for EllipseSwing<'_> {
         };
         let zero = L::splat(0.0);
         if !L::any(active) {
-            return SwingHit { inside, point: d, distance: zero, feature: zero, failed: active };
+            return SwingHit { inside, point: d, distance: zero, feature: zero, parameter: zero, failed: active };
         }
         let aim = if want == Want::Margin { Aim::Distance } else { Aim::Point };
         let (point, failed) = self.nearest(d, active, aim);
         let distance = math::atan2(d.cross(point).length(), d.dot(point));
-        SwingHit { inside, point, distance, feature: zero, failed }
+        SwingHit { inside, point, distance, feature: zero, parameter: zero, failed }
     }
 
     /// At boundary points `b` with swing parameters `swing`, the unit tangent towards the

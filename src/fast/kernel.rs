@@ -1,6 +1,6 @@
 //! A group of orientations (the lanes' width) against a joint whose swing limit has a
-//! lane-wise search ([`SwingLanes`]: an ellipse under its single-root certificate, a spherical
-//! polygon) and a constant or no twist range: the reference's evaluation, clamp target,
+//! lane-wise search ([`SwingLanes`]: an ellipse under its single-root certificate, a
+//! parameter-plane polygon, a spherical polygon) and a constant or no twist range: the reference's evaluation, clamp target,
 //! inward steps and validity test in lanes, with the reference's own arithmetic
 //! (`crate::lane`).
 //!
@@ -50,6 +50,8 @@ pub struct SwingHit<L: Lane> {
     pub distance: L,
     /// The limit's own note of where on the boundary it lies.
     pub feature: L,
+    /// The curve parameter of the point on that feature, where the limit has one.
+    pub parameter: L,
     /// Lanes the search cannot vouch for.
     pub failed: L::Mask,
 }

@@ -1,5 +1,6 @@
 //! The fast CPU path in f64, for the models whose every step has a lane-wise form (see
-//! `kernel`: certified ellipses and spherical polygons, with a constant twist range): 16
+//! `kernel`: certified ellipses, parameter-plane and spherical polygons, with a constant twist
+//! range): 16
 //! orientations at a time (two AVX-512 registers; 8 with AVX2) with the reference's own
 //! arithmetic, so that the results are the reference's (statuses and validity to the bit,
 //! margins and clamps to rounding), and the lanes the kernel cannot vouch for are done by the
@@ -9,6 +10,7 @@
 
 mod ellipse;
 mod kernel;
+mod param_polygon;
 mod spherical_polygon;
 
 use crate::finish::{self, Clamped, Precision};
@@ -16,6 +18,7 @@ use crate::lane::{Lane, MAX_WIDTH, Pair};
 use crate::{Classification, Joint, Status};
 use ellipse::EllipseSwing;
 use kernel::{ModelLanes, SwingLanes};
+use param_polygon::ParamPolygonSwing;
 use rayon::prelude::*;
 use spherical_polygon::PolygonSwing;
 
@@ -31,6 +34,7 @@ pub struct FastLanes<'a> {
 /// The lanes of each model.
 enum Model<'a> {
     Ellipse(ModelLanes<EllipseSwing<'a>>),
+    ParamPolygon(ModelLanes<ParamPolygonSwing<'a>>),
     SphericalPolygon(ModelLanes<PolygonSwing<'a>>),
 }
 
@@ -258,6 +262,8 @@ impl<'a> FastLanes<'a> {
     pub fn new(joint: &'a Joint) -> Option<FastLanes<'a>> {
         let model = if let Some(swing) = EllipseSwing::new(joint) {
             Model::Ellipse(ModelLanes::new(joint, swing)?)
+        } else if let Some(swing) = ParamPolygonSwing::new(joint) {
+            Model::ParamPolygon(ModelLanes::new(joint, swing)?)
         } else {
             Model::SphericalPolygon(ModelLanes::new(joint, PolygonSwing::new(joint)?)?)
         };
@@ -268,6 +274,7 @@ impl<'a> FastLanes<'a> {
         let mut out = vec![K::EMPTY; qs.len()];
         out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| match &self.model {
             Model::Ellipse(lanes) => block_at(self.joint, lanes, precision, qs, out, level),
+            Model::ParamPolygon(lanes) => block_at(self.joint, lanes, precision, qs, out, level),
             Model::SphericalPolygon(lanes) => block_at(self.joint, lanes, precision, qs, out, level),
         });
         out

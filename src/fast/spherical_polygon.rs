@@ -60,7 +60,14 @@ impl SwingLanes for PolygonSwing<'_> {
         // The side needs the nearest feature, so every want is met by the whole search.
         let hit = self.polygon.nearest_lanes(d);
         let inside = hit.inside | hit.distance.le(L::splat(BOUNDARY_TOLERANCE));
-        SwingHit { inside, point: hit.point, distance: hit.distance, feature: hit.feature, failed: ok & !ok }
+        SwingHit {
+            inside,
+            point: hit.point,
+            distance: hit.distance,
+            feature: hit.feature,
+            parameter: L::splat(0.0),
+            failed: ok & !ok,
+        }
     }
 
     #[inline(always)]

@@ -311,6 +311,44 @@ impl<L: Lane> V3<L> {
     pub fn select(m: L::Mask, a: V3<L>, b: V3<L>) -> V3<L> {
         V3::new(L::select(m, a.x, b.x), L::select(m, a.y, b.y), L::select(m, a.z, b.z))
     }
+    /// Component by component.
+    #[inline(always)]
+    pub fn times(self, o: V3<L>) -> V3<L> {
+        V3::new(self.x * o.x, self.y * o.y, self.z * o.z)
+    }
+    /// Component by component.
+    #[inline(always)]
+    pub fn min(self, o: V3<L>) -> V3<L> {
+        V3::new(self.x.min(o.x), self.y.min(o.y), self.z.min(o.z))
+    }
+    /// Component by component.
+    #[inline(always)]
+    pub fn max(self, o: V3<L>) -> V3<L> {
+        V3::new(self.x.max(o.x), self.y.max(o.y), self.z.max(o.z))
+    }
+    #[inline(always)]
+    pub fn abs(self) -> V3<L> {
+        V3::new(self.x.abs(), self.y.abs(), self.z.abs())
+    }
+    /// x + y + z.
+    #[inline(always)]
+    pub fn element_sum(self) -> L {
+        self.x + self.y + self.z
+    }
+}
+
+impl From<glam::DVec3> for V3<f64> {
+    #[inline(always)]
+    fn from(v: glam::DVec3) -> V3<f64> {
+        V3::new(v.x, v.y, v.z)
+    }
+}
+
+impl From<V3<f64>> for glam::DVec3 {
+    #[inline(always)]
+    fn from(v: V3<f64>) -> glam::DVec3 {
+        glam::DVec3::new(v.x, v.y, v.z)
+    }
 }
 
 impl<L: Lane> Add for V3<L> {

@@ -24,6 +24,30 @@ use std::f64::consts::PI;
 /// computed in f64, which land on the boundary up to rounding, are valid.
 pub const BOUNDARY_TOLERANCE: f64 = 1e-12;
 
+/// How far inside a parameter-plane boundary [`SwingLimit::inside_near`] goes, radians of the
+/// swing parameters.
+pub(crate) const INSIDE_STEP: f64 = 1e-6;
+
+/// A step of [`INSIDE_STEP`] from swing parameters `at` along the unit vector `u`, shortened,
+/// where it heads for the singular set (β = ±π/2, |s| = π), to half the way there; for each
+/// lane.
+#[inline(always)]
+pub(crate) fn step_inside<L: crate::lane::Lane>(param: Parametrization, at: [L; 2], u: [L; 2]) -> [L; 2] {
+    let (zero, half, step) = (L::splat(0.0), L::splat(0.5), L::splat(INSIDE_STEP));
+    let room = match param {
+        Parametrization::EulerXy => {
+            let room = half * (L::splat(std::f64::consts::FRAC_PI_2) - at[1].abs()) / u[1].abs();
+            L::select((u[1] * at[1]).gt(zero), room, step)
+        }
+        Parametrization::AxisAngle => {
+            let room = half * (L::splat(PI) - (at[0] * at[0] + at[1] * at[1]).sqrt());
+            L::select((u[0] * at[0] + u[1] * at[1]).gt(zero), room, step)
+        }
+    };
+    let length = step.min(room);
+    [at[0] + u[0] * length, at[1] + u[1] * length]
+}
+
 /// The swing part of a joint's limits: the allowed region of limb directions.
 // One per joint: the ellipse carries its quarter arc's tables inline, and boxing it would
 // only add an indirection to every query.
@@ -142,23 +166,8 @@ impl SwingLimit {
     /// ends, along the ellipse's axis α = 0. `None` for spherical polygons.
     pub fn inside_near(&self, param: Parametrization, place: Place) -> Option<[f64; 2]> {
         use glam::DVec2;
-        const STEP: f64 = 1e-6;
-        // A step from `at` along `u` (a unit vector), shortened, when it heads for the
-        // singular set (β = ±π/2, |s| = π), to half the way there.
-        let step = |at: DVec2, u: DVec2| {
-            let room = match param {
-                Parametrization::EulerXy if u.y * at.y > 0.0 => {
-                    0.5 * (std::f64::consts::FRAC_PI_2 - at.y.abs()) / u.y.abs()
-                }
-                Parametrization::AxisAngle if u.dot(at) > 0.0 => 0.5 * (PI - at.length()),
-                _ => STEP,
-            };
-            at + u * STEP.min(room)
-        };
-        // Of ±u, the side the shape contains.
-        let inward = |at: DVec2, u: DVec2, contains: &dyn Fn([f64; 2]) -> bool| {
-            if contains(step(at, u).to_array()) { step(at, u) } else { step(at, -u) }
-        };
+        const STEP: f64 = INSIDE_STEP;
+        let step = |at: DVec2, u: DVec2| DVec2::from_array(step_inside(param, at.to_array(), u.to_array()));
         match (self, place) {
             (SwingLimit::Ellipse(_), Place::Corner { t, .. }) => {
                 Some([0.0, (std::f64::consts::FRAC_PI_2 - STEP).copysign(t.sin())])
@@ -170,20 +179,8 @@ impl SwingLimit {
                 Some(step(at, normal).to_array())
             }
             (SwingLimit::Polygon(p), Place::Curve { piece, t } | Place::Corner { piece, t }) => {
-                let v: Vec<DVec2> = p.vertices().map(DVec2::from_array).collect();
-                let n = v.len();
-                let (a, b) = (v[piece % n], v[(piece + 1) % n]);
-                let at = a.lerp(b, t);
-                // Within a step of a vertex, the normal might cross the next edge: take the
-                // vertex's bisector from there.
-                let k = if at.distance(a) <= at.distance(b) { piece % n } else { (piece + 1) % n };
-                let direction = if v[k].distance(at) < 2.0 * STEP {
-                    let (prev, next) = (v[(k + n - 1) % n], v[(k + 1) % n]);
-                    ((prev - v[k]).normalize() + (next - v[k]).normalize()).try_normalize()?
-                } else {
-                    (b - a).perp().try_normalize()?
-                };
-                Some(inward(at, direction, &|s| p.contains(s)).to_array())
+                let (inside, untold) = p.inside_near_lanes(param, piece as f64, t);
+                (!untold).then_some(inside)
             }
             _ => None,
         }

@@ -5,6 +5,8 @@ use super::curve::piece::{Piece, PieceCurve};
 use super::curve::root::Aim;
 use super::curve::sampled::SampledCurve;
 use super::curve::{BoundaryPoint, Place};
+use super::{BOUNDARY_TOLERANCE, INSIDE_STEP};
+use crate::lane::Lane;
 use crate::swing_twist::Parametrization;
 use crate::{Error, Result};
 use glam::{DVec2, DVec3};
@@ -15,6 +17,12 @@ use std::sync::OnceLock;
 #[derive(Clone)]
 pub struct ParamPolygon {
     vertices: Vec<DVec2>,
+    /// For each edge, 2·[`BOUNDARY_TOLERANCE`]·|b − a|: where |(b − a) × (p − a)| exceeds it,
+    /// p lies farther than twice the tolerance from the edge's line (rounding is below 1e-14
+    /// of that), so [`Self::contains_lanes`] need not measure its distance to the edge.
+    far_from_line: Vec<f64>,
+    /// Tables by vertex (edge i runs from vertex i to `next[i]`), for [`Self::inside_near_lanes`].
+    corners: Corners,
     /// The edges sampled and bounded for each parametrization, on first use.
     curves: [OnceLock<SampledCurve>; 2],
 }
@@ -83,7 +91,10 @@ impl ParamPolygon {
                 }
             }
         }
-        Ok(ParamPolygon { vertices, curves: Default::default() })
+        let far_from_line =
+            (0..n).map(|i| 2.0 * BOUNDARY_TOLERANCE * (vertices[(i + 1) % n] - vertices[i]).length()).collect();
+        let corners = Corners::new(&vertices);
+        Ok(ParamPolygon { vertices, far_from_line, corners, curves: Default::default() })
     }
 
     /// The vertices, radians.
@@ -97,19 +108,72 @@ impl ParamPolygon {
     }
 
     /// Whether swing parameters lie inside the polygon (even-odd rule), on it, or within
-    /// [`BOUNDARY_TOLERANCE`](super::BOUNDARY_TOLERANCE) of an edge.
+    /// [`BOUNDARY_TOLERANCE`] of an edge.
     pub fn contains(&self, swing: [f64; 2]) -> bool {
-        let p = DVec2::from_array(swing);
-        let mut inside = false;
-        for (a, b) in self.edges() {
-            if (a.y > p.y) != (b.y > p.y) {
-                let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
-                if p.x < x {
-                    inside = !inside;
-                }
+        self.contains_lanes(swing)
+    }
+
+    /// [`Self::contains`] for each lane's swing parameters.
+    #[inline(always)]
+    pub fn contains_lanes<L: Lane>(&self, [x, y]: [L; 2]) -> L::Mask {
+        // No closures: in the fast path's kernels they would not inherit its target features.
+        let mut inside = x.lt(x);
+        let mut near = inside;
+        let n = self.vertices.len();
+        for (i, &far) in self.far_from_line.iter().enumerate() {
+            let (a, b) = (self.vertices[i], self.vertices[(i + 1) % n]);
+            let (ax, ay, bx, by) = (L::splat(a.x), L::splat(a.y), L::splat(b.x), L::splat(b.y));
+            let (above_a, above_b) = (y.lt(ay), y.lt(by));
+            let crosses = (above_a & !above_b) | (!above_a & above_b);
+            if L::any(crosses) {
+                let at = ax + (y - ay) / (by - ay) * (bx - ax);
+                let flip = crosses & x.lt(at);
+                inside = (inside & !flip) | (!inside & flip);
+            }
+            let (abx, aby) = (L::splat(b.x - a.x), L::splat(b.y - a.y));
+            let (px, py) = (x - ax, y - ay);
+            let beside = (abx * py - aby * px).abs().le(L::splat(far));
+            if L::any(beside) {
+                let t = (px * abx + py * aby) / L::splat((b - a).length_squared());
+                let t = t.max(L::splat(0.0)).min(L::splat(1.0));
+                let (ex, ey) = (x - (ax + abx * t), y - (ay + aby * t));
+                near = near | (beside & (ex * ex + ey * ey).sqrt().le(L::splat(BOUNDARY_TOLERANCE)));
             }
         }
-        inside || self.edges().any(|(a, b)| segment_distance(p, a, b) <= super::BOUNDARY_TOLERANCE)
+        inside | near
+    }
+
+    /// Swing parameters about [`INSIDE_STEP`] inside the polygon beside the point at t on edge
+    /// `piece` ([`super::SwingLimit::inside_near`]'s rule: along the edge's normal, or within
+    /// two steps of a vertex along its angle's bisector, to the side the polygon contains),
+    /// and the lanes where there is no such direction; for each lane.
+    #[inline(always)]
+    pub fn inside_near_lanes<L: Lane>(&self, param: Parametrization, piece: L, t: L) -> ([L; 2], L::Mask) {
+        let c = &self.corners;
+        let next = L::gather(&c.next, piece);
+        let (a, b) = ([L::gather(&c.x, piece), L::gather(&c.y, piece)], [L::gather(&c.x, next), L::gather(&c.y, next)]);
+        let rest = L::splat(1.0) - t;
+        let at = [a[0] * rest + b[0] * t, a[1] * rest + b[1] * t];
+        let (from_a, from_b) = ([at[0] - a[0], at[1] - a[1]], [at[0] - b[0], at[1] - b[1]]);
+        let nearer_a = (from_a[0] * from_a[0] + from_a[1] * from_a[1])
+            .sqrt()
+            .le((from_b[0] * from_b[0] + from_b[1] * from_b[1]).sqrt());
+        // Within two steps of a vertex, the normal might cross the next edge: take the
+        // vertex's bisector from there.
+        let k = L::select(nearer_a, piece, next);
+        let v = [L::select(nearer_a, a[0], b[0]), L::select(nearer_a, a[1], b[1])];
+        let (ex, ey) = (v[0] - at[0], v[1] - at[1]);
+        let close = (ex * ex + ey * ey).sqrt().lt(L::splat(2.0 * INSIDE_STEP));
+        let u = [
+            L::select(close, L::gather(&c.bisector[0], k), L::gather(&c.normal[0], piece)),
+            L::select(close, L::gather(&c.bisector[1], k), L::gather(&c.normal[1], piece)),
+        ];
+        let untold =
+            L::select(close, L::gather(&c.bisector_missing, k), L::gather(&c.normal_missing, piece)).gt(L::splat(0.0));
+        let plus = super::step_inside(param, at, u);
+        let minus = super::step_inside(param, at, [-u[0], -u[1]]);
+        let contained = self.contains_lanes(plus);
+        ([L::select(contained, plus[0], minus[0]), L::select(contained, plus[1], minus[1])], untold)
     }
 
     /// The edges as curve pieces, t ∈ [0, 1] each.
@@ -154,11 +218,40 @@ impl ParamPolygon {
     }
 }
 
-/// Distance from p to the segment ab.
-fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-    p.distance(a + ab * t)
+/// A polygon's vertices and their directions inward, as tables the lanes gather from.
+#[derive(Clone, Debug)]
+struct Corners {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// The next vertex's index.
+    next: Vec<f64>,
+    /// The unit bisector of the angle at each vertex, and 1 where it has none (else 0).
+    bisector: [Vec<f64>; 2],
+    bisector_missing: Vec<f64>,
+    /// Each edge's unit normal (b − a turned a quarter left), and 1 where it has none.
+    normal: [Vec<f64>; 2],
+    normal_missing: Vec<f64>,
+}
+
+impl Corners {
+    fn new(v: &[DVec2]) -> Corners {
+        let n = v.len();
+        let bisector: Vec<Option<DVec2>> = (0..n)
+            .map(|k| ((v[(k + n - 1) % n] - v[k]).normalize() + (v[(k + 1) % n] - v[k]).normalize()).try_normalize())
+            .collect();
+        let normal: Vec<Option<DVec2>> = (0..n).map(|i| (v[(i + 1) % n] - v[i]).perp().try_normalize()).collect();
+        let part = |u: &[Option<DVec2>], k: usize| u.iter().map(|w| w.map_or(0.0, |w| w[k])).collect::<Vec<f64>>();
+        let missing = |u: &[Option<DVec2>]| u.iter().map(|w| if w.is_some() { 0.0 } else { 1.0 }).collect();
+        Corners {
+            x: v.iter().map(|p| p.x).collect(),
+            y: v.iter().map(|p| p.y).collect(),
+            next: (0..n).map(|i| ((i + 1) % n) as f64).collect(),
+            bisector: [part(&bisector, 0), part(&bisector, 1)],
+            bisector_missing: missing(&bisector),
+            normal: [part(&normal, 0), part(&normal, 1)],
+            normal_missing: missing(&normal),
+        }
+    }
 }
 
 fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {

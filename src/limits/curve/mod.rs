@@ -10,6 +10,7 @@ pub mod piece;
 pub mod quarter;
 pub mod root;
 pub mod sampled;
+pub mod sampled_lanes;
 pub mod swing_map;
 
 use crate::swing_twist::great_circle_angle;

@@ -4,7 +4,7 @@
 //! whatever the start; from a good start it takes two or three steps.
 
 use super::swing_map::Frame;
-use crate::lane::Lane;
+use crate::lane::{Lane, V3};
 use glam::DVec3;
 
 /// Bisection alone needs 54 steps to take a bracket of π/2 below one ulp.
@@ -103,6 +103,77 @@ pub fn bracketed_root(
         }
     }
     Root { t, point: frame(t).b, work: MAX_STEPS + 1 }
+}
+
+/// A curve whose frames [b, b′, b″] the lanes evaluate, at one parameter per lane (a
+/// trait rather than a closure: a closure would not inherit the kernels' target features).
+pub trait LaneCurve<L: Lane> {
+    /// b, b′ and b″ at each lane's t.
+    fn frame(&self, t: L) -> [V3<L>; 3];
+}
+
+/// The lanes' roots.
+#[derive(Clone, Copy)]
+pub struct LaneRoot<L: Lane> {
+    /// The curve's point at the root (carried there by its Taylor expansion, not normalized),
+    /// or the `point` given, in the lanes not searched.
+    pub point: V3<L>,
+    /// The root, or the `start` given, in the lanes not searched.
+    pub t: L,
+    /// Lanes still searching after `steps`, or whose bracket closed below rounding (where the
+    /// reference evaluates once more).
+    pub failed: L::Mask,
+}
+
+/// [`bracketed_root`] in lock-step over the lanes in `searching` (the same steps, so the
+/// same root), F falling through zero on each lane's (lo, hi); at most `steps` frames.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn bracketed_root_lanes<L: Lane, C: LaneCurve<L>>(
+    curve: &C,
+    d: V3<L>,
+    [mut lo, mut hi]: [L; 2],
+    start: L,
+    mut searching: L::Mask,
+    aim: Aim,
+    point: V3<L>,
+    steps: usize,
+) -> LaneRoot<L> {
+    let zero = L::splat(0.0);
+    let (mut point, mut root) = (point, start);
+    let mut failed = searching & !searching;
+    let mut t = L::select(start.gt(lo) & start.lt(hi), start, L::splat(0.5) * (lo + hi));
+    for _ in 0..steps {
+        if !L::any(searching) {
+            break;
+        }
+        let [b, b1, b2] = curve.frame(t);
+        let (rate, slope) = (d.dot(b1), d.dot(b2));
+        lo = L::select(searching & rate.gt(zero), t, lo);
+        hi = L::select(searching & rate.lt(zero), t, hi);
+        let exact = rate.eq(zero);
+        let step = -rate / slope;
+        let newton = t + step;
+        // |step| ≤ done·min(−F′/|b′|², 1), the reference's test, without a division.
+        let speed2 = b1.dot(b1);
+        let room = (slope * slope).min(-slope * speed2);
+        let done = aim.newton_done(d.dot(b));
+        let converged = !exact & slope.lt(zero) & (rate.abs() * speed2).le(done * room);
+        let end = newton.max(lo).min(hi);
+        let s = end - t;
+        // The point, carried to the root by its Taylor expansion.
+        let carried = b + b1.scale(s) + b2.scale(L::splat(0.5) * s * s);
+        point = V3::select(searching & exact, b, V3::select(searching & converged, carried, point));
+        root = L::select(searching & exact, t, L::select(searching & converged, end, root));
+        searching = searching & !exact & !converged;
+        let inside = slope.lt(zero) & newton.gt(lo) & newton.lt(hi);
+        t = L::select(searching, L::select(inside, newton, L::splat(0.5) * (lo + hi)), t);
+        // A bracket closed below rounding: the reference evaluates once more there.
+        let closed = searching & (hi - lo).le(L::splat(BRACKET_DONE) * (L::splat(1.0) + t.abs()));
+        failed = failed | closed;
+        searching = searching & !closed;
+    }
+    LaneRoot { point, t: root, failed: failed | searching }
 }
 
 #[cfg(test)]

@@ -27,7 +27,9 @@
 use super::interval::Interval;
 use super::piece::Piece;
 use super::root::{Aim, bracketed_root};
+use super::sampled_lanes::LaneTables;
 use super::swing_map::Frame;
+use crate::lane::{Lane, V3};
 use crate::swing_twist::Parametrization;
 use glam::DVec3;
 
@@ -90,18 +92,25 @@ impl Box3 {
         }
     }
 
-    /// max over the box of |d·x|, rounded up.
-    pub fn max_abs_dot(&self, d: DVec3) -> f64 {
-        let (a, b) = (d * self.lo, d * self.hi);
-        let (lo, hi) = (a.min(b).element_sum(), a.max(b).element_sum());
-        let magnitude = a.abs().max(b.abs()).element_sum();
-        lo.abs().max(hi.abs()) + 1e-15 * magnitude
+    /// max over the box of |d·x|, rounded up, for each lane's d.
+    #[inline(always)]
+    pub fn max_abs_dot<L: Lane>(&self, d: V3<L>) -> L {
+        max_abs_dot(V3::splat(self.lo), V3::splat(self.hi), d)
     }
 
     /// The largest |x| in the box.
     pub fn max_norm(&self) -> f64 {
         self.lo.abs().max(self.hi.abs()).length()
     }
+}
+
+/// max of |d·x| over the box with corners `lo` and `hi`, rounded up, for each lane.
+#[inline(always)]
+pub(crate) fn max_abs_dot<L: Lane>(lo: V3<L>, hi: V3<L>, d: V3<L>) -> L {
+    let (a, b) = (d.times(lo), d.times(hi));
+    let (lo, hi) = (a.min(b).element_sum(), a.max(b).element_sum());
+    let magnitude = a.abs().max(b.abs()).element_sum();
+    lo.abs().max(hi.abs()) + L::splat(1e-15) * magnitude
 }
 
 /// A sample of a piece, with the bounds over the interval that follows it.
@@ -173,25 +182,35 @@ pub struct SampledCurve {
     param: Parametrization,
     pieces: Vec<SampledPiece>,
     samples: Vec<Sample>,
+    /// The same as tables, for [`SampledCurve::nearest_lanes`].
+    tables: LaneTables,
 }
 
-/// One end of an interval as the search sees it.
+/// One end of an interval as the search sees it, for each lane.
 #[derive(Clone, Copy, Debug)]
-struct End {
-    t: f64,
-    chord: f64,
+pub(crate) struct End<L: Lane> {
+    pub t: L,
+    pub chord: L,
     /// F = d·b′.
-    rate: f64,
+    pub rate: L,
     /// F′ = d·b″.
-    slope: f64,
+    pub slope: L,
     /// b.
-    point: DVec3,
+    pub point: V3<L>,
+}
+
+impl<L: Lane> End<L> {
+    /// The end at t with frame [b, b′, b″], for the query `d`.
+    #[inline(always)]
+    pub fn new(d: V3<L>, t: L, [b, b1, b2]: [V3<L>; 3]) -> End<L> {
+        End { t, chord: chord(d, b), rate: d.dot(b1), slope: d.dot(b2), point: b }
+    }
 }
 
 impl SampledCurve {
     /// Samples the pieces and bounds them.
     pub fn new(param: Parametrization, pieces: &[Piece]) -> SampledCurve {
-        let mut out = SampledCurve { param, pieces: Vec::new(), samples: Vec::new() };
+        let mut out = SampledCurve { param, pieces: Vec::new(), samples: Vec::new(), tables: LaneTables::default() };
         for &piece in pieces {
             let first = out.samples.len();
             let [t0, t1] = piece.span;
@@ -220,6 +239,7 @@ impl SampledCurve {
             let radius = if r >= std::f64::consts::PI { [-1.0, 0.0] } else { [r.cos(), r.sin()] };
             out.pieces.push(SampledPiece { piece, first, count: n + 1, centre, radius });
         }
+        out.tables = LaneTables::new(&out.pieces, &out.samples);
         out
     }
 
@@ -231,6 +251,11 @@ impl SampledCurve {
     /// Every sample, piece after piece.
     pub fn samples(&self) -> &[Sample] {
         &self.samples
+    }
+
+    /// The samples as the lanes gather them.
+    pub fn lane_tables(&self) -> &LaneTables {
+        &self.tables
     }
 
     /// The parametrization the pieces are mapped by.
@@ -257,7 +282,7 @@ impl SampledCurve {
         let p = self.pieces[first];
         let samples = &self.samples[p.first..p.first + p.count];
         let t = t.unwrap_or_else(|| {
-            samples.iter().min_by(|a, b| chord(d, a.frame.b).total_cmp(&chord(d, b.frame.b))).expect("a sample").t
+            samples.iter().min_by(|a, b| chord_of(d, a.frame.b).total_cmp(&chord_of(d, b.frame.b))).expect("a sample").t
         });
         search.consider_sample(first, p.first);
         let mut done = [usize::MAX; 3];
@@ -277,9 +302,9 @@ impl SampledCurve {
                 continue;
             }
             search.consider_sample(index, p.first);
-            let mut before = chord(d, self.samples[p.first].frame.b);
+            let mut before = chord_of(d, self.samples[p.first].frame.b);
             for i in p.first..p.first + p.count - 1 {
-                let after = chord(d, self.samples[i + 1].frame.b);
+                let after = chord_of(d, self.samples[i + 1].frame.b);
                 let floor = before.min(after) - self.samples[i].slack;
                 before = after;
                 if rules_out(floor, search.best_chord(), DISTANCE_TOLERANCE) || done.contains(&i) {
@@ -297,14 +322,28 @@ impl SampledCurve {
 
 /// Whether no point of an interval whose chord is at least `floor` is nearer than `best` by
 /// more than the tolerances, with `angle` the distance tolerance (radians).
-fn rules_out(floor: f64, best: f64, angle: f64) -> bool {
-    let sine = (best * (2.0 - best)).max(0.0).sqrt();
-    floor >= best - TOLERANCE * best - angle * sine
+#[inline(always)]
+fn rules_out<L: Lane>(floor: L, best: L, angle: f64) -> L::Mask {
+    floor.ge(ruled_out_above(best, angle))
+}
+
+/// The least floor [`rules_out`] rules out against `best`.
+#[inline(always)]
+pub(crate) fn ruled_out_above<L: Lane>(best: L, angle: f64) -> L {
+    let sine = (best * (L::splat(2.0) - best)).max(L::splat(0.0)).sqrt();
+    best - L::splat(TOLERANCE) * best - L::splat(angle) * sine
+}
+
+/// [`chord`] of one query.
+fn chord_of(d: DVec3, b: DVec3) -> f64 {
+    chord(d.into(), b.into())
 }
 
 /// c = |d − b|²/2.
-fn chord(d: DVec3, b: DVec3) -> f64 {
-    0.5 * (d - b).length_squared()
+#[inline(always)]
+pub(crate) fn chord<L: Lane>(d: V3<L>, b: V3<L>) -> L {
+    let e = d - b;
+    L::splat(0.5) * e.dot(e)
 }
 
 /// Intervals for a piece: enough that M₂h²/8 ≤ [`SLACK`] with M₂ estimated from the span's
@@ -352,15 +391,49 @@ fn derivative_boxes(param: Parametrization, piece: &Piece, span: Interval) -> (B
 /// the boxes' cancellations leave M₂ loose (near the centre of a near-circle), the exact F′ at
 /// the ends carried inward by M₃: |F′(t)| ≤ min(|F′ₐ| + M₃(t − a), |F′_b| + M₃(b − t)), whose
 /// largest value is (|F′ₐ| + |F′_b| + M₃h)/2.
-fn curvature_bound(a: End, b: End, m2: f64, m3: f64) -> f64 {
-    let carried = 0.5 * (a.slope.abs() + b.slope.abs() + m3 * (b.t - a.t));
-    m2.min(carried * (1.0 + 1e-12))
+#[inline(always)]
+fn curvature_bound<L: Lane>(a: &End<L>, b: &End<L>, m2: L, m3: L) -> L {
+    let carried = L::splat(0.5) * (a.slope.abs() + b.slope.abs() + m3 * (b.t - a.t));
+    m2.min(carried * L::splat(1.0 + 1e-12))
 }
 
 /// The least chord over (a, b) that the bounds [M₂, M₃] allow.
-fn floor(a: End, b: End, [m2, m3]: [f64; 2]) -> f64 {
+#[inline(always)]
+fn floor<L: Lane>(a: &End<L>, b: &End<L>, [m2, m3]: [L; 2]) -> L {
     let h = b.t - a.t;
-    a.chord.min(b.chord) - curvature_bound(a, b, m2, m3) * h * h / 8.0
+    a.chord.min(b.chord) - curvature_bound(a, b, m2, m3) * h * h / L::splat(8.0)
+}
+
+/// How the bounds settle an interval (a, b), for each lane: `settled` where it holds nothing
+/// nearer than `best` or no minimum of c, `newton` where it holds exactly one minimum, which
+/// bracketed Newton finds; neither where it must be split.
+pub(crate) struct Verdict<M> {
+    pub settled: M,
+    pub newton: M,
+}
+
+/// [`Verdict`] of (a, b) under the bounds [M₂, M₃], the best chord so far `best`.
+#[inline(always)]
+pub(crate) fn verdict<L: Lane>(a: &End<L>, b: &End<L>, best: L, [m2, m3]: [L; 2]) -> Verdict<L::Mask> {
+    let zero = L::splat(0.0);
+    let h = b.t - a.t;
+    // F's sign just inside each end (a zero end takes the side F′ gives it).
+    let inside_a = L::select(a.rate.eq(zero), a.slope, a.rate);
+    let inside_b = L::select(b.rate.eq(zero), -b.slope, b.rate);
+    // The value bound rules the interval out, unless the best point so far is one of its
+    // ends and the chord shrinks from there into it: then its minimum is searched however
+    // little it gains, so that the point found is the minimum, not a sample beside it.
+    let leads_in = (a.chord.le(best) & inside_a.gt(zero)) | (b.chord.le(best) & inside_b.lt(zero));
+    let ruled_out = rules_out(floor(a, b, [m2, m3]), best, DISTANCE_TOLERANCE) & !leads_in;
+    let m3h = m3 * h;
+    let falling = (a.slope + m3h).lt(zero) | (b.slope + m3h).lt(zero);
+    let rising = (a.slope - m3h).gt(zero) | (b.slope - m3h).gt(zero);
+    let (from_a, from_b) = (inside_a.gt(zero), inside_b.gt(zero));
+    let (to_a, to_b) = (inside_a.lt(zero), inside_b.lt(zero));
+    let (down, up) = (from_a & to_b, to_a & from_b);
+    let one_sign = (inside_a * inside_b).gt(zero);
+    let monotone = one_sign & ((a.rate.abs() + b.rate.abs()).gt(m2 * h) | falling | rising);
+    Verdict { settled: ruled_out | (!down & ((up & rising) | (!up & monotone))), newton: !ruled_out & down & falling }
 }
 
 /// One query's search state.
@@ -380,7 +453,7 @@ impl Search<'_> {
     }
 
     fn offer(&mut self, piece: usize, t: f64, point: DVec3) {
-        let c = chord(self.d, point);
+        let c = chord_of(self.d, point);
         if c < self.best_chord() {
             self.best = Some(CurveHit { chord: c, point, piece, t, certified: true, work: 0 });
         }
@@ -391,15 +464,15 @@ impl Search<'_> {
         self.offer(piece, s.t, s.frame.b);
     }
 
-    fn offer_end(&mut self, piece: usize, e: End) {
+    fn offer_end(&mut self, piece: usize, e: End<f64>) {
         if e.chord < self.best_chord() {
-            self.best = Some(CurveHit { chord: e.chord, point: e.point, piece, t: e.t, certified: true, work: 0 });
+            let point = e.point.into();
+            self.best = Some(CurveHit { chord: e.chord, point, piece, t: e.t, certified: true, work: 0 });
         }
     }
 
-    fn end(&self, t: f64, frame: &Frame) -> End {
-        let chord = chord(self.d, frame.b);
-        End { t, chord, rate: self.d.dot(frame.b1), slope: self.d.dot(frame.b2), point: frame.b }
+    fn end(&self, t: f64, frame: &Frame) -> End<f64> {
+        End::new(self.d.into(), t, [frame.b.into(), frame.b1.into(), frame.b2.into()])
     }
 
     /// Searches the interval from sample `i` to the next, as the module's header says.
@@ -407,7 +480,7 @@ impl Search<'_> {
         let samples = &self.curve.samples;
         let (s, next) = (samples[i], samples[i + 1]);
         let (a, b) = (self.end(s.t, &s.frame), self.end(next.t, &next.frame));
-        let bounds = [s.b2.max_abs_dot(self.d), s.b3.max_abs_dot(self.d)];
+        let bounds = [s.b2.max_abs_dot(self.d.into()), s.b3.max_abs_dot(self.d.into())];
         if self.decide(piece, a, b, bounds) {
             return;
         }
@@ -415,8 +488,8 @@ impl Search<'_> {
         let mut stack = vec![(a, b)];
         while let Some((a, b)) = stack.pop() {
             if self.work > WORK_LIMIT {
-                let left = stack.iter().map(|&(x, y)| floor(x, y, bounds));
-                self.unresolved = left.fold(self.unresolved.min(floor(a, b, bounds)), f64::min);
+                let left = stack.iter().map(|(x, y)| floor(x, y, bounds));
+                self.unresolved = left.fold(self.unresolved.min(floor(&a, &b, bounds)), f64::min);
                 return;
             }
             let t = 0.5 * (a.t + b.t);
@@ -431,40 +504,21 @@ impl Search<'_> {
         }
     }
 
-    /// Settles the interval (a, b) where the bounds [M₂, M₃] allow: ruled out, free of
-    /// critical points, or holding one minimum (searched here). False when it must be split.
-    fn decide(&mut self, piece: usize, a: End, b: End, [m2, m3]: [f64; 2]) -> bool {
+    /// Settles the interval (a, b) where the bounds [M₂, M₃] allow ([`verdict`]): ruled out,
+    /// free of critical points, or holding one minimum (searched here). False when it must be
+    /// split.
+    fn decide(&mut self, piece: usize, a: End<f64>, b: End<f64>, bounds: [f64; 2]) -> bool {
         self.offer_end(piece, a);
         self.offer_end(piece, b);
-        let h = b.t - a.t;
-        // F's sign just inside each end (a zero end takes the side F′ gives it).
-        let inside_a = if a.rate != 0.0 { a.rate } else { a.slope };
-        let inside_b = if b.rate != 0.0 { b.rate } else { -b.slope };
-        // The value bound rules the interval out, unless the best point so far is one of its
-        // ends and the chord shrinks from there into it: then its minimum is searched however
-        // little it gains, so that the point found is the minimum, not a sample beside it.
-        let best = self.best_chord();
-        let leads_in = (a.chord <= best && inside_a > 0.0) || (b.chord <= best && inside_b < 0.0);
-        if rules_out(floor(a, b, [m2, m3]), best, DISTANCE_TOLERANCE) && !leads_in {
-            return true;
+        let v = verdict(&a, &b, self.best_chord(), bounds);
+        if v.newton {
+            self.newton(piece, a, b);
         }
-        let falling = a.slope + m3 * h < 0.0 || b.slope + m3 * h < 0.0;
-        let rising = a.slope - m3 * h > 0.0 || b.slope - m3 * h > 0.0;
-        if inside_a > 0.0 && inside_b < 0.0 {
-            if falling {
-                self.newton(piece, a, b);
-                return true;
-            }
-            false
-        } else if inside_a < 0.0 && inside_b > 0.0 {
-            rising
-        } else {
-            inside_a * inside_b > 0.0 && (a.rate.abs() + b.rate.abs() > m2 * h || falling || rising)
-        }
+        v.settled || v.newton
     }
 
     /// The one minimum of c in (a, b), where F falls through zero once.
-    fn newton(&mut self, piece: usize, a: End, b: End) {
+    fn newton(&mut self, piece: usize, a: End<f64>, b: End<f64>) {
         let curve = self.curve.pieces[piece].piece.curve;
         let (param, d) = (self.curve.param, self.d);
         let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
