@@ -83,17 +83,12 @@ impl SwingLanes for EllipseSwing<'_> {
     #[inline(always)]
     fn query<L: Lane>(&self, swing: [L; 2], d: V3<L>, ok: L::Mask, want: Want) -> SwingHit<L> {
         let inside = Ellipse::contains_lanes([L::splat(self.tolerant[0]), L::splat(self.tolerant[1])], swing);
-        let active = match want {
-            Want::Side => ok & !ok,
-            Want::Margin => ok,
-            Want::Clamp => ok & !inside,
-        };
-        let zero = L::splat(0.0);
+        let active = want.searched(ok, inside);
         if !L::any(active) {
-            return SwingHit { inside, point: d, distance: zero, feature: zero, parameter: zero, failed: active };
+            return SwingHit::side(inside, d);
         }
-        let aim = if want == Want::Margin { Aim::Distance } else { Aim::Point };
-        let (point, failed) = self.nearest(d, active, aim);
+        let zero = L::splat(0.0);
+        let (point, failed) = self.nearest(d, active, want.aim());
         let distance = math::atan2(d.cross(point).length(), d.dot(point));
         SwingHit { inside, point, distance, feature: zero, parameter: zero, failed }
     }

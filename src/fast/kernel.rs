@@ -39,6 +39,24 @@ pub enum Want {
     Clamp,
 }
 
+impl Want {
+    /// The lanes (of those `ok`, with `inside` the allowed side) whose nearest boundary point
+    /// is wanted.
+    #[inline(always)]
+    pub fn searched<M: Copy + std::ops::BitAnd<Output = M> + std::ops::Not<Output = M>>(self, ok: M, inside: M) -> M {
+        match self {
+            Want::Side => ok & !ok,
+            Want::Margin => ok,
+            Want::Clamp => ok & !inside,
+        }
+    }
+
+    /// How far the search for the nearest point must go.
+    pub fn aim(self) -> crate::limits::Aim {
+        if self == Want::Margin { crate::limits::Aim::Distance } else { crate::limits::Aim::Point }
+    }
+}
+
 /// A swing limit's answer for a group.
 #[derive(Clone, Copy)]
 pub struct SwingHit<L: Lane> {
@@ -54,6 +72,15 @@ pub struct SwingHit<L: Lane> {
     pub parameter: L,
     /// Lanes the search cannot vouch for.
     pub failed: L::Mask,
+}
+
+impl<L: Lane> SwingHit<L> {
+    /// The answer where no lane is searched: the side alone.
+    #[inline(always)]
+    pub fn side(inside: L::Mask, d: V3<L>) -> SwingHit<L> {
+        let zero = L::splat(0.0);
+        SwingHit { inside, point: d, distance: zero, feature: zero, parameter: zero, failed: inside & !inside }
+    }
 }
 
 /// A swing limit with a lane-wise form of the reference's test and nearest-point search.

@@ -7,7 +7,7 @@ use super::kernel::{SwingHit, SwingLanes, Want};
 use crate::Joint;
 use crate::lane::{Lane, V3};
 use crate::limits::curve::sampled::SampledCurve;
-use crate::limits::{Aim, ParamPolygon, SwingLimit};
+use crate::limits::{ParamPolygon, SwingLimit};
 use crate::math;
 use crate::swing_twist::{Parametrization, limb_direction_lanes};
 
@@ -31,17 +31,11 @@ impl SwingLanes for ParamPolygonSwing<'_> {
     #[inline(always)]
     fn query<L: Lane>(&self, swing: [L; 2], d: V3<L>, ok: L::Mask, want: Want) -> SwingHit<L> {
         let inside = self.polygon.contains_lanes(swing);
-        let active = match want {
-            Want::Side => ok & !ok,
-            Want::Margin => ok,
-            Want::Clamp => ok & !inside,
-        };
-        let zero = L::splat(0.0);
+        let active = want.searched(ok, inside);
         if !L::any(active) {
-            return SwingHit { inside, point: d, distance: zero, feature: zero, parameter: zero, failed: active };
+            return SwingHit::side(inside, d);
         }
-        let aim = if want == Want::Margin { Aim::Distance } else { Aim::Point };
-        let hit = self.curve.nearest_lanes(d, active, aim);
+        let hit = self.curve.nearest_lanes(d, active, want.aim());
         let distance = math::atan2(d.cross(hit.point).length(), d.dot(hit.point));
         SwingHit {
             inside,

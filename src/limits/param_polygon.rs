@@ -143,7 +143,7 @@ impl ParamPolygon {
         inside | near
     }
 
-    /// Swing parameters about [`INSIDE_STEP`] inside the polygon beside the point at t on edge
+    /// Swing parameters about 1e-6 rad inside the polygon beside the point at t on edge
     /// `piece` ([`super::SwingLimit::inside_near`]'s rule: along the edge's normal, or within
     /// two steps of a vertex along its angle's bisector, to the side the polygon contains),
     /// and the lanes where there is no such direction; for each lane.

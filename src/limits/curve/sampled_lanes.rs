@@ -1,6 +1,6 @@
 //! The certified sampled search ([`SampledCurve::nearest`]) for a group of queries at once, on
 //! curves made of straight parameter-plane segments (a parameter polygon's edges), with the
-//! reference's own bounds and verdicts ([`verdict`]) and Newton ([`bracketed_root_lanes`]).
+//! reference's own bounds and verdicts (`verdict`) and Newton ([`bracketed_root_lanes`]).
 //!
 //! Where the reference seeds its search and then walks the pieces, the lanes first find the
 //! nearest sample, then settle the two intervals beside it (each lane its own, gathered from
@@ -11,7 +11,7 @@
 //! settled as the reference's header says, against a best chord that is never below the one
 //! the reference holds, so the answer is the global nearest point within the same tolerances.
 //! A lane whose interval would need splitting, or a third minimum, or Newton past
-//! [`NEWTON_STEPS`], is failed: the caller hands it to the reference.
+//! 16 steps, is failed: the caller hands it to the reference.
 
 use super::piece::Piece;
 use super::piece::PieceCurve;
