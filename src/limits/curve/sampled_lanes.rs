@@ -182,9 +182,9 @@ impl LaneTables {
     /// The end at sample `index` of each lane, for the query `d`.
     #[inline(always)]
     fn end<L: Lane>(&self, d: V3<L>, index: L) -> End<L> {
-        let b = Self::vector(&self.frame[0], index);
-        let (b1, b2) = (Self::vector(&self.frame[1], index), Self::vector(&self.frame[2], index));
-        End { t: L::gather(&self.t, index), chord: chord(d, b), rate: d.dot(b1), slope: d.dot(b2), point: b }
+        let f = &self.frame;
+        let frame = [Self::vector(&f[0], index), Self::vector(&f[1], index), Self::vector(&f[2], index)];
+        End::new(d, L::gather(&self.t, index), frame)
     }
 
     /// max |d·x| over box `k` (0: b″, 1: b‴) of each lane's interval.
