@@ -4,12 +4,12 @@
 use crate::Result;
 use crate::cpu::CpuTwin;
 use crate::fast::FastLanes;
-use crate::finish::{self, Clamped, Precision};
+use crate::finish::{self, AsIs, Clamped, Precision};
 use crate::gpu::layout::{ClampRow, ClassifyRow};
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::gradient::Gradients;
 use crate::io::OrientationReader;
-use crate::joint::{Classification, Joint};
+use crate::joint::{Classification, Joint, Status};
 use rayon::prelude::*;
 
 /// Which device to use.
@@ -212,11 +212,26 @@ impl Evaluator {
                     .map(|(q, row)| O::finish(joint, *q, row, precision))
                     .collect();
             };
-            let as_is: Vec<Option<O::Host>> = raw
+            let as_is: Vec<AsIs<O::Host>> = raw
                 .par_iter()
                 .zip(rows)
                 .with_min_len(256)
                 .map(|(q, row)| O::finish_as_is(joint, *q, row, precision))
+                .collect();
+            // The results that stand where the reference finds them valid: its test, in lanes.
+            let candidates: Vec<[f64; 4]> =
+                as_is.iter().filter_map(|h| if let AsIs::IfValid(q, _) = h { Some(*q) } else { None }).collect();
+            let mut tested = lanes.status(&candidates).into_iter();
+            let as_is: Vec<Option<O::Host>> = as_is
+                .into_iter()
+                .map(|h| match h {
+                    AsIs::Done(result) => Some(result),
+                    AsIs::IfValid(_, result) => {
+                        let valid = tested.next().expect("a test for every candidate").status == Status::Valid;
+                        valid.then_some(result)
+                    }
+                    AsIs::Reference => None,
+                })
                 .collect();
             let left: Vec<[f64; 4]> = as_is.iter().zip(raw).filter(|(h, _)| h.is_none()).map(|(_, q)| *q).collect();
             let mut done = O::on_lanes(lanes, &left, precision).into_iter();
@@ -335,9 +350,8 @@ trait Op {
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Device>;
     fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Self::Host>;
     fn finish(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Self::Host;
-    /// [`Self::finish`] where the device's row stands, `None` where the reference must give
-    /// the result.
-    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Option<Self::Host>;
+    /// [`Self::finish`] where the device's row stands (see [`AsIs`]).
+    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> AsIs<Self::Host>;
 }
 
 struct ClassifyOp;
@@ -358,8 +372,8 @@ impl Op for ClassifyOp {
     fn finish(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Classification {
         finish::classify(joint, q, row)
     }
-    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Option<Classification> {
-        finish::classify_as_is(joint, q, row)
+    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> AsIs<Classification> {
+        finish::classify_as_is(joint, q, row).into()
     }
 }
 
@@ -381,8 +395,8 @@ impl Op for ClampOp {
     fn finish(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
         finish::clamp(joint, q, row, precision)
     }
-    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Option<Clamped> {
-        finish::clamp_as_is(joint, q, row, precision)
+    fn finish_as_is(_: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> AsIs<Clamped> {
+        finish::clamp_as_is(q, row, precision)
     }
 }
 
@@ -404,8 +418,8 @@ impl Op for StatusOp {
     fn finish(joint: &Joint, q: [f64; 4], word: &u32, _: Precision) -> Classification {
         finish::status_word(joint, q, *word)
     }
-    fn finish_as_is(_: &Joint, _: [f64; 4], word: &u32, _: Precision) -> Option<Classification> {
-        finish::status_word_as_is(*word)
+    fn finish_as_is(_: &Joint, _: [f64; 4], word: &u32, _: Precision) -> AsIs<Classification> {
+        finish::status_word_as_is(*word).into()
     }
 }
 

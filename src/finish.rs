@@ -19,7 +19,9 @@
 //!
 //! The `_as_is` forms give a row where the device's values stand and `None` where the
 //! reference must: the evaluator then does those rows in the f64 lanes, where the model has
-//! them, a chunk's worth at a time.
+//! them, a chunk's worth at a time. A float32 clamp's device result stands where the
+//! reference's test finds it valid ([`AsIs::IfValid`]), which the evaluator also runs in the
+//! lanes, a chunk at a time.
 
 use crate::gpu::layout::{
     ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR,
@@ -142,43 +144,64 @@ pub fn reference_clamp(joint: &Joint, raw: [f64; 4], precision: Precision, seed:
     }
 }
 
-/// A clamp row, finished.
-pub fn clamp(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
-    clamp_as_is(joint, raw, row, precision).unwrap_or_else(|| {
-        let (c, singular, q) = reference_clamp(joint, raw, precision, seed(joint, row));
-        // The device's status where certain (the reference's, then), else the reference's.
-        if row.word & WORD_UNCERTAIN != 0 { (c, singular, q) } else { (status(row.word & 0xff), singular, q) }
-    })
+/// What a device's row gives as it stands.
+pub enum AsIs<T> {
+    /// The result.
+    Done(T),
+    /// The result, where the reference's test finds this orientation (the result's own
+    /// values) valid.
+    IfValid([f64; 4], T),
+    /// Nothing: the reference gives the result.
+    Reference,
 }
 
-/// A clamp row finished where the device's result (or the input itself) stands, `None` where
-/// the reference's clamp must give it.
-pub fn clamp_as_is(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Option<Clamped> {
+impl<T> From<Option<T>> for AsIs<T> {
+    fn from(result: Option<T>) -> AsIs<T> {
+        result.map_or(AsIs::Reference, AsIs::Done)
+    }
+}
+
+/// A clamp row, finished.
+pub fn clamp(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
+    match clamp_as_is(raw, row, precision) {
+        AsIs::Done(result) => result,
+        AsIs::IfValid(q, result) if joint.status_only(q) == Status::Valid => result,
+        _ => {
+            let (c, singular, q) = reference_clamp(joint, raw, precision, seed(joint, row));
+            // The device's status where certain (the reference's, then), else the reference's.
+            if row.word & WORD_UNCERTAIN != 0 { (c, singular, q) } else { (status(row.word & 0xff), singular, q) }
+        }
+    }
+}
+
+/// A clamp row finished where the input itself stands, or (float32 output) the device's
+/// result where the reference finds it valid; otherwise the reference's clamp gives it.
+pub fn clamp_as_is(raw: [f64; 4], row: &ClampRow, precision: Precision) -> AsIs<Clamped> {
     let code = row.word & 0xff;
     let Some(q) = normalize_quat(raw).filter(|_| code != STATUS_INVALID) else {
-        return Some((Status::InvalidInput, false, [f64::NAN; 4]));
+        return AsIs::Done((Status::InvalidInput, false, [f64::NAN; 4]));
     };
     if row.word & WORD_UNCERTAIN != 0 {
-        return None;
+        return AsIs::Reference;
     }
     let singular = row.word & WORD_SINGULAR != 0;
     if code == STATUS_VALID {
         // As the reference's clamp_f32: the input's f32 values when they are valid too.
         let rounded = raw.map(|c| c as f32 as f64);
         return match precision {
-            Precision::F64 => Some((Status::Valid, singular, raw)),
+            Precision::F64 => AsIs::Done((Status::Valid, singular, raw)),
             Precision::F32 if rounded.map(f64::to_bits) == raw.map(f64::to_bits) => {
-                Some((Status::Valid, singular, raw))
+                AsIs::Done((Status::Valid, singular, raw))
             }
-            Precision::F32 => None,
+            Precision::F32 => AsIs::Reference,
         };
     }
-    if precision == Precision::F32 {
-        let device = row.q.map(f64::from);
-        let device = if DQuat::from_array(device).dot(q) < 0.0 { device.map(|c| -c) } else { device };
-        if joint.status_only(device) == Status::Valid {
-            return Some((status(code), singular, device));
+    match precision {
+        Precision::F32 => {
+            let device = row.q.map(f64::from);
+            let device = if DQuat::from_array(device).dot(q) < 0.0 { device.map(|c| -c) } else { device };
+            AsIs::IfValid(device, (status(code), singular, device))
         }
+        Precision::F64 => AsIs::Reference,
     }
-    None
 }

@@ -100,6 +100,9 @@ pub struct ModelLanes<S> {
     swing: S,
     /// The twist range, when it limits anything.
     twist: Option<[f64; 2]>,
+    /// The float32 clamp's inward steps, radians, with their sines and cosines (libm's
+    /// sin_cos, once per joint rather than once per group).
+    f32_steps: [[f64; 3]; F32_STEPS],
 }
 
 /// One group evaluated: the normalized input, its limb direction, parts and verdicts.
@@ -145,7 +148,12 @@ impl<S: SwingLanes> ModelLanes<S> {
             TwistLimit::Constant(r) => Some([r.min, r.max]),
             TwistLimit::Varying(_) => return None,
         };
-        Some(ModelLanes { param: joint.parametrization, swing, twist })
+        let f32_steps = std::array::from_fn(|k| {
+            let step = crate::clamp::F32_STEP * (1u64 << k) as f64;
+            let (sine, cosine) = step.sin_cos();
+            [step, sine, cosine]
+        });
+        Some(ModelLanes { param: joint.parametrization, swing, twist, f32_steps })
     }
 
     /// The reference's evaluation, the swing's search as `want` asks.
@@ -238,8 +246,7 @@ impl<S: SwingLanes> ModelLanes<S> {
                 // the tangent into the region, the twist off its bound (the tangent only when
                 // some lane needs it).
                 let mut tangent = None;
-                let mut step = crate::clamp::F32_STEP;
-                for _ in 0..F32_STEPS {
+                for &[step, sine, cosine] in &self.f32_steps {
                     if !L::any(!accepted & !handed_back) {
                         break;
                     }
@@ -248,7 +255,6 @@ impl<S: SwingLanes> ModelLanes<S> {
                         None => *tangent.insert(self.swing.inward(&e.hit, from_b, e.d)),
                     };
                     handed_back = handed_back | (!accepted & !swing_in & untold);
-                    let (sine, cosine) = step.sin_cos();
                     let d = b.scale(L::splat(cosine)) + inward.scale(L::splat(sine));
                     let d = d.scale(L::splat(1.0) / d.length());
                     let moved = self.param.swing_from_direction_lanes([d.x, d.y, d.z]);
@@ -267,7 +273,6 @@ impl<S: SwingLanes> ModelLanes<S> {
                     let taken = !accepted & self.valid_as_is(candidate);
                     result = select4(taken, candidate, result);
                     accepted = accepted | taken;
-                    step *= 2.0;
                 }
                 handed_back = handed_back | !accepted;
                 result

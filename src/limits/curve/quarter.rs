@@ -18,9 +18,12 @@ use glam::DVec3;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Start-table nodes along the azimuth proxy a = x/(x − y) ∈ [0, 1] of a reflected query.
-pub const TABLE_AZIMUTHS: usize = 17;
+/// With 33 × 65 nodes the lanes' lock-step Newton takes 2.4 frames a group of 16 for the
+/// shoulder's margins and 3.0 for its clamps (17 × 33: 2.8 and 3.2); 65 × 129 would take 2.2
+/// and 2.5 but cost 13 ms a joint to build (33 × 65: 5 ms), each node an exhaustive search.
+pub const TABLE_AZIMUTHS: usize = 33;
 /// And along its z ∈ [−1, 1].
-pub const TABLE_HEIGHTS: usize = 33;
+pub const TABLE_HEIGHTS: usize = 65;
 
 /// An ellipse's quarter arc, prepared for queries under one parametrization.
 #[derive(Clone, Debug, PartialEq)]
