@@ -137,7 +137,11 @@ impl Evaluator {
         precision: Precision,
         mut sink: impl FnMut(&[Clamped]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run::<ClampOp>(joint, reader, precision, |rows| sink(&rows))
+        if status_then_lanes(joint, precision) {
+            self.run::<StatusThenLanesClampOp>(joint, reader, precision, |rows| sink(&rows))
+        } else {
+            self.run::<ClampOp>(joint, reader, precision, |rows| sink(&rows))
+        }
     }
 
     /// The status and singular flag of every quaternion of `reader`, no margins (NaN in the
@@ -164,7 +168,12 @@ impl Evaluator {
 
     /// Clamps the quaternions of a slice to `precision`.
     pub fn clamp_slice(&self, joint: &Joint, qs: &[[f64; 4]], precision: Precision) -> Result<Vec<[f64; 4]>> {
-        Ok(self.run_slice::<ClampOp>(joint, qs, precision)?.into_iter().map(|(_, _, q)| q).collect())
+        let clamped = if status_then_lanes(joint, precision) {
+            self.run_slice::<StatusThenLanesClampOp>(joint, qs, precision)?
+        } else {
+            self.run_slice::<ClampOp>(joint, qs, precision)?
+        };
+        Ok(clamped.into_iter().map(|(_, _, q)| q).collect())
     }
 
     /// The statuses (and singular flags) of the quaternions of a slice.
@@ -397,6 +406,42 @@ impl Op for ClampOp {
     }
     fn finish_as_is(_: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> AsIs<Clamped> {
         finish::clamp_as_is(q, row, precision)
+    }
+}
+
+/// Whether a clamp to `precision` of `joint` on an f32 device runs the status stage there, not
+/// the clamp stage: for float64 output where the model has f64 lanes, every row not valid as
+/// input is the lanes' clamp (which searches from its own start, not the device's point), so
+/// the device's clamp would be discarded. Float32 output keeps the clamp stage: a quarter of
+/// its results (shoulder) stand as the device wrote them.
+fn status_then_lanes(joint: &Joint, precision: Precision) -> bool {
+    precision == Precision::F64 && FastLanes::new(joint).is_some()
+}
+
+/// A float64 clamp whose device stage is the status test (see [`status_then_lanes`]).
+struct StatusThenLanesClampOp;
+
+impl Op for StatusThenLanesClampOp {
+    const STAGE: Stage = Stage::Status;
+    type Device = u32;
+    type Host = Clamped;
+    fn reference(joint: &Joint, q: [f64; 4], precision: Precision) -> Clamped {
+        finish::reference_clamp(joint, q, precision, None)
+    }
+    fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<u32> {
+        twin.status(chunk)
+    }
+    fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Clamped> {
+        lanes.clamp(chunk, precision)
+    }
+    fn finish(joint: &Joint, q: [f64; 4], word: &u32, precision: Precision) -> Clamped {
+        match finish::clamp_from_word_as_is(q, *word) {
+            AsIs::Done(result) => result,
+            _ => finish::reference_clamp(joint, q, precision, None),
+        }
+    }
+    fn finish_as_is(_: &Joint, q: [f64; 4], word: &u32, _: Precision) -> AsIs<Clamped> {
+        finish::clamp_from_word_as_is(q, *word)
     }
 }
 

@@ -114,6 +114,15 @@ pub fn status_word_as_is(word: u32) -> Option<Classification> {
     })
 }
 
+/// A float64 clamp finished from the input's status word alone: a valid input as it is, where
+/// the device's verdict stands; the reference's clamp gives every other row.
+pub fn clamp_from_word_as_is(raw: [f64; 4], word: u32) -> AsIs<Clamped> {
+    match status_word_as_is(word) {
+        Some(c) if c.status == Status::Valid => AsIs::Done((Status::Valid, c.singular, raw)),
+        _ => AsIs::Reference,
+    }
+}
+
 /// The boundary point a clamp row found, as a seed for the reference's search.
 fn seed(joint: &Joint, row: &ClampRow) -> Option<Place> {
     if row.word & WORD_SWING_MOVED == 0 {
