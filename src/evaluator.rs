@@ -421,23 +421,24 @@ fn status_then_lanes(joint: &Joint, precision: Precision) -> bool {
 /// A float64 clamp whose device stage is the status test (see [`status_then_lanes`]).
 struct StatusThenLanesClampOp;
 
+/// [`ClampOp`]'s reference and lanes, the status stage's device rows.
 impl Op for StatusThenLanesClampOp {
     const STAGE: Stage = Stage::Status;
     type Device = u32;
     type Host = Clamped;
     fn reference(joint: &Joint, q: [f64; 4], precision: Precision) -> Clamped {
-        finish::reference_clamp(joint, q, precision, None)
+        ClampOp::reference(joint, q, precision)
     }
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<u32> {
-        twin.status(chunk)
+        StatusOp::on_twin(twin, chunk)
     }
     fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Clamped> {
-        lanes.clamp(chunk, precision)
+        ClampOp::on_lanes(lanes, chunk, precision)
     }
     fn finish(joint: &Joint, q: [f64; 4], word: &u32, precision: Precision) -> Clamped {
         match finish::clamp_from_word_as_is(q, *word) {
             AsIs::Done(result) => result,
-            _ => finish::reference_clamp(joint, q, precision, None),
+            _ => Self::reference(joint, q, precision),
         }
     }
     fn finish_as_is(_: &Joint, q: [f64; 4], word: &u32, _: Precision) -> AsIs<Clamped> {
