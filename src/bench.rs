@@ -11,7 +11,7 @@ use swingtwist::Joint;
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::fast::{FastLanes, Level};
 use swingtwist::finish::Precision;
-use swingtwist::gpu::{Gpu, RunOptions, Timings};
+use swingtwist::gpu::{Gpu, RunOptions, Stage, Timings};
 use swingtwist::sampling::Sampler;
 
 /// A model measured: its label and how to get it.
@@ -149,12 +149,20 @@ fn evaluator_rate(
 /// alone in a second run of the same rows.
 fn gpu_figure(gpu: &Gpu, joint: &Joint, op: Op, qs: &[[f32; 4]], budget: &Budget) -> Result<Value> {
     let chunks = |n: usize| qs[..n].chunks(1 << 20).map(|c| Ok(c.to_vec())).collect::<Vec<_>>();
+    // The stage the operation runs on the device (a float64 clamp may run the status stage).
+    let stage = match op {
+        Op::Status => Stage::Status,
+        Op::Classify => Stage::Classify,
+        Op::Clamp => Evaluator::clamp_stage(joint, Precision::F64),
+        Op::ClampF32 => Evaluator::clamp_stage(joint, Precision::F32),
+        Op::Volume => Stage::Volume,
+    };
     let run = |n: usize, options: RunOptions| -> Result<Timings> {
-        Ok(match op {
-            Op::Status => gpu.status(joint, chunks(n), |_| Ok(()), options)?,
-            Op::Classify => gpu.classify(joint, chunks(n), |_| Ok(()), options)?,
-            Op::Clamp | Op::ClampF32 => gpu.clamp(joint, chunks(n), |_| Ok(()), options)?,
-            Op::Volume => {
+        Ok(match stage {
+            Stage::Status => gpu.status(joint, chunks(n), |_| Ok(()), options)?,
+            Stage::Classify => gpu.classify(joint, chunks(n), |_| Ok(()), options)?,
+            Stage::Clamp => gpu.clamp(joint, chunks(n), |_| Ok(()), options)?,
+            _ /* Stage::Volume */ => {
                 gpu.volume(joint, Sampler::Random, 0, 0..n as u64, |_| {})?;
                 Timings::default()
             }
@@ -172,7 +180,8 @@ fn gpu_figure(gpu: &Gpu, joint: &Joint, op: Op, qs: &[[f32; 4]], budget: &Budget
     }
     let t = run(rows, RunOptions { serial: true, ..RunOptions::default() })?;
     Ok(json!({
-        "per_s": per_s, "rows": rows, "upload_s": t.upload_s, "compute_s": t.compute_s,
+        "per_s": per_s, "rows": rows, "stage": stage.name(),
+        "upload_s": t.upload_s, "compute_s": t.compute_s,
         "readback_s": t.readback_s, "compute_per_s": rows as f64 / t.compute_s,
     }))
 }
@@ -228,12 +237,13 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
                 let g = |k: &str| on_gpu.as_ref().and_then(|v| v[k].as_f64()).unwrap_or(0.0);
                 let phases = match &on_gpu {
                     Some(v) if op != Op::Volume => format!(
-                        "{}: {:.3} s / {:.3} s ({}) / {:.3} s",
+                        "{}: {:.3} s / {:.3} s ({}) / {:.3} s{}",
                         v["rows"],
                         g("upload_s"),
                         g("compute_s"),
                         per_s(g("compute_per_s")),
-                        g("readback_s")
+                        g("readback_s"),
+                        if op == Op::Clamp && v["stage"] == "status" { " (status stage)" } else { "" }
                     ),
                     _ => String::new(),
                 };

@@ -166,6 +166,13 @@ impl Evaluator {
         Ok(gradients_on_all_threads(joint, qs))
     }
 
+    /// The device stage that a clamp of `joint` to `precision` runs on an f32 device: the
+    /// clamp stage, or the status stage where the f64 lanes clamp every row (float64 output of
+    /// a model with lanes).
+    pub fn clamp_stage(joint: &Joint, precision: Precision) -> Stage {
+        if status_then_lanes(joint, precision) { Stage::Status } else { Stage::Clamp }
+    }
+
     /// Clamps the quaternions of a slice to `precision`.
     pub fn clamp_slice(&self, joint: &Joint, qs: &[[f64; 4]], precision: Precision) -> Result<Vec<[f64; 4]>> {
         let clamped = if status_then_lanes(joint, precision) {

@@ -41,7 +41,8 @@ pub enum Stage {
 }
 
 impl Stage {
-    fn name(self) -> &'static str {
+    /// The stage's WGSL file name, without `.wgsl`.
+    pub fn name(self) -> &'static str {
         match self {
             Stage::Classify => "classify",
             Stage::Clamp => "clamp",
