@@ -17,11 +17,11 @@
 //!   reference's f32 clamp (the f64 clamp rounded, moved inward by the least step that makes
 //!   it valid).
 //!
-//! The `_as_is` forms give a row where the device's values stand and `None` where the
-//! reference must: the evaluator then does those rows in the f64 lanes, where the model has
-//! them, a chunk's worth at a time. A float32 clamp's device result stands where the
-//! reference's test finds it valid ([`AsIs::IfValid`]), which the evaluator also runs in the
-//! lanes, a chunk at a time.
+//! The `_as_is` forms give a row where the device's values stand, and nothing (`None`,
+//! [`AsIs::Reference`]) where the reference must: the evaluator then does those rows in the
+//! f64 lanes, where the model has them, a chunk's worth at a time. A float32 clamp's device
+//! result stands where the reference's test finds it valid ([`AsIs::IfValid`]); the evaluator
+//! runs that test in the lanes too.
 
 use crate::gpu::layout::{
     ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR,

@@ -1,8 +1,8 @@
 //! A group of orientations (the lanes' width) against a joint whose swing limit has a
 //! lane-wise search ([`SwingLanes`]: an ellipse under its single-root certificate, a
-//! parameter-plane polygon, a spherical polygon) and a constant or no twist range: the reference's evaluation, clamp target,
-//! inward steps and validity test in lanes, with the reference's own arithmetic
-//! (`crate::lane`).
+//! parameter-plane polygon, a spherical polygon) and a constant or no twist range: the
+//! reference's evaluation, clamp target, inward steps and validity test in lanes, with the
+//! reference's own arithmetic (`crate::lane`).
 //!
 //! What each lane gives is the reference's to the bit (statuses, and the validity of a clamped
 //! output, which is the reference's test run on it) or to rounding (margins and clamped
