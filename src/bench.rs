@@ -149,12 +149,11 @@ fn evaluator_rate(
 /// alone in a second run of the same rows.
 fn gpu_figure(gpu: &Gpu, joint: &Joint, op: Op, qs: &[[f32; 4]], budget: &Budget) -> Result<Value> {
     let chunks = |n: usize| qs[..n].chunks(1 << 20).map(|c| Ok(c.to_vec())).collect::<Vec<_>>();
-    // The stage the operation runs on the device (a float64 clamp may run the status stage).
+    // The stage the operation runs on the device (a clamp may run the status stage).
     let stage = match op {
         Op::Status => Stage::Status,
         Op::Classify => Stage::Classify,
-        Op::Clamp => Evaluator::clamp_stage(joint, Precision::F64),
-        Op::ClampF32 => Evaluator::clamp_stage(joint, Precision::F32),
+        Op::Clamp | Op::ClampF32 => Evaluator::clamp_stage(joint),
         Op::Volume => Stage::Volume,
     };
     let run = |n: usize, options: RunOptions| -> Result<Timings> {
@@ -243,7 +242,11 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
                         g("compute_s"),
                         per_s(g("compute_per_s")),
                         g("readback_s"),
-                        if op == Op::Clamp && v["stage"] == "status" { " (status stage)" } else { "" }
+                        if v["stage"] == "status" && matches!(op, Op::Clamp | Op::ClampF32) {
+                            " (status stage)"
+                        } else {
+                            ""
+                        }
                     ),
                     _ => String::new(),
                 };

@@ -4,12 +4,12 @@
 use crate::Result;
 use crate::cpu::CpuTwin;
 use crate::fast::FastLanes;
-use crate::finish::{self, AsIs, Clamped, Precision};
+use crate::finish::{self, Clamped, Precision};
 use crate::gpu::layout::{ClampRow, ClassifyRow};
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::gradient::Gradients;
 use crate::io::OrientationReader;
-use crate::joint::{Classification, Joint, Status};
+use crate::joint::{Classification, Joint};
 use rayon::prelude::*;
 
 /// Which device to use.
@@ -137,7 +137,7 @@ impl Evaluator {
         precision: Precision,
         mut sink: impl FnMut(&[Clamped]) -> Result<()>,
     ) -> Result<Timings> {
-        if status_then_lanes(joint, precision) {
+        if status_then_lanes(joint) {
             self.run::<StatusThenLanesClampOp>(joint, reader, precision, |rows| sink(&rows))
         } else {
             self.run::<ClampOp>(joint, reader, precision, |rows| sink(&rows))
@@ -166,16 +166,15 @@ impl Evaluator {
         Ok(gradients_on_all_threads(joint, qs))
     }
 
-    /// The device stage that a clamp of `joint` to `precision` runs on an f32 device: the
-    /// clamp stage, or the status stage where the f64 lanes clamp every row (float64 output of
-    /// a model with lanes).
-    pub fn clamp_stage(joint: &Joint, precision: Precision) -> Stage {
-        if status_then_lanes(joint, precision) { Stage::Status } else { Stage::Clamp }
+    /// The device stage that a clamp of `joint` runs on an f32 device: the clamp stage, or the
+    /// status stage where the model has f64 lanes, which clamp every row not valid as input.
+    pub fn clamp_stage(joint: &Joint) -> Stage {
+        if status_then_lanes(joint) { Stage::Status } else { Stage::Clamp }
     }
 
     /// Clamps the quaternions of a slice to `precision`.
     pub fn clamp_slice(&self, joint: &Joint, qs: &[[f64; 4]], precision: Precision) -> Result<Vec<[f64; 4]>> {
-        let clamped = if status_then_lanes(joint, precision) {
+        let clamped = if status_then_lanes(joint) {
             self.run_slice::<StatusThenLanesClampOp>(joint, qs, precision)?
         } else {
             self.run_slice::<ClampOp>(joint, qs, precision)?
@@ -228,26 +227,11 @@ impl Evaluator {
                     .map(|(q, row)| O::finish(joint, *q, row, precision))
                     .collect();
             };
-            let as_is: Vec<AsIs<O::Host>> = raw
+            let as_is: Vec<Option<O::Host>> = raw
                 .par_iter()
                 .zip(rows)
                 .with_min_len(256)
                 .map(|(q, row)| O::finish_as_is(joint, *q, row, precision))
-                .collect();
-            // The results that stand where the reference finds them valid: its test, in lanes.
-            let candidates: Vec<[f64; 4]> =
-                as_is.iter().filter_map(|h| if let AsIs::IfValid(q, _) = h { Some(*q) } else { None }).collect();
-            let mut tested = lanes.status(&candidates).into_iter();
-            let as_is: Vec<Option<O::Host>> = as_is
-                .into_iter()
-                .map(|h| match h {
-                    AsIs::Done(result) => Some(result),
-                    AsIs::IfValid(_, result) => {
-                        let valid = tested.next().expect("a test for every candidate").status == Status::Valid;
-                        valid.then_some(result)
-                    }
-                    AsIs::Reference => None,
-                })
                 .collect();
             let left: Vec<[f64; 4]> = as_is.iter().zip(raw).filter(|(h, _)| h.is_none()).map(|(_, q)| *q).collect();
             let mut done = O::on_lanes(lanes, &left, precision).into_iter();
@@ -366,8 +350,9 @@ trait Op {
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Device>;
     fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Self::Host>;
     fn finish(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Self::Host;
-    /// [`Self::finish`] where the device's row stands (see [`AsIs`]).
-    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> AsIs<Self::Host>;
+    /// [`Self::finish`] where the device's row stands, `None` where the reference's result
+    /// must be taken.
+    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Option<Self::Host>;
 }
 
 struct ClassifyOp;
@@ -388,8 +373,8 @@ impl Op for ClassifyOp {
     fn finish(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Classification {
         finish::classify(joint, q, row)
     }
-    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> AsIs<Classification> {
-        finish::classify_as_is(joint, q, row).into()
+    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &ClassifyRow, _: Precision) -> Option<Classification> {
+        finish::classify_as_is(joint, q, row)
     }
 }
 
@@ -411,21 +396,22 @@ impl Op for ClampOp {
     fn finish(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
         finish::clamp(joint, q, row, precision)
     }
-    fn finish_as_is(_: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> AsIs<Clamped> {
-        finish::clamp_as_is(q, row, precision)
+    fn finish_as_is(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Option<Clamped> {
+        finish::clamp_as_is(joint, q, row, precision)
     }
 }
 
-/// Whether a clamp to `precision` of `joint` on an f32 device runs the status stage there, not
-/// the clamp stage: for float64 output where the model has f64 lanes, every row not valid as
-/// input is the lanes' clamp (which searches from its own start, not the device's point), so
-/// the device's clamp would be discarded. Float32 output keeps the clamp stage: a quarter of
-/// its results (shoulder) stand as the device wrote them.
-fn status_then_lanes(joint: &Joint, precision: Precision) -> bool {
-    precision == Precision::F64 && FastLanes::new(joint).is_some()
+/// Whether a clamp of `joint` on an f32 device runs the status stage there, not the clamp
+/// stage: where the model has f64 lanes, every row not valid as input is the lanes' clamp.
+/// A float64 clamp would only polish the device's point, and the lanes search from their own
+/// start; of float32 clamps only a quarter of the device's points (`shoulder`; `hip` 3%) are
+/// valid as rounded, and each must be tested (on lavapipe this way is 1.3× and 3× faster;
+/// BENCHMARKS.md).
+fn status_then_lanes(joint: &Joint) -> bool {
+    FastLanes::new(joint).is_some()
 }
 
-/// A float64 clamp whose device stage is the status test (see [`status_then_lanes`]).
+/// A clamp whose device stage is the status test (see [`status_then_lanes`]).
 struct StatusThenLanesClampOp;
 
 /// [`ClampOp`]'s reference and lanes, the status stage's device rows.
@@ -443,13 +429,10 @@ impl Op for StatusThenLanesClampOp {
         ClampOp::on_lanes(lanes, chunk, precision)
     }
     fn finish(joint: &Joint, q: [f64; 4], word: &u32, precision: Precision) -> Clamped {
-        match finish::clamp_from_word_as_is(q, *word) {
-            AsIs::Done(result) => result,
-            _ => Self::reference(joint, q, precision),
-        }
+        finish::clamp_from_word_as_is(q, *word, precision).unwrap_or_else(|| Self::reference(joint, q, precision))
     }
-    fn finish_as_is(_: &Joint, q: [f64; 4], word: &u32, _: Precision) -> AsIs<Clamped> {
-        finish::clamp_from_word_as_is(q, *word)
+    fn finish_as_is(_: &Joint, q: [f64; 4], word: &u32, precision: Precision) -> Option<Clamped> {
+        finish::clamp_from_word_as_is(q, *word, precision)
     }
 }
 
@@ -471,8 +454,8 @@ impl Op for StatusOp {
     fn finish(joint: &Joint, q: [f64; 4], word: &u32, _: Precision) -> Classification {
         finish::status_word(joint, q, *word)
     }
-    fn finish_as_is(_: &Joint, _: [f64; 4], word: &u32, _: Precision) -> AsIs<Classification> {
-        finish::status_word_as_is(*word).into()
+    fn finish_as_is(_: &Joint, _: [f64; 4], word: &u32, _: Precision) -> Option<Classification> {
+        finish::status_word_as_is(*word)
     }
 }
 

@@ -17,11 +17,11 @@
 //!   reference's f32 clamp (the f64 clamp rounded, moved inward by the least step that makes
 //!   it valid).
 //!
-//! The `_as_is` forms give a row where the device's values stand, and nothing (`None`,
-//! [`AsIs::Reference`]) where the reference must: the evaluator then does those rows in the
-//! f64 lanes, where the model has them, a chunk's worth at a time. A float32 clamp's device
-//! result stands where the reference's test finds it valid ([`AsIs::IfValid`]); the evaluator
-//! runs that test in the lanes too.
+//! The `_as_is` forms give a row where the device's values stand, and `None` where the
+//! reference must: the evaluator then does those rows in the f64 lanes, where the model has
+//! them, a chunk's worth at a time. A clamp of a model with lanes runs the device's status
+//! stage instead of its clamp stage, and keeps only a valid input as it stands
+//! ([`clamp_from_word_as_is`]): the lanes clamp every other row.
 
 use crate::gpu::layout::{
     ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR,
@@ -114,13 +114,13 @@ pub fn status_word_as_is(word: u32) -> Option<Classification> {
     })
 }
 
-/// A float64 clamp finished from the input's status word alone: a valid input as it is, where
-/// the device's verdict stands; the reference's clamp gives every other row.
-pub fn clamp_from_word_as_is(raw: [f64; 4], word: u32) -> AsIs<Clamped> {
-    match status_word_as_is(word) {
-        Some(c) if c.status == Status::Valid => AsIs::Done((Status::Valid, c.singular, raw)),
-        _ => AsIs::Reference,
-    }
+/// A clamp to `precision` finished from the input's status word alone: a valid input as it is,
+/// where the device's verdict stands (float32 output: where its values are f32 values);
+/// `None` where the reference's clamp must give it.
+pub fn clamp_from_word_as_is(raw: [f64; 4], word: u32, precision: Precision) -> Option<Clamped> {
+    status_word_as_is(word)
+        .filter(|c| c.status == Status::Valid && (precision == Precision::F64 || is_f32(raw)))
+        .map(|c| (Status::Valid, c.singular, raw))
 }
 
 /// The boundary point a clamp row found, as a seed for the reference's search.
@@ -153,64 +153,41 @@ pub fn reference_clamp(joint: &Joint, raw: [f64; 4], precision: Precision, seed:
     }
 }
 
-/// What a device's row gives as it stands.
-pub enum AsIs<T> {
-    /// The result.
-    Done(T),
-    /// The result, where the reference's test finds this orientation (the result's own
-    /// values) valid.
-    IfValid([f64; 4], T),
-    /// Nothing: the reference gives the result.
-    Reference,
-}
-
-impl<T> From<Option<T>> for AsIs<T> {
-    fn from(result: Option<T>) -> AsIs<T> {
-        result.map_or(AsIs::Reference, AsIs::Done)
-    }
-}
-
 /// A clamp row, finished.
 pub fn clamp(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
-    match clamp_as_is(raw, row, precision) {
-        AsIs::Done(result) => result,
-        AsIs::IfValid(q, result) if joint.status_only(q) == Status::Valid => result,
-        _ => {
-            let (c, singular, q) = reference_clamp(joint, raw, precision, seed(joint, row));
-            // The device's status where certain (the reference's, then), else the reference's.
-            if row.word & WORD_UNCERTAIN != 0 { (c, singular, q) } else { (status(row.word & 0xff), singular, q) }
-        }
-    }
+    clamp_as_is(joint, raw, row, precision).unwrap_or_else(|| {
+        let (c, singular, q) = reference_clamp(joint, raw, precision, seed(joint, row));
+        // The device's status where certain (the reference's, then), else the reference's.
+        if row.word & WORD_UNCERTAIN != 0 { (c, singular, q) } else { (status(row.word & 0xff), singular, q) }
+    })
 }
 
 /// A clamp row finished where the input itself stands, or (float32 output) the device's
-/// result where the reference finds it valid; otherwise the reference's clamp gives it.
-pub fn clamp_as_is(raw: [f64; 4], row: &ClampRow, precision: Precision) -> AsIs<Clamped> {
+/// result where the reference finds it valid; `None` where the reference's clamp must give it.
+pub fn clamp_as_is(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Option<Clamped> {
     let code = row.word & 0xff;
     let Some(q) = normalize_quat(raw).filter(|_| code != STATUS_INVALID) else {
-        return AsIs::Done((Status::InvalidInput, false, [f64::NAN; 4]));
+        return Some((Status::InvalidInput, false, [f64::NAN; 4]));
     };
     if row.word & WORD_UNCERTAIN != 0 {
-        return AsIs::Reference;
+        return None;
     }
     let singular = row.word & WORD_SINGULAR != 0;
     if code == STATUS_VALID {
         // As the reference's clamp_f32: the input's f32 values when they are valid too.
-        let rounded = raw.map(|c| c as f32 as f64);
-        return match precision {
-            Precision::F64 => AsIs::Done((Status::Valid, singular, raw)),
-            Precision::F32 if rounded.map(f64::to_bits) == raw.map(f64::to_bits) => {
-                AsIs::Done((Status::Valid, singular, raw))
-            }
-            Precision::F32 => AsIs::Reference,
-        };
+        return (precision == Precision::F64 || is_f32(raw)).then_some((Status::Valid, singular, raw));
     }
-    match precision {
-        Precision::F32 => {
-            let device = row.q.map(f64::from);
-            let device = if DQuat::from_array(device).dot(q) < 0.0 { device.map(|c| -c) } else { device };
-            AsIs::IfValid(device, (status(code), singular, device))
+    if precision == Precision::F32 {
+        let device = row.q.map(f64::from);
+        let device = if DQuat::from_array(device).dot(q) < 0.0 { device.map(|c| -c) } else { device };
+        if joint.status_only(device) == Status::Valid {
+            return Some((status(code), singular, device));
         }
-        Precision::F64 => AsIs::Reference,
     }
+    None
+}
+
+/// Whether every component is an f32 value.
+fn is_f32(q: [f64; 4]) -> bool {
+    q.iter().all(|&v| (v as f32 as f64).to_bits() == v.to_bits())
 }

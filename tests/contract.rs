@@ -136,6 +136,13 @@ fn every_device_keeps_the_contract() {
                 let report =
                     stress::compare_with_reference(j, &qs, &reference, &classified, Some((&clamped, precision)));
                 assert_agrees(&what(&op), &report);
+                // Where the model has f64 lanes, the GPU's clamps are the lanes' (README, GPU).
+                if device == Device::Gpu && swingtwist::fast::FastLanes::new(j).is_some() {
+                    let on_cpu = evaluator(Device::Cpu).clamp_slice(j, &qs, precision).unwrap();
+                    let differ =
+                        clamped.iter().zip(&on_cpu).filter(|(a, b)| a.map(f64::to_bits) != b.map(f64::to_bits));
+                    assert_eq!(differ.count(), 0, "{}: GPU and CPU clamps differ", what(&op));
+                }
                 if precision == Precision::F32 {
                     let bad = clamped.iter().find(|q| q.iter().any(|c| (*c as f32) as f64 != *c && !c.is_nan()));
                     assert!(bad.is_none(), "{}: {bad:?} is not float32 values", what(&op));
