@@ -188,9 +188,18 @@ impl Evaluator {
     }
 
     fn run_slice<O: Op>(&self, joint: &Joint, qs: &[[f64; 4]], precision: Precision) -> Result<Vec<O::Host>> {
+        // Off the GPU the slice is one chunk, whose results are the output as they come: no
+        // copy of the input, none of the results.
+        if !matches!(self.backend, Backend::Gpu(_)) {
+            let mut out = Vec::new();
+            self.run_chunks::<O, _>(joint, std::iter::once(Ok(qs)), precision, |rows| {
+                out = rows;
+                Ok(())
+            })?;
+            return Ok(out);
+        }
         let mut out = Vec::with_capacity(qs.len());
-        let chunks = qs.chunks(self.chunk_rows()).map(|c| Ok(c.to_vec()));
-        self.run_chunks::<O>(joint, chunks, precision, |rows| {
+        self.run_chunks::<O, _>(joint, qs.chunks(self.chunk_rows()).map(Ok), precision, |rows| {
             out.extend(rows);
             Ok(())
         })?;
@@ -205,13 +214,13 @@ impl Evaluator {
         sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
         let rows = self.chunk_rows();
-        self.run_chunks::<O>(joint, std::iter::from_fn(|| reader.next_chunk(rows).transpose()), precision, sink)
+        self.run_chunks::<O, _>(joint, std::iter::from_fn(|| reader.next_chunk(rows).transpose()), precision, sink)
     }
 
-    fn run_chunks<O: Op>(
+    fn run_chunks<O: Op, C: std::ops::Deref<Target = [[f64; 4]]>>(
         &self,
         joint: &Joint,
-        chunks: impl Iterator<Item = Result<Vec<[f64; 4]>>>,
+        chunks: impl Iterator<Item = Result<C>>,
         precision: Precision,
         mut sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
@@ -268,7 +277,7 @@ impl Evaluator {
                 let device_chunks = chunks.map(|c| {
                     c.map(|chunk| {
                         let device = to_f32(&chunk);
-                        raw.borrow_mut().extend(chunk);
+                        raw.borrow_mut().extend(chunk.iter().copied());
                         device
                     })
                 });
