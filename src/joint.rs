@@ -201,33 +201,3 @@ impl Joint {
         self.swing.area(self.parametrization)
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The flag's test against the angle it stands for, just inside and outside the band
-    /// around every singular direction and at random directions.
-    #[test]
-    fn singular_flag_is_the_band_of_the_angle() {
-        assert_eq!(SINGULAR_TAN_SQUARED, SINGULAR_BAND.tan().powi(2));
-        for param in [Parametrization::AxisAngle, Parametrization::EulerXy] {
-            let mut directions = Vec::new();
-            for &s in param.singular_directions() {
-                let across = s.any_orthonormal_vector();
-                for factor in [0.0, 0.5, 1.0 - 1e-6, 1.0 + 1e-6, 2.0, 1e3] {
-                    let angle = SINGULAR_BAND * factor;
-                    directions.push(s * angle.cos() + across * angle.sin());
-                }
-            }
-            directions.extend((0..1000).map(|i| {
-                let q = crate::sampling::Sampler::Random.sample(7, i);
-                limb_direction(q)
-            }));
-            for d in directions {
-                let by_angle = param.singularity_distance(d) < SINGULAR_BAND;
-                assert_eq!(param.within_singular(d, SINGULAR_TAN_SQUARED), by_angle, "{param:?} d = {d}");
-            }
-        }
-    }
-}

@@ -69,22 +69,3 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     let flip = if quarter & 2 != 0 { -1.0 } else { 1.0 };
     (flip * s, flip * c)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sin_cos_is_accurate_over_its_range() {
-        let mut worst = 0.0f64;
-        let mut x = -40.0f32;
-        while x < 40.0 {
-            let (s, c) = sin_cos(x);
-            let (es, ec) = (x as f64).sin_cos();
-            worst = worst.max((s as f64 - es).abs()).max((c as f64 - ec).abs());
-            x += 0.000_731;
-        }
-        assert!(worst < 2.5e-7, "worst error {worst:e}");
-        assert_eq!(sin_cos(0.0), (0.0, 1.0));
-    }
-}

@@ -10,7 +10,7 @@ mod curve;
 mod evaluate;
 mod joint;
 mod lanes;
-mod math;
+pub mod math;
 mod quat;
 mod sampling;
 mod spherical_polygon;

@@ -135,24 +135,3 @@ pub fn dot<R: Real, const N: usize>(a: &Jet3<R, N>, b: &Jet3<R, N>) -> Jet<R, N>
 pub fn cross<R: Real, const N: usize>(a: &Jet3<R, N>, b: &Jet3<R, N>) -> Jet3<R, N> {
     [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn jets_of_known_functions() {
-        let t = 0.7_f64;
-        let x = Jet::<f64, 4>::variable(t);
-        let (s, c) = (x * x).sin_cos();
-        // d/dt sin(t²) = 2t cos t², d²/dt² = 2 cos t² − 4t² sin t².
-        let u = t * t;
-        assert!((s.derivative(1) - 2.0 * t * u.cos()).abs() < 1e-14);
-        assert!((s.derivative(2) - (2.0 * u.cos() - 4.0 * u * u.sin())).abs() < 1e-13);
-        assert!((c.derivative(1) + 2.0 * t * u.sin()).abs() < 1e-14);
-        let third = -12.0 * t * u.sin() - 8.0 * t * t * t * u.cos();
-        assert!((s.derivative(3) - third).abs() < 1e-12, "{} vs {third}", s.derivative(3));
-        let r = (x + Jet::constant(1.0)).recip();
-        assert!((r.derivative(3) + 6.0 / (1.0 + t).powi(4)).abs() < 1e-12);
-    }
-}

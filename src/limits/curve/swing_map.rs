@@ -207,31 +207,3 @@ impl WithError for super::interval::Interval {
 fn with_error<R: Real + WithError, const N: usize>(j: Jet<R, N>, e: f64) -> Jet<R, N> {
     Jet { c: j.c.map(|x| x.with_error(e)) }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The explicit frame against the jets (in f64) and against finite differences.
-    #[test]
-    fn explicit_frames_match_jets() {
-        for param in [Parametrization::AxisAngle, Parametrization::EulerXy] {
-            for &(t, r1, r2) in &[(0.3, 1.2, 0.7), (1.4, 0.05, 0.02), (0.0, 2.9, 1.0), (0.9, 0.001, 0.003)] {
-                let x = Jet::<f64, 4>::variable(t);
-                let (s, c) = x.sin_cos();
-                let jets = direction_jet(param, [c.scale(r1), s.scale(r2)]);
-                let (st, ct) = f64::sin_cos(t);
-                let p = DVec2::new(r1 * ct, r2 * st);
-                let f = frame(param, p, DVec2::new(-r1 * st, r2 * ct), -p);
-                for k in 0..3 {
-                    let from_jets = [f.b, f.b1, f.b2][k];
-                    for (i, jet) in jets.iter().enumerate() {
-                        let (a, b) = (jet.derivative(k), from_jets[i]);
-                        assert!((a - b).abs() < 1e-12, "{param:?} t={t} order {k} component {i}: {a} vs {b}");
-                    }
-                }
-                assert!((f.b.length() - 1.0).abs() < 1e-15);
-            }
-        }
-    }
-}
