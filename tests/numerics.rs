@@ -4,6 +4,8 @@
 //! because the library's own test build is off (`[lib] test = false`: it compiled every lane
 //! kernel a second time, half a minute of CI); `no_unit_tests_hide_in_src` keeps it that way.
 
+mod common;
+
 /// The lane math (`swingtwist::math`) against libm, at every lane width.
 mod math {
     use swingtwist::lane::Lane;
@@ -17,12 +19,10 @@ mod math {
         (a - b).abs() / (f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE))
     }
 
+    /// n uniform numbers in [0, 1), the same for every call.
     fn pseudo_random(n: usize) -> impl Iterator<Item = f64> {
-        let mut s = 0x1234_5678_9abc_def0_u64;
-        (0..n).map(move |_| {
-            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        })
+        let mut rng = super::common::Rng::new(0x1234_5678_9abc_def0);
+        (0..n).map(move |_| rng.uniform())
     }
 
     #[test]
