@@ -9,10 +9,11 @@
 //! least step of a doubling sequence (from 1e-15 rad in f64, 2^-25 rad ≈ 3e-8 in f32) whose
 //! result classifies valid.
 
-use crate::joint::{Classification, Evaluation, Joint, Status};
+use crate::joint::{Classification, Evaluation, Find, Joint, Status};
 use crate::limits::{Aim, BoundaryPoint, Place};
 use crate::swing_twist::{compose_hemisphere, wrap_angle};
 use glam::{DQuat, DVec3};
+use std::cell::OnceCell;
 
 /// First inward step of an f64 output, radians.
 const F64_STEP: f64 = 1e-15;
@@ -33,10 +34,21 @@ struct Target {
     direction: DVec3,
     /// Its swing parameters (the input's, when the swing was allowed).
     swing: [f64; 2],
-    /// Unit tangent at `direction` pointing into the swing region, when the swing was moved.
-    inward: Option<DVec3>,
+    /// What the limb's inward direction is found from.
+    inward_from: InwardFrom,
+    /// The unit tangent at `direction` along which the limb moves inward, if any: found on
+    /// the first inward step (most clamps take none).
+    inward: OnceCell<Option<DVec3>>,
     /// The input's twist.
     twist: f64,
+}
+
+/// Where a target's inward direction comes from.
+enum InwardFrom {
+    /// The swing moved to this boundary point, from the input's limb direction.
+    Boundary(BoundaryPoint, DVec3),
+    /// The swing was allowed: away from a singular direction, where the limb lies near one.
+    Allowed,
 }
 
 impl Joint {
@@ -58,54 +70,72 @@ impl Joint {
 
     /// [`Self::classify`] and [`Self::clamp`] of one quaternion, sharing the work.
     pub fn classify_and_clamp(&self, q: [f64; 4]) -> (Classification, [f64; 4]) {
-        self.clamp_from(q, None)
+        match self.evaluate(q, None, Find::Margins(Aim::Point)) {
+            Some(e) => (e.classification, self.clamp_evaluated(&e, q)),
+            None => (Classification::INVALID, [f64::NAN; 4]),
+        }
     }
 
-    /// [`Self::classify_and_clamp`] with the nearest-point search started at `seed` (the
-    /// boundary point an f32 device found): the same result, from an almost exact start.
-    pub fn clamp_from(&self, q: [f64; 4], seed: Option<Place>) -> (Classification, [f64; 4]) {
-        let Some(e) = self.evaluate(q, seed, Aim::Point) else { return (Classification::INVALID, [f64::NAN; 4]) };
+    /// [`Self::clamp`], with the input's status and singular flag, and the nearest-point
+    /// search started at `seed` (the boundary point an f32 device found): the same result,
+    /// from an almost exact start. No margin is computed: an allowed swing is not searched.
+    pub fn clamp_from(&self, q: [f64; 4], seed: Option<Place>) -> (Status, bool, [f64; 4]) {
+        match self.evaluate(q, seed, Find::ClampTarget) {
+            Some(e) => (e.classification.status, e.classification.singular, self.clamp_evaluated(&e, q)),
+            None => (Status::InvalidInput, false, [f64::NAN; 4]),
+        }
+    }
+
+    /// The f64 clamp of the raw input `q` whose evaluation is `e`.
+    fn clamp_evaluated(&self, e: &Evaluation, q: [f64; 4]) -> [f64; 4] {
         if e.classification.status == Status::Valid {
-            return (e.classification, q);
+            return q;
         }
-        let target = self.target(&e);
-        (
-            e.classification,
-            self.settle(&target, F64_STEP, |out| (self.status_only(out) == Status::Valid).then_some(out)),
-        )
+        self.settle(&self.target(e), F64_STEP, |out| (self.status_only(out) == Status::Valid).then_some(out))
     }
 
-    /// The clamp of `q` as f32 values (the input is usually the f32 values themselves): the
-    /// f64 clamp rounded to f32 and, where the rounding lands outside, moved inward by the least
-    /// step that makes the f32 values classify valid. A valid input comes back as its own f32
-    /// values; invalid input gives NaN. `seed` as in [`Self::clamp_from`].
-    pub fn clamp_f32(&self, q: [f64; 4], seed: Option<Place>) -> (Classification, [f32; 4]) {
-        let Some(e) = self.evaluate(q, seed, Aim::Point) else { return (Classification::INVALID, [f32::NAN; 4]) };
+    /// The clamp of `q` as f32 values (the input is usually the f32 values themselves), with
+    /// the input's status and singular flag: the f64 clamp rounded to f32 and, where the
+    /// rounding lands outside, moved inward by the least step that makes the f32 values
+    /// classify valid. A valid input comes back as its own f32 values; invalid input gives NaN.
+    /// `seed` as in [`Self::clamp_from`].
+    pub fn clamp_f32(&self, q: [f64; 4], seed: Option<Place>) -> (Status, bool, [f32; 4]) {
+        let Some(e) = self.evaluate(q, seed, Find::ClampTarget) else {
+            return (Status::InvalidInput, false, [f32::NAN; 4]);
+        };
+        let (status, singular) = (e.classification.status, e.classification.singular);
         let rounded = q.map(|c| c as f32);
-        if e.classification.status == Status::Valid && self.status_only(rounded.map(f64::from)) == Status::Valid {
-            return (e.classification, rounded);
+        if status == Status::Valid && self.status_only(rounded.map(f64::from)) == Status::Valid {
+            return (status, singular, rounded);
         }
-        let target = self.target(&e);
-        let out = self.settle(&target, F32_STEP, |out| {
+        let out = self.settle(&self.target(&e), F32_STEP, |out| {
             // Rounding may tip an output a quarter turn away out of the input's hemisphere.
             let r = out.map(|c| c as f32);
             let r = if DQuat::from_array(r.map(f64::from)).dot(e.q) < 0.0 { r.map(|c| -c) } else { r };
             (self.status_only(r.map(f64::from)) == Status::Valid).then_some(r)
         });
-        (e.classification, out)
+        (status, singular, out)
     }
 
     /// The clamp target of an invalid (or, for f32 output, rounded-invalid) evaluation.
     fn target(&self, e: &Evaluation) -> Target {
         let param = self.parametrization;
-        let (direction, swing, inward) = match e.swing {
+        let (direction, swing, inward_from) = match e.swing {
             Some(s) if !s.allowed => {
                 let b = s.nearest.point;
-                (b, param.swing_from_direction(b), Some(self.inward_at(&s.nearest, e.direction)))
+                (b, param.swing_from_direction(b), InwardFrom::Boundary(s.nearest, e.direction))
             }
-            _ => (e.direction, e.parts.swing, self.away_from_singular(e.parts.swing, e.direction)),
+            _ => (e.direction, e.parts.swing, InwardFrom::Allowed),
         };
-        Target { input: e.q, direction, swing, inward, twist: e.parts.twist }
+        Target { input: e.q, direction, swing, inward_from, inward: OnceCell::new(), twist: e.parts.twist }
+    }
+
+    /// The target's inward direction.
+    fn inward(&self, t: &Target) -> Option<DVec3> {
+        *t.inward.get_or_init(|| match &t.inward_from {
+            InwardFrom::Boundary(b, from) => Some(self.inward_at(b, *from)),
+            InwardFrom::Allowed => self.away_from_singular(t.swing, t.direction),
+        })
     }
 
     /// For an allowed swing whose limb lies near a singular direction, a unit tangent that
@@ -187,8 +217,9 @@ impl Joint {
     /// The target moved inward by `step` radians, in the input's hemisphere.
     fn moved_inward(&self, t: &Target, step: f64) -> [f64; 4] {
         let param = self.parametrization;
-        let (swing, direction) = match t.inward {
-            Some(v) if step > 0.0 => {
+        let inward = if step > 0.0 { self.inward(t) } else { None };
+        let (swing, direction) = match inward {
+            Some(v) => {
                 let d = (t.direction * step.cos() + v * step.sin()).normalize();
                 (param.swing_from_direction(d), d)
             }

@@ -142,13 +142,10 @@ pub type Clamped = (Status, bool, [f64; 4]);
 /// The reference's clamp of `raw` to `precision`, its search started at `seed`.
 pub fn reference_clamp(joint: &Joint, raw: [f64; 4], precision: Precision, seed: Option<Place>) -> Clamped {
     match precision {
-        Precision::F64 => {
-            let (c, q) = joint.clamp_from(raw, seed);
-            (c.status, c.singular, q)
-        }
+        Precision::F64 => joint.clamp_from(raw, seed),
         Precision::F32 => {
-            let (c, q) = joint.clamp_f32(raw, seed);
-            (c.status, c.singular, q.map(f64::from))
+            let (status, singular, q) = joint.clamp_f32(raw, seed);
+            (status, singular, q.map(f64::from))
         }
     }
 }

@@ -16,7 +16,7 @@
 //! exactly between its bounds or halfway round from them, and at singular directions, where
 //! the twist's derivative grows without bound (1/δ at δ rad from one; NaN at one).
 
-use crate::joint::{Classification, Evaluation, Joint};
+use crate::joint::{Classification, Evaluation, Find, Joint};
 use crate::limits::{Aim, TwistLimit};
 use crate::swing_twist::{Parametrization, wrap_angle};
 use glam::{DQuat, DVec3};
@@ -42,7 +42,7 @@ const NEAR: f64 = 1e-7;
 impl Joint {
     /// [`Self::classify`] and the margins' gradients (see the module's header).
     pub fn classify_with_gradients(&self, q: [f64; 4]) -> (Classification, Gradients) {
-        let Some(e) = self.evaluate(q, None, Aim::Point) else {
+        let Some(e) = self.evaluate(q, None, Find::Margins(Aim::Point)) else {
             return (Classification::INVALID, Gradients::INVALID);
         };
         (e.classification, Gradients { swing: self.swing_gradient(&e), twist: self.twist_gradient(&e) })

@@ -86,11 +86,24 @@ impl Classification {
     };
 }
 
+/// What an evaluation must find besides the status.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Find {
+    /// Both margins, the swing's nearest point found as `Aim` asks.
+    Margins(Aim),
+    /// A clamp's target: the nearest boundary point of a swing not allowed, not its distance
+    /// (the swing margin is NaN, unless a spherical polygon's side needed it; an allowed
+    /// swing is not searched where the shape has a direct test).
+    ClampTarget,
+}
+
 /// Everything the evaluation of one normalized orientation needs.
 pub(crate) struct Evaluation {
     pub(crate) q: DQuat,
     pub(crate) parts: SwingTwist,
     pub(crate) direction: DVec3,
+    /// The swing's query; `None` when the swing is unlimited, or allowed and not searched
+    /// ([`Find::ClampTarget`]).
     pub(crate) swing: Option<crate::limits::SwingQuery>,
     pub(crate) classification: Classification,
 }
@@ -141,15 +154,28 @@ impl Joint {
     }
 
     /// The evaluation of a raw quaternion, the swing's nearest-point search started at `seed`
-    /// where one is given and carried as far as `aim` asks (see [`SwingLimit::query_from`]);
-    /// `None` for invalid input.
-    pub(crate) fn evaluate(&self, raw: [f64; 4], seed: Option<crate::limits::Place>, aim: Aim) -> Option<Evaluation> {
+    /// where one is given and carried as `find` asks (see [`SwingLimit::query_from`]); `None`
+    /// for invalid input.
+    pub(crate) fn evaluate(&self, raw: [f64; 4], seed: Option<crate::limits::Place>, find: Find) -> Option<Evaluation> {
         let q = normalize_quat(raw)?;
         let param = self.parametrization;
         let parts = param.decompose(q);
         let direction = limb_direction(q);
-        let swing = self.swing.query_from(param, parts.swing, direction, seed, aim);
-        let swing_margin = swing.map_or(f64::INFINITY, |s| s.margin);
+        let (swing, swing_margin) = match find {
+            // The direct test decides as the search would (`SwingLimit::contains`), at a
+            // fraction of its cost.
+            Find::ClampTarget if !self.swing.decides_by_search() && self.swing.contains(parts.swing, direction) => {
+                (None, if matches!(self.swing, SwingLimit::Unlimited) { f64::INFINITY } else { f64::NAN })
+            }
+            Find::ClampTarget => {
+                let swing = self.swing.query_from(param, parts.swing, direction, seed, Aim::Target);
+                (swing, swing.map_or(f64::INFINITY, |s| s.margin))
+            }
+            Find::Margins(aim) => {
+                let swing = self.swing.query_from(param, parts.swing, direction, seed, aim);
+                (swing, swing.map_or(f64::INFINITY, |s| s.margin))
+            }
+        };
         let twist_margin = self.twist.range_at(direction).map_or(f64::INFINITY, |r| r.margin(parts.twist));
         let status = status_of(swing.is_none_or(|s| s.allowed), twist_margin >= -BOUNDARY_TOLERANCE);
         let singular = param.within_singular(direction, SINGULAR_TAN_SQUARED);
@@ -159,7 +185,7 @@ impl Joint {
 
     /// Classifies one `[x, y, z, w]` quaternion (any nonzero scale).
     pub fn classify(&self, q: [f64; 4]) -> Classification {
-        self.evaluate(q, None, Aim::Distance).map_or(Classification::INVALID, |e| e.classification)
+        self.evaluate(q, None, Find::Margins(Aim::Distance)).map_or(Classification::INVALID, |e| e.classification)
     }
 
     /// The status alone, without margins: the swing by its shape's direct test (no

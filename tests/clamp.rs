@@ -98,6 +98,30 @@ fn clamp_output_is_valid_nearest_and_idempotent() {
     }
 }
 
+/// `clamp_from`, the clamp alone (no margins: an allowed swing is not searched, a boundary
+/// point's distance not measured), gives `classify_and_clamp`'s status, singular flag and
+/// clamp to the bit, on random inputs and on the boundary (their clamps).
+#[test]
+fn clamp_alone_is_classify_and_clamp_to_the_bit() {
+    let mut rng = Rng::new(22);
+    for (name, j) in joints() {
+        let mut qs = inputs(&mut rng, 400);
+        let on_boundary: Vec<[f64; 4]> = qs.iter().map(|&q| j.clamp(q)).collect();
+        qs.extend(on_boundary);
+        qs.extend([[0.0; 4], [f64::NAN, 0.0, 0.0, 1.0]]);
+        for q in qs {
+            let (c, out) = j.classify_and_clamp(q);
+            let (status, singular, alone) = j.clamp_from(q, None);
+            assert_eq!((status, singular), (c.status, c.singular), "{name}: {q:?}");
+            assert_eq!(
+                alone.map(f64::to_bits),
+                out.map(f64::to_bits),
+                "{name}: {q:?} clamped alone to {alone:?}, with margins to {out:?}"
+            );
+        }
+    }
+}
+
 fn check_one(name: &str, j: &Joint, boundary: &[DVec3], q: [f64; 4]) {
     let before = j.classify(q);
     let out = j.clamp(q);

@@ -89,7 +89,7 @@ impl SwingLanes for EllipseSwing<'_> {
         }
         let zero = L::splat(0.0);
         let (point, failed) = self.nearest(d, active, want.aim());
-        let distance = math::atan2(d.cross(point).length(), d.dot(point));
+        let distance = want.distance(d, point);
         SwingHit { inside, point, distance, feature: zero, parameter: zero, failed }
     }
 

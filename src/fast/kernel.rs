@@ -20,7 +20,7 @@
 use crate::Joint;
 use crate::finish::Precision;
 use crate::lane::{Lane, V3};
-use crate::limits::{BOUNDARY_TOLERANCE, TwistLimit, TwistRange};
+use crate::limits::{Aim, BOUNDARY_TOLERANCE, TwistLimit, TwistRange};
 use crate::math;
 use crate::swing_twist::{Parametrization, compose_hemisphere, limb_direction_lanes, normalize_lanes};
 
@@ -52,8 +52,19 @@ impl Want {
     }
 
     /// How far the search for the nearest point must go.
-    pub fn aim(self) -> crate::limits::Aim {
-        if self == Want::Margin { crate::limits::Aim::Distance } else { crate::limits::Aim::Point }
+    pub fn aim(self) -> Aim {
+        match self {
+            Want::Margin => Aim::Distance,
+            Want::Clamp => Aim::Target,
+            Want::Side => Aim::Point,
+        }
+    }
+
+    /// The great-circle angle from the unit directions `d` to the boundary points `point`,
+    /// where a margin is wanted (NaN for a clamp, which needs the point alone).
+    #[inline(always)]
+    pub fn distance<L: Lane>(self, d: V3<L>, point: V3<L>) -> L {
+        if self == Want::Clamp { L::splat(f64::NAN) } else { math::atan2(d.cross(point).length(), d.dot(point)) }
     }
 }
 

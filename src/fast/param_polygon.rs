@@ -8,7 +8,6 @@ use crate::Joint;
 use crate::lane::{Lane, V3};
 use crate::limits::curve::sampled::SampledCurve;
 use crate::limits::{ParamPolygon, SwingLimit};
-use crate::math;
 use crate::swing_twist::{Parametrization, limb_direction_lanes};
 
 /// A parameter polygon prepared for the lanes.
@@ -36,7 +35,7 @@ impl SwingLanes for ParamPolygonSwing<'_> {
             return SwingHit::side(inside, d);
         }
         let hit = self.curve.nearest_lanes(d, active, want.aim());
-        let distance = math::atan2(d.cross(hit.point).length(), d.dot(hit.point));
+        let distance = want.distance(d, hit.point);
         SwingHit {
             inside,
             point: hit.point,

@@ -81,7 +81,7 @@ impl Ellipse {
     pub fn nearest_boundary(&self, param: Parametrization, d: DVec3, seed: Option<f64>, aim: Aim) -> BoundaryPoint {
         let hit = self.arc(param).nearest(d, seed, aim);
         let place = if hit.corner { Place::Corner { piece: 0, t: hit.t } } else { Place::Curve { piece: 0, t: hit.t } };
-        BoundaryPoint::measured(d, hit.point, place)
+        BoundaryPoint::found(d, hit.point, place, aim)
     }
 
     /// The boundary's tangent at ellipse angle t (not normalized).

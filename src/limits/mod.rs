@@ -129,6 +129,12 @@ impl SwingLimit {
         }
     }
 
+    /// Whether [`Self::contains`] is the nearest-point search itself (a spherical polygon's
+    /// side comes from its nearest point), so that a search must run to decide the side.
+    pub fn decides_by_search(&self) -> bool {
+        matches!(self, SwingLimit::SphericalPolygon(_))
+    }
+
     /// Whether the unit limb direction `d`, with swing parameters `swing`, is allowed (on the
     /// boundary and within [`BOUNDARY_TOLERANCE`] of it counts as inside): the sign of
     /// [`Self::query`]'s margin, without its nearest-point search where the shape has a

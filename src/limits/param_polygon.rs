@@ -201,7 +201,7 @@ impl ParamPolygon {
         } else {
             Place::Curve { piece: hit.piece, t: hit.t }
         };
-        BoundaryPoint::measured(d, hit.point, place)
+        BoundaryPoint::found(d, hit.point, place, aim)
     }
 
     /// The tangent of edge `piece`'s image at t (not normalized).

@@ -15,6 +15,7 @@ pub mod swing_map;
 
 use crate::swing_twist::great_circle_angle;
 use glam::DVec3;
+use root::Aim;
 
 /// A point of a swing boundary nearest to a query direction.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,8 +60,10 @@ impl BoundaryPoint {
         if other.distance < self.distance { other } else { self }
     }
 
-    /// The boundary point at `point`, measured from the query `d`.
-    pub fn measured(d: DVec3, point: DVec3, place: Place) -> BoundaryPoint {
-        BoundaryPoint { distance: great_circle_angle(d, point), point, place }
+    /// The boundary point at `point`, measured from the query `d` unless `aim` asks for the
+    /// point alone (then the distance is NaN).
+    pub fn found(d: DVec3, point: DVec3, place: Place, aim: Aim) -> BoundaryPoint {
+        let distance = if aim == Aim::Target { f64::NAN } else { great_circle_angle(d, point) };
+        BoundaryPoint { distance, point, place }
     }
 }

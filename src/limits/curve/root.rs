@@ -35,6 +35,8 @@ pub enum Aim {
     /// The point too (a clamp's target, a gradient's direction): Newton stops at a relative
     /// step of 1e-8.
     Point,
+    /// The point alone (a clamp's target): as `Point`, without measuring the distance.
+    Target,
 }
 
 impl Aim {
@@ -44,7 +46,7 @@ impl Aim {
     pub fn newton_done<L: Lane>(self, along: L) -> L {
         let point = L::splat(NEWTON_DONE);
         match self {
-            Aim::Point => point,
+            Aim::Point | Aim::Target => point,
             Aim::Distance => L::select((L::splat(1.0) - along).gt(L::splat(MARGIN_FAR)), L::splat(MARGIN_DONE), point),
         }
     }
