@@ -229,7 +229,28 @@ enum DeviceArg {
     Reference,
 }
 
+/// Exit status of a run stopped by SIGINT, SIGTERM or SIGHUP (128 + SIGINT's number, as shells
+/// report an interrupt).
+const INTERRUPTED: i32 = 130;
+
 fn main() {
+    // On a signal, remove the outputs begun (an existing file at an output path is untouched
+    // until the rename that completes it) and say so.
+    let handler = ctrlc::set_handler(|| {
+        let unwritten: Vec<String> =
+            swingtwist::io::remove_partial_outputs().iter().map(|p| p.display().to_string()).collect();
+        match unwritten.len() {
+            0 => eprintln!("error: interrupted by a signal"),
+            _ => eprintln!(
+                "error: interrupted by a signal; {} not written (partial output removed; a file already there is unchanged)",
+                unwritten.join(", ")
+            ),
+        }
+        std::process::exit(INTERRUPTED);
+    });
+    if let Err(e) = handler {
+        eprintln!("warning: interrupts will not clean up partial outputs: {e}");
+    }
     if let Err(e) = run(Cli::parse()) {
         eprintln!("error: {e:#}");
         std::process::exit(1);

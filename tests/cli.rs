@@ -5,7 +5,8 @@ mod common;
 use serde_json::Value;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 use swingtwist::io::npy::{Dtype, write_header};
 use swingtwist::{Joint, Status};
 
@@ -43,7 +44,7 @@ fn quats(n: usize, seed: u64) -> Vec<[f64; 4]> {
 }
 
 fn write_npy(path: &Path, qs: &[[f64; 4]], dtype: Dtype) {
-    let mut f = std::fs::File::create(path).unwrap();
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
     write_header(&mut f, dtype, &[qs.len(), 4]).unwrap();
     for q in qs {
         for c in q {
@@ -338,6 +339,43 @@ fn an_existing_output_survives_a_failed_run() {
     std::fs::write(&input, "0,0,0,1\n0,0,x,1\n").unwrap();
     run_err(&["classify", "--joint", "shoulder", "--input", s(&input), "--output", s(&output)]);
     assert_eq!(std::fs::read(&output).unwrap(), b"previous result");
+}
+
+/// SIGINT or SIGTERM while an output is being written: exit status 130, a message that names
+/// the output, no partial file left beside it, and the file already at the output path intact.
+#[test]
+fn an_interrupted_run_removes_its_partial_output() {
+    let dir = tmp();
+    let input = p(&dir, "in.npy");
+    // Seconds of work on the reference, so that the signal lands mid-run.
+    write_npy(&input, &quats(1 << 22, 8), Dtype::F32);
+    let partial = || {
+        std::fs::read_dir(dir.path()).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".partial"))
+    };
+    for signal in ["INT", "TERM"] {
+        let output = p(&dir, "out.npz");
+        std::fs::write(&output, b"previous result").unwrap();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_swingtwist"))
+            .args(["classify", "--joint", "hip", "--device", "reference", "--input", s(&input), "--output", s(&output)])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary runs");
+        let start = Instant::now();
+        while !partial() {
+            assert!(child.try_wait().unwrap().is_none(), "SIG{signal}: the run ended before its output was begun");
+            assert!(start.elapsed() < Duration::from_secs(60), "SIG{signal}: no partial output appeared");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let kill = Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
+        assert!(kill.success());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(130), "SIG{signal}: {stderr}");
+        assert!(stderr.contains("interrupted by a signal") && stderr.contains(s(&output)), "SIG{signal}: {stderr}");
+        assert!(!partial(), "SIG{signal}: a partial file was left behind");
+        assert_eq!(std::fs::read(&output).unwrap(), b"previous result", "SIG{signal}");
+    }
 }
 
 #[test]

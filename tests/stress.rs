@@ -83,6 +83,8 @@ fn compare_catches_disagreements_outside_the_band_and_counts_those_inside() {
     assert_eq!(report.failures, 4, "{report:?}");
     assert_eq!(report.outside_band_agree, qs.len() - 1);
     assert_eq!(report.examples.len(), 4);
+    // The largest difference is over every row, the failing one included.
+    assert!((report.worst_swing_margin - 3.0 * BAND).abs() < 1e-12, "{}", report.worst_swing_margin);
 
     // Inside the band a flipped status fails too (every device keeps the reference's
     // statuses), and is counted as an in-band disagreement.

@@ -1,14 +1,19 @@
 //! Reading orientation files (.npy, CSV) in chunks and writing results (.npz, .npy, CSV) as
 //! they come, so that memory stays bounded whatever the number of rows. Outputs are written
 //! to a temporary file beside the destination and renamed into place when complete: a failed
-//! run leaves nothing behind, and an existing file at the destination survives it.
+//! run leaves nothing behind, and an existing file at the destination survives it; an
+//! interrupted one can remove what it had begun ([`remove_partial_outputs`]).
 
+mod atomic;
 pub mod csv;
 pub mod npy;
 pub mod npz;
 
+pub use atomic::remove_partial_outputs;
+
 use crate::joint::Classification;
 use crate::{Error, Result};
+use atomic::AtomicOutput;
 use npy::{Dtype, OrientationHeader};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Read, Seek, SeekFrom, Write};
@@ -155,45 +160,6 @@ impl OrientationReader {
             all.extend(chunk);
         }
         Ok(all)
-    }
-}
-
-/// An output file written beside its destination and renamed into place by `commit`;
-/// dropped uncommitted, it leaves nothing behind.
-struct AtomicOutput {
-    tmp: tempfile::NamedTempFile,
-    dest: PathBuf,
-}
-
-impl AtomicOutput {
-    fn create(dest: &Path) -> Result<Self> {
-        let dir = match dest.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
-        let mut builder = tempfile::Builder::new();
-        builder.prefix(".swingtwist-").suffix(".partial");
-        // A temporary file is private (0600); the output should get the usual mode (0666 less
-        // the umask), as any file the user creates.
-        #[cfg(unix)]
-        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-        let tmp = builder.tempfile_in(dir).map_err(|e| Error::io(dest, e))?;
-        Ok(AtomicOutput { tmp, dest: dest.to_path_buf() })
-    }
-
-    fn file(&self) -> Result<File> {
-        self.tmp.as_file().try_clone().map_err(|e| self.error(e))
-    }
-
-    fn error(&self, e: std::io::Error) -> Error {
-        Error::io(&self.dest, e)
-    }
-
-    fn commit(self) -> Result<()> {
-        self.tmp.as_file().sync_all().map_err(|e| self.error(e))?;
-        let dest = self.dest;
-        self.tmp.persist(&dest).map_err(|e| Error::io(&dest, e.error))?;
-        Ok(())
     }
 }
 
