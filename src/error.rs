@@ -38,6 +38,9 @@ pub enum Error {
         /// The presets that exist, comma-separated.
         presets: String,
     },
+    /// Volume results that cannot be read or merged.
+    #[error("volume results: {0}")]
+    VolumeResults(String),
     /// No usable GPU adapter, or the GPU failed.
     #[error("GPU: {0}")]
     Gpu(String),

@@ -121,7 +121,7 @@ impl VolumeCounts {
 
     /// Reads back what [`Self::summary`] wrote.
     pub fn from_summary(v: &Value, source: &str) -> Result<VolumeCounts> {
-        let bad = |what: &str| Error::InvalidLimits(format!("{source}: not a swingtwist volume result ({what})"));
+        let bad = |what: &str| Error::VolumeResults(format!("{source}: not a swingtwist volume result ({what})"));
         let sampler = match v["sampler"].as_str() {
             Some("random") => Sampler::Random,
             Some("qmc") => Sampler::Qmc,
@@ -169,7 +169,7 @@ impl VolumeCounts {
             && self.seed == other.seed
             && self.stream_samples == other.stream_samples;
         if !same {
-            return Err(Error::InvalidLimits(format!(
+            return Err(Error::VolumeResults(format!(
                 "cannot merge runs of different streams: {} ({}, {}, seed {}, {} samples) and {} ({}, {}, seed {}, {} samples)",
                 self.joint,
                 self.fingerprint,
@@ -186,7 +186,9 @@ impl VolumeCounts {
         for a in &self.ranges {
             for b in &other.ranges {
                 if a.start < b.end && b.start < a.end {
-                    return Err(Error::InvalidLimits(format!("the runs overlap: samples {a:?} and {b:?}")));
+                    return Err(Error::VolumeResults(format!(
+                        "cannot merge runs that overlap: samples {a:?} and {b:?}"
+                    )));
                 }
             }
         }

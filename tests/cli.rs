@@ -2,107 +2,12 @@
 
 mod common;
 
+use common::cli::*;
 use serde_json::Value;
-use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-use swingtwist::io::npy::{Dtype, write_header};
+use swingtwist::io::npy::Dtype;
 use swingtwist::{Joint, Status};
-
-/// Runs the binary; batch commands get `--device reference`, as these tests compare with the
-/// f64 reference bit for bit (tests/gpu.rs covers the GPU and the fast CPU path).
-fn run(args: &[&str]) -> Output {
-    let mut args: Vec<&str> = args.to_vec();
-    if matches!(args.first(), Some(&"classify" | &"clamp")) && !args.contains(&"--device") {
-        args.extend(["--device", "reference"]);
-    }
-    Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(&args).output().expect("the binary runs")
-}
-
-fn run_ok(args: &[&str]) -> Value {
-    let out = run(args);
-    assert!(out.status.success(), "{args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
-}
-
-/// Runs a command expected to fail; returns its stderr.
-fn run_err(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(!out.status.success(), "{args:?} should fail");
-    assert!(out.stdout.is_empty(), "a failing command printed a summary");
-    String::from_utf8(out.stderr).unwrap()
-}
-
-fn quats(n: usize, seed: u64) -> Vec<[f64; 4]> {
-    let mut rng = common::Rng::new(seed);
-    let mut qs: Vec<[f64; 4]> = (0..n).map(|_| rng.quat().to_array()).collect();
-    qs.push([0.0; 4]);
-    qs.push([f64::NAN, 0.0, 0.0, 1.0]);
-    qs.push([1e-30, 2e-30, 0.0, 3e-30]);
-    qs
-}
-
-fn write_npy(path: &Path, qs: &[[f64; 4]], dtype: Dtype) {
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
-    write_header(&mut f, dtype, &[qs.len(), 4]).unwrap();
-    for q in qs {
-        for c in q {
-            match dtype {
-                Dtype::F32 => f.write_all(&(*c as f32).to_le_bytes()).unwrap(),
-                _ => f.write_all(&c.to_le_bytes()).unwrap(),
-            }
-        }
-    }
-}
-
-/// An .npy array as the tests see it: (descr, shape, data bytes).
-type Array = (String, Vec<usize>, Vec<u8>);
-
-/// A minimal .npy reader for the tests.
-fn parse_npy(bytes: &[u8]) -> Array {
-    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
-    let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
-    assert_eq!((10 + len) % 64, 0, "data not 64-byte aligned");
-    let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
-    let descr = header.split("'descr': '").nth(1).unwrap().split('\'').next().unwrap().to_string();
-    assert!(header.contains("'fortran_order': False"));
-    let shape = header.split("'shape': (").nth(1).unwrap().split(')').next().unwrap();
-    let shape = shape.split(',').map(str::trim).filter(|s| !s.is_empty()).map(|s| s.parse().unwrap()).collect();
-    (descr, shape, bytes[10 + len..].to_vec())
-}
-
-fn read_npz(path: &Path) -> Vec<(String, Array)> {
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
-    (0..zip.len())
-        .map(|i| {
-            let mut f = zip.by_index(i).unwrap();
-            let mut bytes = Vec::new();
-            f.read_to_end(&mut bytes).unwrap();
-            (f.name().unwrap().to_string(), parse_npy(&bytes))
-        })
-        .collect()
-}
-
-fn f64s(bytes: &[u8]) -> Vec<f64> {
-    bytes.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect()
-}
-
-fn same(a: f64, b: f64) -> bool {
-    a == b || (a.is_nan() && b.is_nan())
-}
-
-fn tmp() -> tempfile::TempDir {
-    tempfile::tempdir().unwrap()
-}
-
-fn p(dir: &tempfile::TempDir, name: &str) -> PathBuf {
-    dir.path().join(name)
-}
-
-fn s(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
 
 #[test]
 fn classify_npy_writes_the_four_arrays_and_a_summary() {
@@ -517,6 +422,91 @@ fn volume_reports_its_keys_and_shards_merge_to_the_whole() {
     assert!(err.contains("cannot merge"), "{err}");
     let err = run_err(&["volume", "--shard", "4/3", "--device", "cpu"]);
     assert!(err.contains("1 <= K <= N"), "{err}");
+}
+
+/// `presets` lists every preset by its name and joint name.
+#[test]
+fn presets_lists_every_preset() {
+    let out = run(&["presets"]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let names = swingtwist::presets::names();
+    assert_eq!(text.lines().count(), names.len(), "{text}");
+    for (line, name) in text.lines().zip(&names) {
+        let joint = Joint::load(name).unwrap();
+        assert!(line.starts_with(name) && line.ends_with(joint.name.as_str()), "{line}");
+    }
+}
+
+/// The volume JSON's keys that the README lists beyond the basic ones, a grid run through the
+/// command line, and merge's refusals of another sampler, another stream length and overlap.
+#[test]
+fn volume_keys_grid_sampler_and_merge_refusals() {
+    let dir = tmp();
+    let volume = |extra: &[&str]| {
+        let mut args = vec!["volume", "--joint", "shoulder", "--samples", "200000", "--seed", "3", "--device", "cpu"];
+        args.extend(extra);
+        run_ok(&args)
+    };
+    let qmc = volume(&["--sampler", "qmc", "--shard", "1/2"]);
+    assert_eq!(qmc["sampler"], "qmc");
+    assert_eq!(qmc["fingerprint"], swingtwist::volume::fingerprint(&Joint::load("shoulder").unwrap()));
+    assert_eq!(qmc["ranges"], serde_json::json!([[0, 100000]]));
+    let tallies = qmc["tallies"].as_array().unwrap();
+    assert_eq!(tallies.len(), 8, "one tally per randomization");
+    let counted: u64 = tallies.iter().flat_map(|t| t.as_array().unwrap()).map(|c| c.as_u64().unwrap()).sum();
+    assert_eq!(counted, 100_000);
+    let (volume_ci, ci) = (qmc["volume_ci95"].as_array().unwrap(), qmc["ci95"].as_array().unwrap());
+    for k in 0..2 {
+        let scaled = ci[k].as_f64().unwrap() * swingtwist::volume::SO3_VOLUME;
+        assert!((volume_ci[k].as_f64().unwrap() - scaled).abs() < 1e-9, "{volume_ci:?} vs {ci:?}");
+    }
+
+    let grid = volume(&["--sampler", "grid"]);
+    assert_eq!(grid["sampler"], "grid");
+    assert!(grid["ci95"].is_null() && grid["volume_ci95"].is_null(), "{grid}");
+    let (samples, fraction) = (grid["samples"].as_u64().unwrap(), grid["fraction"].as_f64().unwrap());
+    assert!((150_000..=250_000).contains(&samples), "the nearest grid to 200000: {samples}");
+    assert!((fraction - qmc["fraction"].as_f64().unwrap()).abs() < 0.01, "{fraction}");
+
+    let write = |name: &str, value: &Value| {
+        let file = p(&dir, name);
+        std::fs::write(&file, value.to_string()).unwrap();
+        file
+    };
+    let first = write("qmc1.json", &qmc);
+    let random = write("random2.json", &volume(&["--shard", "2/2"]));
+    let longer = write("long2.json", &{
+        let mut args = vec!["volume", "--joint", "shoulder", "--samples", "200002", "--seed", "3"];
+        args.extend(["--device", "cpu", "--sampler", "qmc", "--shard", "2/2"]);
+        run_ok(&args)
+    });
+    for other in [&random, &longer] {
+        let err = run_err(&["merge", s(&first), s(other)]);
+        assert!(err.contains("cannot merge runs of different streams"), "{err}");
+    }
+    let err = run_err(&["merge", s(&first), s(&first)]);
+    assert!(err.contains("cannot merge runs that overlap"), "{err}");
+}
+
+/// `WGPU_ADAPTER_NAME` picks the adapter as `--adapter` does (a case-insensitive part of its
+/// name): a match runs there, no match is an error that lists the adapters.
+#[test]
+fn wgpu_adapter_name_picks_the_adapter() {
+    let args = ["volume", "--samples", "1000", "--device", "gpu"];
+    let with = |name: &str| {
+        Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(args).env("WGPU_ADAPTER_NAME", name).output().unwrap()
+    };
+    let adapter = run_ok(&args)["adapter"].as_str().expect("an adapter's name").to_string();
+    let part = adapter.split_whitespace().next().unwrap().to_uppercase();
+    let found = with(&part);
+    assert!(found.status.success(), "{}", String::from_utf8_lossy(&found.stderr));
+    let summary: Value = serde_json::from_slice(&found.stdout).unwrap();
+    assert_eq!(summary["adapter"], adapter.as_str(), "WGPU_ADAPTER_NAME={part}");
+    let missing = with("nonesuch");
+    let stderr = String::from_utf8_lossy(&missing.stderr);
+    assert_eq!(missing.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("no adapter's name contains `nonesuch`") && stderr.contains(&adapter), "{stderr}");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Shared test helpers: a seeded generator, Haar-random orientations, approximate equality.
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod exhaustive;
 
 use glam::{DQuat, DVec3};
