@@ -47,14 +47,15 @@ pub enum Error {
     /// A picture cannot be drawn as asked.
     #[error("plot: {0}")]
     Plot(String),
-    /// An operating-system I/O failure, with the path it concerned.
-    #[error("{path}: {source}", path = path.display())]
+    /// An operating-system I/O failure, with the path it concerned. The message holds the
+    /// underlying error's (it is not also given as `source()`, which would print it twice in a
+    /// chain of causes).
+    #[error("{path}: {error}", path = path.display())]
     Io {
         /// The file being read or written.
         path: PathBuf,
         /// The underlying error.
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 
@@ -63,6 +64,6 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), source }
+        Error::Io { path: path.into(), error: source }
     }
 }

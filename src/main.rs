@@ -588,8 +588,7 @@ fn volume(joint: &str, stream_args: &StreamArgs, shard: Option<&str>, device: &D
 fn merge(files: &[PathBuf]) -> Result<()> {
     let mut merged: Option<VolumeCounts> = None;
     for file in files {
-        let text =
-            std::fs::read_to_string(file).map_err(|e| swingtwist::Error::Io { path: file.clone(), source: e })?;
+        let text = std::fs::read_to_string(file).map_err(|e| swingtwist::Error::Io { path: file.clone(), error: e })?;
         let value: Value = serde_json::from_str(text.trim()).map_err(|e| {
             anyhow::anyhow!("{}: not JSON ({e}); give the output of `swingtwist volume`", file.display())
         })?;

@@ -283,6 +283,43 @@ fn an_interrupted_run_removes_its_partial_output() {
     }
 }
 
+/// A failure after writing has begun (the file-size limit reached mid-output, with SIGXFSZ
+/// ignored so that the write fails with EFBIG): exit status 1, an error naming the output, the
+/// file already there intact and no partial file left; for classify, clamp and plot.
+#[test]
+fn a_failure_while_writing_leaves_the_existing_output_and_nothing_else() {
+    let dir = tmp();
+    let input = p(&dir, "in.npy");
+    write_npy(&input, &quats(600_000, 12), Dtype::F32);
+    let batch = |command: &'static str| vec![command, "--joint", "hip", "--device", "cpu", "--input", s(&input)];
+    // Limits in KiB, below each output's size (an .npz of 11 MB, an .npy of 10 MB, a PNG of
+    // about 100 KB) and above nothing the command reads.
+    let cases = [("out.npz", batch("classify"), 1024), ("out.npy", batch("clamp"), 1024), ("out.png", vec!["plot"], 8)];
+    for (name, args, limit_kib) in cases {
+        let output = p(&dir, name);
+        std::fs::write(&output, b"previous result").unwrap();
+        let out = Command::new("bash")
+            .arg("-c")
+            .arg(format!("trap '' XFSZ; ulimit -f {limit_kib}; exec \"$0\" \"$@\""))
+            .arg(env!("CARGO_BIN_EXE_swingtwist"))
+            .args(&args)
+            .args(["--output", s(&output)])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.contains(s(&output)) && stderr.contains("File too large"), "{args:?}: {stderr}");
+        assert_eq!(stderr.matches("File too large").count(), 1, "{args:?}: the cause printed twice: {stderr}");
+        assert_eq!(std::fs::read(&output).unwrap(), b"previous result", "{args:?}");
+        let left: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".partial"))
+            .collect();
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+    }
+}
+
 #[test]
 fn check_summarizes_every_preset() {
     for name in swingtwist::presets::names() {
