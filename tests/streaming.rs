@@ -60,8 +60,11 @@ fn clamped(path: &std::path::Path) -> (String, Vec<[f64; 4]>) {
     (descr, values.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect())
 }
 
+/// No failure on any row; and no clamp taken as a second nearest valid orientation (ties that
+/// Haar-random rows do not hit), so that a clamp is never excused as one.
 fn assert_agrees(what: &str, report: &Agreement) {
     assert_eq!((report.samples, report.failures), (ROWS, 0), "{what}: {:?}", report.examples);
+    assert_eq!(report.non_unique_clamps, 0, "{what}");
 }
 
 #[test]
