@@ -80,6 +80,8 @@ pub struct Gpu {
     max_workgroups: u32,
     /// Each stage's pipeline per joint variant, built on first use and kept for the run.
     pipelines: std::sync::Mutex<std::collections::HashMap<(Stage, layout::Variant), wgpu::ComputePipeline>>,
+    /// Faults planted in the shaders, for tests of the checks ([`Gpu::with_planted_faults`]).
+    faults: Vec<(String, String)>,
 }
 
 fn gpu_error(message: impl Into<String>) -> Error {
@@ -136,6 +138,7 @@ impl Gpu {
         .map_err(|e| gpu_error(format!("adapter {}: no device: {e}", info.name)))?;
         Ok(Gpu {
             pipelines: Default::default(),
+            faults: Vec::new(),
             max_binding: limits.max_storage_buffer_binding_size,
             max_workgroups: limits.max_compute_workgroups_per_dimension,
             device,
@@ -144,15 +147,29 @@ impl Gpu {
         })
     }
 
+    /// This GPU with faults planted in its shaders: each `(text, replacement)` replaces every
+    /// occurrence of `text` in every stage it builds. Only for the test that shows the agreement
+    /// checks catch a wrong device (tests/planted_faults.rs).
+    #[doc(hidden)]
+    pub fn with_planted_faults(mut self, faults: &[(&str, &str)]) -> Gpu {
+        self.faults = faults.iter().map(|&(text, replacement)| (text.into(), replacement.into())).collect();
+        self.pipelines.get_mut().expect("the pipeline cache").clear();
+        self
+    }
+
     /// A stage's pipeline for a joint variant, compiled the first time it is asked for.
     fn pipeline(&self, stage: Stage, variant: layout::Variant) -> Result<wgpu::ComputePipeline> {
         if let Some(pipeline) = self.pipelines.lock().expect("the pipeline cache").get(&(stage, variant)) {
             return Ok(pipeline.clone());
         }
+        let mut source = shaders::assemble(stage.name(), &variant)?;
+        for (text, replacement) in &self.faults {
+            source = source.replace(text.as_str(), replacement);
+        }
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(stage.name()),
-            source: wgpu::ShaderSource::Wgsl(shaders::assemble(stage.name(), &variant)?.into()),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
         });
         let pipeline = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(stage.name()),

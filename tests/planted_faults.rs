@@ -1,0 +1,229 @@
+//! Planted faults: each a small change to the shaders (a sign, an index, a constant, a
+//! dropped flag), built into a GPU of its own (`Gpu::with_planted_faults`). The agreement
+//! checks that the tests and `stress` rely on (`swingtwist::stress`, the samplers' comparison
+//! with the f64 streams) must catch every one, and find nothing on the same rows without a
+//! fault. Runs on any Vulkan adapter (lavapipe in CI) and fails, never skips, without one.
+
+mod common;
+
+use swingtwist::Joint;
+use swingtwist::evaluator::Evaluator;
+use swingtwist::finish::Precision;
+use swingtwist::gpu::{Gpu, RunOptions};
+use swingtwist::sampling::Sampler;
+use swingtwist::stress::{compare_statuses, compare_with_reference, families, reference};
+use swingtwist::swing_twist::orientation_angle;
+
+/// What a fault is caught by.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Check {
+    /// Classify with margins, against the reference.
+    Classify,
+    /// Status-only classify (the status stage).
+    StatusOnly,
+    /// The float32 clamp (a float64 one takes only the device's boundary point, as a seed).
+    Clamp,
+    /// The QMC samples drawn on the GPU, against the f64 stream.
+    QmcSamples,
+}
+
+struct Fault {
+    name: &'static str,
+    /// A preset, or a joint file's text.
+    joint: &'static str,
+    check: Check,
+    text: &'static str,
+    replacement: &'static str,
+}
+
+/// A joint whose twist range reaches +180°, where a wrong wrap shows.
+const TWIST_TO_180: &str = "name = \"twist to 180\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [60.0, 60.0]\n[twist]\nmin_deg = 100.0\nmax_deg = 180.0";
+
+const FAULTS: &[Fault] = &[
+    Fault {
+        name: "a swing margin's sign flipped",
+        joint: "shoulder",
+        check: Check::Classify,
+        text: "e.swing_margin = select(-distance, distance, inside);",
+        replacement: "e.swing_margin = select(distance, -distance, inside);",
+    },
+    Fault {
+        name: "the ellipse's radii swapped in the status test",
+        joint: "shoulder",
+        check: Check::StatusOnly,
+        text: "let u = parts.swing / limits.swing.xy;",
+        replacement: "let u = parts.swing / limits.swing.yx;",
+    },
+    Fault {
+        name: "a spherical polygon's edge to the vertex after next",
+        joint: "shoulder-polygon",
+        check: Check::Classify,
+        text: "let b = sphere_vertex((i + 1u) % n);",
+        replacement: "let b = sphere_vertex((i + 2u) % n);",
+    },
+    Fault {
+        name: "the status word's singular flag dropped",
+        joint: "hip",
+        check: Check::StatusOnly,
+        text: "select(0u, WORD_SINGULAR, singularity < SINGULAR_BAND)",
+        replacement: "0u",
+    },
+    Fault {
+        name: "angles wrapped at 0.9π instead of π",
+        joint: TWIST_TO_180,
+        check: Check::Classify,
+        text: "return a - TAU * ceil((a - PI) / TAU);",
+        replacement: "return a - TAU * ceil((a - 0.9 * PI) / TAU);",
+    },
+    Fault {
+        name: "the twist clamped to the farther bound",
+        joint: "shoulder-varying-twist",
+        check: Check::Clamp,
+        text: "return select(r.max, r.min, circular_distance(tau, r.min) < circular_distance(tau, r.max));",
+        replacement: "return select(r.min, r.max, circular_distance(tau, r.min) < circular_distance(tau, r.max));",
+    },
+    Fault {
+        name: "twist-out reported as swing-out",
+        joint: "shoulder",
+        check: Check::StatusOnly,
+        text: "select(STATUS_TWIST_OUT, STATUS_VALID, twist_ok)",
+        replacement: "select(STATUS_SWING_OUT, STATUS_VALID, twist_ok)",
+    },
+    Fault {
+        name: "a parameter polygon's edge crossing misplaced",
+        joint: "hip",
+        check: Check::StatusOnly,
+        text: "let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);",
+        replacement: "let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.y);",
+    },
+    Fault {
+        name: "euler-xy's β offset by a truncated π/2",
+        joint: "hip",
+        check: Check::Classify,
+        text: "let beta = 2.0 * atan2_accurate(cd, ab) - HALF_PI;",
+        replacement: "let beta = 2.0 * atan2_accurate(cd, ab) - 1.5707;",
+    },
+    Fault {
+        name: "a QMC scrambling constant off by one",
+        joint: "shoulder",
+        check: Check::QmcSamples,
+        text: "v ^= v * 0x6c50b47cu;",
+        replacement: "v ^= v * 0x6c50b47du;",
+    },
+    Fault {
+        name: "the twist samples weighted by 1/angle instead of 1/angle²",
+        joint: "shoulder-varying-twist",
+        check: Check::Classify,
+        text: "let w = 1.0 / (angle * angle);",
+        replacement: "let w = 1.0 / angle;",
+    },
+    Fault {
+        name: "the axis-angle swing angle scaled by 1.0001",
+        joint: "shoulder",
+        check: Check::Classify,
+        text: "let theta = 2.0 * atan2_accurate(sin_half, cos_half);",
+        replacement: "let theta = 2.0002 * atan2_accurate(sin_half, cos_half);",
+    },
+    Fault {
+        name: "great-circle angles by acos, which loses small ones",
+        joint: "shoulder",
+        check: Check::Classify,
+        text: "return atan2_accurate(length(cross(a, b)), dot(a, b));",
+        replacement: "return acos(clamp(dot(a, b), -1.0, 1.0));",
+    },
+    Fault {
+        name: "a great arc's foot accepted past the arc's end",
+        joint: "shoulder-polygon",
+        check: Check::Classify,
+        text: "return dot(cross(a, p), normal) >= 0.0 && dot(cross(p, b), normal) >= 0.0;",
+        replacement: "return dot(cross(a, p), normal) >= 0.0;",
+    },
+    Fault {
+        name: "the status stage's f32 error band ignored (no row left to the reference)",
+        joint: "shoulder",
+        check: Check::StatusOnly,
+        text: "let band = uncertain_band(singularity);",
+        replacement: "let band = 0.0;",
+    },
+];
+
+fn joint(spec: &str) -> Joint {
+    if spec.contains('\n') { common::joint(spec) } else { common::preset(spec) }
+}
+
+/// Every stress family (boundary-hugging, vertices, twist bounds, ±180°, singular directions,
+/// scales, invalid values) and Haar-random rows.
+fn inputs(joint: &Joint) -> Vec<[f64; 4]> {
+    let mut qs: Vec<[f64; 4]> = families(joint, 1500, 17).into_iter().flat_map(|f| f.quats).collect();
+    qs.extend((0..20_000).map(|i| common::haar(23, i).to_array()));
+    qs
+}
+
+fn gpu() -> Gpu {
+    Gpu::new(None).expect("the planted-fault test needs a GPU adapter (scripts/test.sh installs lavapipe)")
+}
+
+/// How many rows (or samples) the check finds wrong on `gpu`.
+fn caught(gpu: Gpu, joint: &Joint, check: Check) -> usize {
+    if check == Check::QmcSamples {
+        let (first, n) = (1000u64, 20_000u32);
+        let drawn = gpu.samples(Sampler::Qmc, 5, first, n).unwrap();
+        return drawn
+            .iter()
+            .enumerate()
+            .filter(|(k, q)| {
+                let exact = Sampler::Qmc.sample(5, first + *k as u64);
+                let q = glam::DQuat::from_array(q.map(f64::from)).normalize();
+                orientation_angle(exact, q) > 1e-5
+            })
+            .count();
+    }
+    let evaluator = Evaluator::with_gpu(gpu, RunOptions::default());
+    let qs = inputs(joint);
+    let expected = reference(joint, &qs);
+    let report = match check {
+        Check::Classify => {
+            compare_with_reference(joint, &qs, &expected, &evaluator.classify_slice(joint, &qs).unwrap(), None)
+        }
+        Check::StatusOnly => compare_statuses(joint, &qs, &expected, &evaluator.status_slice(joint, &qs).unwrap()),
+        Check::Clamp => {
+            let out = evaluator.clamp_slice(joint, &qs, Precision::F32).unwrap();
+            let classes: Vec<_> = expected.iter().map(|(c, _)| *c).collect();
+            compare_with_reference(joint, &qs, &expected, &classes, Some((&out, Precision::F32)))
+        }
+        Check::QmcSamples => unreachable!(),
+    };
+    report.failures
+}
+
+/// Every shader file, to show that each fault's text is there to be changed.
+fn shader_sources() -> String {
+    let mut all = String::new();
+    for dir in ["shaders", "shaders/shared"] {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "wgsl") {
+                all.push_str(&std::fs::read_to_string(path).unwrap());
+            }
+        }
+    }
+    all
+}
+
+#[test]
+fn every_planted_fault_is_caught_and_none_without_one() {
+    let sources = shader_sources();
+    let mut missed = Vec::new();
+    for fault in FAULTS {
+        assert!(sources.contains(fault.text), "{}: `{}` is not in the shaders", fault.name, fault.text);
+        let joint = joint(fault.joint);
+        assert_eq!(caught(gpu(), &joint, fault.check), 0, "{}: the same rows without a fault", fault.name);
+        let wrong = caught(gpu().with_planted_faults(&[(fault.text, fault.replacement)]), &joint, fault.check);
+        println!("{:70} {wrong:6} rows caught ({:?})", fault.name, fault.check);
+        if wrong == 0 {
+            missed.push(fault.name);
+        }
+    }
+    assert!(FAULTS.len() >= 10);
+    assert!(missed.is_empty(), "faults the checks missed: {missed:?}");
+}
