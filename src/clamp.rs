@@ -7,10 +7,12 @@
 //! outside (in f64, rarely, near an euler-xy singularity; in f32, about half the time), it is
 //! moved inward, the limb along the geodesic it arrived by and the twist off its bound, by the
 //! least step of a doubling sequence (from 1e-15 rad in f64, 2^-25 rad ≈ 3e-8 in f32) whose
-//! result classifies valid.
+//! result classifies valid. An allowed limb or twist within rounding of the boundary that f32
+//! rounding leaves outside (an input that is valid in f64 only) moves the same way, off its
+//! nearest boundary point and off its nearer twist bound.
 
 use crate::joint::{Classification, Evaluation, Find, Joint, Status};
-use crate::limits::{Aim, BoundaryPoint, Place};
+use crate::limits::{Aim, BoundaryPoint, Place, TwistRange};
 use crate::swing_twist::{compose_hemisphere, wrap_angle};
 use glam::{DQuat, DVec3};
 use std::cell::OnceCell;
@@ -22,8 +24,7 @@ const F64_STEP: f64 = 1e-15;
 /// moved a Haar-random shoulder clamp 3.5% less on average and cost the lanes a fifth to a
 /// quarter of their speed).
 pub(crate) const F32_STEP: f64 = 2.980_232_238_769_531_2e-8;
-/// No inward step is larger (a result needing more is not expected: the loop returns the
-/// last candidate).
+/// No inward step is larger (a result that needs more would be a defect, and panics).
 const LARGEST_STEP: f64 = 1e-2;
 
 /// Where a clamp goes, and how to move it inward.
@@ -41,6 +42,9 @@ struct Target {
     inward: OnceCell<Option<DVec3>>,
     /// The input's twist.
     twist: f64,
+    /// Whether an allowed twist within a step of a bound moves off it too (see
+    /// [`Joint::nudged`]).
+    nudge_twist: bool,
 }
 
 /// Where a target's inward direction comes from.
@@ -49,7 +53,14 @@ enum InwardFrom {
     Boundary(BoundaryPoint, DVec3),
     /// The swing was allowed: away from a singular direction, where the limb lies near one.
     Allowed,
+    /// The swing was allowed but lies so near the boundary that rounding may leave it
+    /// outside: along the inward tangent at its nearest boundary point.
+    Nearest,
 }
+
+/// Within this distance of the boundary (rad) rounding to f32 can leave an allowed limb
+/// outside.
+const ROUNDING_REACH: f64 = 1e-6;
 
 impl Joint {
     /// The nearest valid orientation in swing-twist space.
@@ -127,7 +138,31 @@ impl Joint {
             }
             _ => (e.direction, e.parts.swing, InwardFrom::Allowed),
         };
-        Target { input: e.q, direction, swing, inward_from, inward: OnceCell::new(), twist: e.parts.twist }
+        Target {
+            input: e.q,
+            direction,
+            swing,
+            inward_from,
+            inward: OnceCell::new(),
+            twist: e.parts.twist,
+            nudge_twist: false,
+        }
+    }
+
+    /// For a target whose swing was allowed, the same target that also moves the limb off its
+    /// nearest boundary point and the twist off its nearer bound: what an output needs when
+    /// rounding to f32 leaves an allowed limb or twist (within rounding of the boundary) outside,
+    /// which the target's own steps do not move.
+    fn nudged(&self, t: &Target) -> Option<Target> {
+        matches!(t.inward_from, InwardFrom::Allowed).then(|| Target {
+            input: t.input,
+            direction: t.direction,
+            swing: t.swing,
+            inward_from: InwardFrom::Nearest,
+            inward: OnceCell::new(),
+            twist: t.twist,
+            nudge_twist: true,
+        })
     }
 
     /// The target's inward direction.
@@ -135,6 +170,10 @@ impl Joint {
         *t.inward.get_or_init(|| match &t.inward_from {
             InwardFrom::Boundary(b, from) => Some(self.inward_at(b, *from)),
             InwardFrom::Allowed => self.away_from_singular(t.swing, t.direction),
+            InwardFrom::Nearest => {
+                let s = self.swing.query_from(self.parametrization, t.swing, t.direction, None, Aim::Point)?;
+                (s.nearest.distance < ROUNDING_REACH).then(|| self.inward_at(&s.nearest, t.direction))
+            }
         })
     }
 
@@ -227,9 +266,9 @@ impl Joint {
         };
         let twist = match self.twist.range_at(direction) {
             None => t.twist,
-            Some(r) if r.margin(t.twist) >= 0.0 => t.twist,
+            Some(r) if r.margin(t.twist) >= if t.nudge_twist { step } else { 0.0 } => t.twist,
             Some(r) => {
-                let bound = r.clamp(t.twist);
+                let bound = nearer_bound(&r, t.twist);
                 let room = 0.5 * (r.max - r.min);
                 let inward = if bound == r.min { step.min(room) } else { -step.min(room) };
                 wrap_angle(bound + inward)
@@ -240,23 +279,34 @@ impl Joint {
 
     /// The first of the target, then the target moved inward by `first`, 2·`first`, 4·`first`,
     /// … that `accept` takes.
+    /// … that `accept` takes; failing that (an allowed limb or twist that rounding leaves
+    /// outside), the same for the nudged target.
     fn settle<T>(&self, target: &Target, first: f64, accept: impl Fn([f64; 4]) -> Option<T>) -> T {
+        self.doubling(target, first, &accept)
+            .or_else(|| self.doubling(&self.nudged(target)?, first, &accept))
+            .unwrap_or_else(|| panic!("clamp of {:?} found no valid result", target.input))
+    }
+
+    /// The first of the target and its steps up to [`LARGEST_STEP`] that `accept` takes.
+    fn doubling<T>(&self, target: &Target, first: f64, accept: &impl Fn([f64; 4]) -> Option<T>) -> Option<T> {
         let mut step = 0.0;
-        loop {
-            let candidate = self.moved_inward(target, step);
-            if let Some(out) = accept(candidate) {
-                return out;
+        while step <= LARGEST_STEP {
+            if let Some(out) = accept(self.moved_inward(target, step)) {
+                return Some(out);
             }
             step = if step == 0.0 { first } else { 2.0 * step };
-            if step > LARGEST_STEP {
-                // Not expected: a target this far from valid would be a defect. Take the
-                // candidate as it is rather than loop.
-                let fallback = self.moved_inward(target, LARGEST_STEP);
-                return accept(fallback).unwrap_or_else(|| {
-                    accept(self.moved_inward(target, 0.0))
-                        .unwrap_or_else(|| panic!("clamp of {:?} found no valid result", target.input))
-                });
-            }
         }
+        accept(self.moved_inward(target, LARGEST_STEP))
+    }
+}
+
+/// The bound of `r` nearer to `tau` (the one it lies beyond, when outside).
+fn nearer_bound(r: &TwistRange, tau: f64) -> f64 {
+    if r.margin(tau) < 0.0 {
+        r.clamp(tau)
+    } else if tau - r.min <= r.max - tau {
+        r.min
+    } else {
+        r.max
     }
 }

@@ -34,18 +34,25 @@ pub fn npy_file(data: &[u8]) {
     orientation_file(&[b"\x93NUMPY".as_slice(), data].concat());
 }
 
-/// Classify and clamp of arbitrary bit patterns as f64 and f32 quaternions, against every preset.
-pub fn evaluate(data: &[u8]) {
-    static JOINTS: std::sync::OnceLock<Vec<Joint>> = std::sync::OnceLock::new();
-    let joints =
-        JOINTS.get_or_init(|| crate::presets::names().iter().map(|n| Joint::load(n).expect("presets parse")).collect());
+/// The quaternions the `evaluate` target reads from its bytes: every 32 bytes as four
+/// little-endian f64, then every 16 as four f32.
+pub fn quaternions(data: &[u8]) -> Vec<[f64; 4]> {
     let f64s = data
         .chunks_exact(32)
         .map(|c| std::array::from_fn(|i| f64::from_le_bytes(c[8 * i..8 * i + 8].try_into().expect("8 bytes"))));
     let f32s = data
         .chunks_exact(16)
         .map(|c| std::array::from_fn(|i| f32::from_le_bytes(c[4 * i..4 * i + 4].try_into().expect("4 bytes")) as f64));
-    for q in f64s.chain(f32s) {
+    f64s.chain(f32s).collect()
+}
+
+/// Classify and clamp of arbitrary bit patterns as f64 and f32 quaternions ([`quaternions`]),
+/// against every preset.
+pub fn evaluate(data: &[u8]) {
+    static JOINTS: std::sync::OnceLock<Vec<Joint>> = std::sync::OnceLock::new();
+    let joints =
+        JOINTS.get_or_init(|| crate::presets::names().iter().map(|n| Joint::load(n).expect("presets parse")).collect());
+    for q in quaternions(data) {
         for joint in joints {
             check_orientation(joint, q);
         }

@@ -98,6 +98,33 @@ fn clamp_output_is_valid_nearest_and_idempotent() {
     }
 }
 
+/// Inputs valid in f64 only (limbs and twists on the boundary, to rounding), clamped to f32:
+/// rounding may leave them outside, and the clamp moves them off the boundary until the f32
+/// values classify valid (it once found no valid result for the shoulder's limb at 80° about x).
+#[test]
+fn f32_clamps_of_inputs_on_the_boundary_are_valid() {
+    let shoulder = preset("shoulder");
+    let half = |deg: f64| 0.5 * deg.to_radians();
+    let mut qs = vec![[half(80.0).sin(), 0.0, 0.0, half(80.0).cos()]];
+    for k in 0..64 {
+        // On the ellipse (80°, 50°) in the swing plane, at twist 0, and at each twist bound.
+        let t = k as f64 * std::f64::consts::TAU / 64.0;
+        let swing = [80f64.to_radians() * t.cos(), 50f64.to_radians() * t.sin()];
+        for twist in [0.0, (-50f64).to_radians(), 55f64.to_radians()] {
+            let st = swingtwist::SwingTwist { swing, twist };
+            qs.push(shoulder.parametrization.compose(st).to_array());
+        }
+    }
+    for q in qs {
+        let (status, _, out) = shoulder.clamp_f32(q, None);
+        let out = out.map(f64::from);
+        assert_eq!(shoulder.status_only(out), Status::Valid, "{q:?} ({status:?}) clamped to {out:?}");
+        assert!(
+            great_circle_angle(limb_direction(DQuat::from_array(q)), limb_direction(DQuat::from_array(out))) < 1e-5
+        );
+    }
+}
+
 /// `clamp_from`, the clamp alone (no margins: an allowed swing is not searched, a boundary
 /// point's distance not measured), gives `classify_and_clamp`'s status, singular flag and
 /// clamp to the bit, on random inputs and on the boundary (their clamps).

@@ -1,14 +1,25 @@
 //! Replays the inputs that fuzzing found (tests/data/fuzz/TARGET/, kept by scripts/fuzz.sh)
-//! through the fuzz targets' own code, so that what once broke stays fixed.
+//! through the fuzz targets' own code, so that what once broke stays fixed; and the `evaluate`
+//! target's inputs through every device, against the f64 reference.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use swingtwist::evaluator::{Device, Evaluator};
+use swingtwist::finish::Precision;
+use swingtwist::stress::{compare_statuses, compare_with_reference, reference};
+
+/// A target's kept inputs, in name order.
+fn corpus(target: &str) -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz").join(target);
+    let mut inputs: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .collect();
+    inputs.sort();
+    inputs
+}
 
 fn replay(target: &str, body: fn(&[u8])) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz").join(target);
-    let mut inputs: Vec<_> = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())).collect();
-    inputs.sort_by_key(|e| e.as_ref().map(|e| e.path()).ok());
-    for entry in inputs {
-        let path = entry.unwrap().path();
+    for path in corpus(target) {
         let data = std::fs::read(&path).unwrap();
         if std::panic::catch_unwind(|| body(&data)).is_err() {
             panic!("{target}: {} breaks again", path.display());
@@ -34,4 +45,38 @@ fn csv_inputs() {
 #[test]
 fn evaluate_inputs() {
     replay("evaluate", swingtwist::fuzzing::evaluate);
+}
+
+/// The `evaluate` inputs on the f64 reference, the fast CPU path and the GPU (which the
+/// fuzzer does not reach): statuses, singular flags, margins and float64 and float32 clamps
+/// as the stress checker requires, for every preset.
+#[test]
+fn evaluate_inputs_agree_on_every_device() {
+    let qs: Vec<[f64; 4]> =
+        corpus("evaluate").iter().flat_map(|p| swingtwist::fuzzing::quaternions(&std::fs::read(p).unwrap())).collect();
+    assert!(qs.len() >= 40, "the corpus holds {} quaternions", qs.len());
+    for device in [Device::Reference, Device::Cpu, Device::Gpu] {
+        let evaluator = Evaluator::new(device, None).unwrap_or_else(|e| {
+            panic!("{device:?}: this test needs a GPU adapter (scripts/test.sh installs lavapipe): {e}")
+        });
+        for name in swingtwist::presets::names() {
+            let joint = swingtwist::Joint::load(name).unwrap();
+            let expected = reference(&joint, &qs);
+            let classes: Vec<_> = expected.iter().map(|(c, _)| *c).collect();
+            let classified = evaluator.classify_slice(&joint, &qs).unwrap();
+            let statuses = evaluator.status_slice(&joint, &qs).unwrap();
+            let mut reports = vec![
+                ("classify", compare_with_reference(&joint, &qs, &expected, &classified, None)),
+                ("status-only", compare_statuses(&joint, &qs, &expected, &statuses)),
+            ];
+            for precision in [Precision::F64, Precision::F32] {
+                let out = evaluator.clamp_slice(&joint, &qs, precision).unwrap();
+                reports
+                    .push(("clamp", compare_with_reference(&joint, &qs, &expected, &classes, Some((&out, precision)))));
+            }
+            for (what, report) in reports {
+                assert_eq!(report.failures, 0, "{device:?}, {name}, {what}: {:?}", report.examples);
+            }
+        }
+    }
 }
