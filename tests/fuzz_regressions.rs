@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::finish::Precision;
-use swingtwist::stress::{compare_statuses, compare_with_reference, reference};
+use swingtwist::stress::{compare_clamps, compare_statuses, compare_with_reference, reference};
 
 /// A target's kept inputs, in name order.
 fn corpus(target: &str) -> Vec<PathBuf> {
@@ -62,7 +62,6 @@ fn evaluate_inputs_agree_on_every_device() {
         for name in swingtwist::presets::names() {
             let joint = swingtwist::Joint::load(name).unwrap();
             let expected = reference(&joint, &qs);
-            let classes: Vec<_> = expected.iter().map(|(c, _)| *c).collect();
             let classified = evaluator.classify_slice(&joint, &qs).unwrap();
             let statuses = evaluator.status_slice(&joint, &qs).unwrap();
             let mut reports = vec![
@@ -71,8 +70,7 @@ fn evaluate_inputs_agree_on_every_device() {
             ];
             for precision in [Precision::F64, Precision::F32] {
                 let out = evaluator.clamp_slice(&joint, &qs, precision).unwrap();
-                reports
-                    .push(("clamp", compare_with_reference(&joint, &qs, &expected, &classes, Some((&out, precision)))));
+                reports.push(("clamp", compare_clamps(&joint, &qs, &expected, &out, precision)));
             }
             for (what, report) in reports {
                 assert_eq!(report.failures, 0, "{device:?}, {name}, {what}: {:?}", report.examples);

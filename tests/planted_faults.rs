@@ -11,7 +11,7 @@ use swingtwist::evaluator::Evaluator;
 use swingtwist::finish::Precision;
 use swingtwist::gpu::{Gpu, RunOptions};
 use swingtwist::sampling::Sampler;
-use swingtwist::stress::{compare_statuses, compare_with_reference, families, reference};
+use swingtwist::stress::{compare_clamps, compare_statuses, compare_with_reference, families, reference};
 use swingtwist::swing_twist::orientation_angle;
 
 /// What a fault is caught by.
@@ -186,11 +186,13 @@ fn caught(gpu: Gpu, joint: &Joint, check: Check) -> usize {
             compare_with_reference(joint, &qs, &expected, &evaluator.classify_slice(joint, &qs).unwrap(), None)
         }
         Check::StatusOnly => compare_statuses(joint, &qs, &expected, &evaluator.status_slice(joint, &qs).unwrap()),
-        Check::Clamp => {
-            let out = evaluator.clamp_slice(joint, &qs, Precision::F32).unwrap();
-            let classes: Vec<_> = expected.iter().map(|(c, _)| *c).collect();
-            compare_with_reference(joint, &qs, &expected, &classes, Some((&out, Precision::F32)))
-        }
+        Check::Clamp => compare_clamps(
+            joint,
+            &qs,
+            &expected,
+            &evaluator.clamp_slice(joint, &qs, Precision::F32).unwrap(),
+            Precision::F32,
+        ),
         Check::QmcSamples => unreachable!(),
     };
     report.failures

@@ -8,7 +8,7 @@ mod common;
 use common::cli::*;
 use swingtwist::finish::Precision;
 use swingtwist::io::npy::Dtype;
-use swingtwist::stress::{Agreement, compare_statuses, compare_with_reference, reference};
+use swingtwist::stress::{Agreement, compare_clamps, compare_statuses, compare_with_reference, reference};
 use swingtwist::{Classification, Status};
 
 /// Three GPU chunks (2^20 rows) and twelve CPU chunks (2^18), then a ragged tail of 17 rows.
@@ -95,8 +95,7 @@ fn every_device_keeps_every_row_of_a_several_chunk_input() {
         run_on("clamp", &clamp, &[]);
         let (descr, out) = clamped(&clamp);
         assert_eq!(descr, "<f4", "{device}: a float32 input's clamp");
-        let classes: Vec<Classification> = expected.iter().map(|(c, _)| *c).collect();
-        let report = compare_with_reference(&joint, &qs, &expected, &classes, Some((&out, Precision::F32)));
+        let report = compare_clamps(&joint, &qs, &expected, &out, Precision::F32);
         assert_agrees(&format!("clamp on {device}"), &report);
     }
 }
@@ -125,8 +124,7 @@ fn big_endian_and_csv_inputs_of_several_chunks_read_in_order() {
             run_ok(&["clamp", "--joint", JOINT, "--device", device, "--input", s(input), "--output", s(&clamp)]);
             let (descr, out) = clamped(&clamp);
             assert_eq!(descr, "<f8", "{what}: a float64 or CSV input's clamp");
-            let classes: Vec<Classification> = expected.iter().map(|(c, _)| *c).collect();
-            let report = compare_with_reference(&joint, &qs, &expected, &classes, Some((&out, Precision::F64)));
+            let report = compare_clamps(&joint, &qs, &expected, &out, Precision::F64);
             assert_agrees(&format!("clamp of {what}"), &report);
         }
     }

@@ -163,6 +163,19 @@ pub fn compare_with_reference(
         .reduce(Agreement::default, Agreement::merge)
 }
 
+/// How clamps alone (of either precision) agree with the reference's, the classifications
+/// taken as the reference's own.
+pub fn compare_clamps(
+    joint: &Joint,
+    qs: &[[f64; 4]],
+    reference: &[(Classification, [f64; 4])],
+    clamped: &[[f64; 4]],
+    precision: Precision,
+) -> Agreement {
+    let classified: Vec<Classification> = reference.iter().map(|(c, _)| *c).collect();
+    compare_with_reference(joint, qs, reference, &classified, Some((clamped, precision)))
+}
+
 /// How statuses alone (a status-only path) agree with the reference's classifications: the
 /// same statuses and singular flags everywhere.
 pub fn compare_statuses(
