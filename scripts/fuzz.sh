@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds="${SECONDS_EACH:-60}"
 if rustup toolchain list 2>/dev/null | grep -q '^nightly'; then toolchain=(+nightly); else toolchain=(); export RUSTC_BOOTSTRAP=1; fi
 status=0
-for target in joint_file npy csv evaluate; do
+for target in joint_file npy csv evaluate devices; do
     corpus="fuzz/corpus/$target"
     mkdir -p "$corpus" "fuzz/artifacts/$target" "tests/data/fuzz/$target"
     # Seeds: the regression inputs, and for the parsers some valid files.
@@ -17,6 +17,7 @@ for target in joint_file npy csv evaluate; do
     case "$target" in
         joint_file) cp -n presets/*.toml "$corpus"/ ;;
         csv) cp -n examples/orientations.csv "$corpus"/ ;;
+        devices) cp -n tests/data/fuzz/evaluate/* "$corpus"/ ;;
     esac
     echo "== $target: $seconds s" >&2
     if ! cargo "${toolchain[@]}" fuzz run --release "$target" "$corpus" -- \

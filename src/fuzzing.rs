@@ -59,6 +59,35 @@ pub fn evaluate(data: &[u8]) {
     }
 }
 
+/// The fast CPU path (the f64 lanes, and the f32 twin with the host's finishing for the
+/// models without lanes) on the same quaternions as [`evaluate`], against the f64 reference
+/// by the stress checker, for every preset: statuses, singular flags, margins and both clamps.
+pub fn devices(data: &[u8]) {
+    use crate::evaluator::{Device, Evaluator};
+    use crate::finish::Precision;
+    use crate::stress::{compare_clamps, compare_statuses, compare_with_reference, reference};
+    static SETUP: std::sync::OnceLock<(Evaluator, Vec<Joint>)> = std::sync::OnceLock::new();
+    let (cpu, joints) = SETUP.get_or_init(|| {
+        let joints = crate::presets::names().iter().map(|n| Joint::load(n).expect("presets parse")).collect();
+        (Evaluator::new(Device::Cpu, None).expect("the CPU path needs no adapter"), joints)
+    });
+    let qs = quaternions(data);
+    for joint in joints {
+        let expected = reference(joint, &qs);
+        let mut reports = vec![
+            compare_with_reference(joint, &qs, &expected, &cpu.classify_slice(joint, &qs).expect("classify"), None),
+            compare_statuses(joint, &qs, &expected, &cpu.status_slice(joint, &qs).expect("status")),
+        ];
+        for precision in [Precision::F64, Precision::F32] {
+            let out = cpu.clamp_slice(joint, &qs, precision).expect("clamp");
+            reports.push(compare_clamps(joint, &qs, &expected, &out, precision));
+        }
+        for report in reports {
+            assert_eq!(report.failures, 0, "{}: {:?}", joint.name, report.examples);
+        }
+    }
+}
+
 /// The invariants of one evaluation: status-only agrees with classify; clamp gives NaN for
 /// invalid input, a valid input back bit for bit, and otherwise a unit quaternion that
 /// classifies valid (up to the twist, which is undefined at a singular direction).

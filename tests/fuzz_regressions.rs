@@ -47,6 +47,11 @@ fn evaluate_inputs() {
     replay("evaluate", swingtwist::fuzzing::evaluate);
 }
 
+#[test]
+fn devices_inputs() {
+    replay("devices", swingtwist::fuzzing::devices);
+}
+
 /// The `evaluate` inputs on the f64 reference, the fast CPU path and the GPU (which the
 /// fuzzer does not reach): statuses, singular flags, margins and float64 and float32 clamps
 /// as the stress checker requires, for every preset.
