@@ -278,7 +278,6 @@ impl Joint {
     }
 
     /// The first of the target, then the target moved inward by `first`, 2·`first`, 4·`first`,
-    /// … that `accept` takes.
     /// … that `accept` takes; failing that (an allowed limb or twist that rounding leaves
     /// outside), the same for the nudged target.
     fn settle<T>(&self, target: &Target, first: f64, accept: impl Fn([f64; 4]) -> Option<T>) -> T {

@@ -2,7 +2,10 @@
 //! the fuzzer found through exactly the same code. Each takes arbitrary bytes and panics only
 //! when an invariant breaks.
 
+use crate::evaluator::{Device, Evaluator};
+use crate::finish::Precision;
 use crate::io::OrientationReader;
+use crate::stress::{compare_clamps, compare_statuses, compare_with_reference, reference};
 use crate::{Joint, Status};
 
 /// Joint-file parsing: any text either parses into a joint that evaluates, or is an error.
@@ -46,14 +49,17 @@ pub fn quaternions(data: &[u8]) -> Vec<[f64; 4]> {
     f64s.chain(f32s).collect()
 }
 
+/// Every preset, loaded once.
+fn presets() -> &'static [Joint] {
+    static JOINTS: std::sync::OnceLock<Vec<Joint>> = std::sync::OnceLock::new();
+    JOINTS.get_or_init(|| crate::presets::names().iter().map(|n| Joint::load(n).expect("presets parse")).collect())
+}
+
 /// Classify and clamp of arbitrary bit patterns as f64 and f32 quaternions ([`quaternions`]),
 /// against every preset.
 pub fn evaluate(data: &[u8]) {
-    static JOINTS: std::sync::OnceLock<Vec<Joint>> = std::sync::OnceLock::new();
-    let joints =
-        JOINTS.get_or_init(|| crate::presets::names().iter().map(|n| Joint::load(n).expect("presets parse")).collect());
     for q in quaternions(data) {
-        for joint in joints {
+        for joint in presets() {
             check_orientation(joint, q);
         }
     }
@@ -61,30 +67,33 @@ pub fn evaluate(data: &[u8]) {
 
 /// The fast CPU path (the f64 lanes, and the f32 twin with the host's finishing for the
 /// models without lanes) on the same quaternions as [`evaluate`], against the f64 reference
-/// by the stress checker, for every preset: statuses, singular flags, margins and both clamps.
+/// ([`check_device`]), for every preset.
 pub fn devices(data: &[u8]) {
-    use crate::evaluator::{Device, Evaluator};
-    use crate::finish::Precision;
-    use crate::stress::{compare_clamps, compare_statuses, compare_with_reference, reference};
-    static SETUP: std::sync::OnceLock<(Evaluator, Vec<Joint>)> = std::sync::OnceLock::new();
-    let (cpu, joints) = SETUP.get_or_init(|| {
-        let joints = crate::presets::names().iter().map(|n| Joint::load(n).expect("presets parse")).collect();
-        (Evaluator::new(Device::Cpu, None).expect("the CPU path needs no adapter"), joints)
-    });
+    static CPU: std::sync::OnceLock<Evaluator> = std::sync::OnceLock::new();
+    let cpu = CPU.get_or_init(|| Evaluator::new(Device::Cpu, None).expect("the CPU path needs no adapter"));
     let qs = quaternions(data);
-    for joint in joints {
-        let expected = reference(joint, &qs);
-        let mut reports = vec![
-            compare_with_reference(joint, &qs, &expected, &cpu.classify_slice(joint, &qs).expect("classify"), None),
-            compare_statuses(joint, &qs, &expected, &cpu.status_slice(joint, &qs).expect("status")),
-        ];
-        for precision in [Precision::F64, Precision::F32] {
-            let out = cpu.clamp_slice(joint, &qs, precision).expect("clamp");
-            reports.push(compare_clamps(joint, &qs, &expected, &out, precision));
-        }
-        for report in reports {
-            assert_eq!(report.failures, 0, "{}: {:?}", joint.name, report.examples);
-        }
+    for joint in presets() {
+        check_device(cpu, joint, &qs);
+    }
+}
+
+/// A device's classify, status-only and float64 and float32 clamps of `qs` against the f64
+/// reference, by the stress checker; panics on any failure.
+pub fn check_device(device: &Evaluator, joint: &Joint, qs: &[[f64; 4]]) {
+    let expected = reference(joint, qs);
+    let mut reports = vec![
+        (
+            "classify",
+            compare_with_reference(joint, qs, &expected, &device.classify_slice(joint, qs).expect("classify"), None),
+        ),
+        ("status-only", compare_statuses(joint, qs, &expected, &device.status_slice(joint, qs).expect("status"))),
+    ];
+    for precision in [Precision::F64, Precision::F32] {
+        let out = device.clamp_slice(joint, qs, precision).expect("clamp");
+        reports.push(("clamp", compare_clamps(joint, qs, &expected, &out, precision)));
+    }
+    for (what, report) in reports {
+        assert_eq!(report.failures, 0, "{}, {}, {what}: {:?}", device.device_name(), joint.name, report.examples);
     }
 }
 

@@ -167,11 +167,8 @@ impl Joint {
             Find::ClampTarget if !self.swing.decides_by_search() && self.swing.contains(parts.swing, direction) => {
                 (None, if matches!(self.swing, SwingLimit::Unlimited) { f64::INFINITY } else { f64::NAN })
             }
-            Find::ClampTarget => {
-                let swing = self.swing.query_from(param, parts.swing, direction, seed, Aim::Target);
-                (swing, swing.map_or(f64::INFINITY, |s| s.margin))
-            }
-            Find::Margins(aim) => {
+            _ => {
+                let aim = if let Find::Margins(aim) = find { aim } else { Aim::Target };
                 let swing = self.swing.query_from(param, parts.swing, direction, seed, aim);
                 (swing, swing.map_or(f64::INFINITY, |s| s.margin))
             }

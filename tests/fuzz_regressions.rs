@@ -4,8 +4,6 @@
 
 use std::path::{Path, PathBuf};
 use swingtwist::evaluator::{Device, Evaluator};
-use swingtwist::finish::Precision;
-use swingtwist::stress::{compare_clamps, compare_statuses, compare_with_reference, reference};
 
 /// A target's kept inputs, in name order.
 fn corpus(target: &str) -> Vec<PathBuf> {
@@ -65,21 +63,7 @@ fn evaluate_inputs_agree_on_every_device() {
             panic!("{device:?}: this test needs a GPU adapter (scripts/test.sh installs lavapipe): {e}")
         });
         for name in swingtwist::presets::names() {
-            let joint = swingtwist::Joint::load(name).unwrap();
-            let expected = reference(&joint, &qs);
-            let classified = evaluator.classify_slice(&joint, &qs).unwrap();
-            let statuses = evaluator.status_slice(&joint, &qs).unwrap();
-            let mut reports = vec![
-                ("classify", compare_with_reference(&joint, &qs, &expected, &classified, None)),
-                ("status-only", compare_statuses(&joint, &qs, &expected, &statuses)),
-            ];
-            for precision in [Precision::F64, Precision::F32] {
-                let out = evaluator.clamp_slice(&joint, &qs, precision).unwrap();
-                reports.push(("clamp", compare_clamps(&joint, &qs, &expected, &out, precision)));
-            }
-            for (what, report) in reports {
-                assert_eq!(report.failures, 0, "{device:?}, {name}, {what}: {:?}", report.examples);
-            }
+            swingtwist::fuzzing::check_device(&evaluator, &swingtwist::Joint::load(name).unwrap(), &qs);
         }
     }
 }
