@@ -2,7 +2,7 @@
 //! threads) and running them chunk by chunk from a reader to a sink.
 
 use crate::Result;
-use crate::cpu::CpuTwin;
+use crate::cpu::{CpuTwin, TwinFaults};
 use crate::fast::FastLanes;
 use crate::finish::{self, Clamped, Precision};
 use crate::gpu::layout::{ClampRow, ClassifyRow};
@@ -29,7 +29,8 @@ pub enum Device {
 /// What runs the batches.
 enum Backend {
     Gpu(Box<Gpu>),
-    Twin,
+    /// The fast CPU path; faults planted in the twin (tests only) send every row to it.
+    Twin(TwinFaults),
     Reference,
 }
 
@@ -47,12 +48,12 @@ impl Evaluator {
     /// Chooses the device; `adapter` picks a GPU adapter by a substring of its name.
     pub fn new(device: Device, adapter: Option<&str>) -> Result<Evaluator> {
         let (backend, fallback) = match device {
-            Device::Cpu => (Backend::Twin, None),
+            Device::Cpu => (Backend::Twin(TwinFaults::default()), None),
             Device::Reference => (Backend::Reference, None),
             Device::Gpu => (Backend::Gpu(Box::new(Gpu::new(adapter)?)), None),
             Device::Auto => match Gpu::new(adapter) {
                 Ok(gpu) => (Backend::Gpu(Box::new(gpu)), None),
-                Err(e) => (Backend::Twin, Some(e.to_string())),
+                Err(e) => (Backend::Twin(TwinFaults::default()), Some(e.to_string())),
             },
         };
         Ok(Evaluator { backend, fallback, options: RunOptions::default() })
@@ -61,6 +62,13 @@ impl Evaluator {
     /// An evaluator on a GPU already set up, with run options (chunk size, poisoning).
     pub fn with_gpu(gpu: Gpu, options: RunOptions) -> Evaluator {
         Evaluator { backend: Backend::Gpu(Box::new(gpu)), fallback: None, options }
+    }
+
+    /// The fast CPU path with faults planted in its f32 twin, which then takes every row (the
+    /// f64 lanes are not used): for the test that the agreement checks catch a wrong twin.
+    #[doc(hidden)]
+    pub fn with_planted_twin_faults(faults: TwinFaults) -> Evaluator {
+        Evaluator { backend: Backend::Twin(faults), fallback: None, options: RunOptions::default() }
     }
 
     /// The GPU, when the batches run on one.
@@ -80,7 +88,7 @@ impl Evaluator {
     pub fn device_name(&self) -> &'static str {
         match self.backend {
             Backend::Gpu(_) => "gpu",
-            Backend::Twin => "cpu",
+            Backend::Twin(_) => "cpu",
             Backend::Reference => "reference",
         }
     }
@@ -254,16 +262,16 @@ impl Evaluator {
                 }
                 Ok(Timings::default())
             }
-            Backend::Twin => {
+            Backend::Twin(faults) => {
                 // The f64 lanes where the model has them: the reference's results, faster
                 // than the f32 twin and its finishing.
-                if let Some(lanes) = &lanes {
+                if let Some(lanes) = lanes.as_ref().filter(|_| faults.is_empty()) {
                     for chunk in chunks {
                         sink(O::on_lanes(lanes, &chunk?, precision))?;
                     }
                     return Ok(Timings::default());
                 }
-                let twin = CpuTwin::new(joint);
+                let twin = CpuTwin::with_planted_faults(joint, *faults);
                 for chunk in chunks {
                     let chunk = chunk?;
                     let rows = O::on_twin(&twin, &to_f32(&chunk));
@@ -304,7 +312,9 @@ impl Evaluator {
     ) -> Result<crate::gpu::Tallies> {
         match &self.backend {
             Backend::Gpu(gpu) => gpu.volume(joint, sampler, seed, range, progress),
-            Backend::Twin => Ok(CpuTwin::new(joint).tally(sampler, seed, range, progress)),
+            Backend::Twin(faults) => {
+                Ok(CpuTwin::with_planted_faults(joint, *faults).tally(sampler, seed, range, progress))
+            }
             Backend::Reference => Ok(crate::volume::tally_cpu(joint, sampler, seed, range, progress)),
         }
     }
@@ -320,7 +330,10 @@ impl Evaluator {
     ) -> Result<crate::volume::Comparison> {
         let gpu = match &self.backend {
             Backend::Gpu(gpu) => gpu,
-            Backend::Twin => return Ok(CpuTwin::new(a).compare(&CpuTwin::new(b), sampler, seed, range)),
+            Backend::Twin(faults) => {
+                let (a, b) = (CpuTwin::with_planted_faults(a, *faults), CpuTwin::with_planted_faults(b, *faults));
+                return Ok(a.compare(&b, sampler, seed, range));
+            }
             Backend::Reference => return Ok(crate::volume::compare_cpu(a, b, sampler, seed, range)),
         };
         // Blocks of 2^28 samples keep the two masks at 32 MiB each.

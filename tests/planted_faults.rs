@@ -1,12 +1,14 @@
 //! Planted faults: each a small change to the shaders (a sign, an index, a constant, a
-//! dropped flag), built into a GPU of its own (`Gpu::with_planted_faults`). The agreement
-//! checks that the tests and `stress` rely on (`swingtwist::stress`, the samplers' comparison
-//! with the f64 streams) must catch every one, and find nothing on the same rows without a
-//! fault. Runs on any Vulkan adapter (lavapipe in CI) and fails, never skips, without one.
+//! dropped flag), built into a GPU of its own (`Gpu::with_planted_faults`), or to the f32 CPU
+//! twin (`Evaluator::with_planted_twin_faults`). The agreement checks that the tests and
+//! `stress` rely on (`swingtwist::stress`, the samplers' comparison with the f64 streams) must
+//! catch every one, and find nothing on the same rows without a fault. The GPU's run on any
+//! Vulkan adapter (lavapipe in CI) and fail, never skip, without one.
 
 mod common;
 
 use swingtwist::Joint;
+use swingtwist::cpu::{TwinFault, TwinFaults};
 use swingtwist::evaluator::Evaluator;
 use swingtwist::finish::Precision;
 use swingtwist::gpu::{Gpu, RunOptions};
@@ -163,22 +165,23 @@ fn gpu() -> Gpu {
     Gpu::new(None).expect("the planted-fault test needs a GPU adapter (scripts/test.sh installs lavapipe)")
 }
 
-/// How many rows (or samples) the check finds wrong on `gpu`.
-fn caught(gpu: Gpu, joint: &Joint, check: Check) -> usize {
-    if check == Check::QmcSamples {
-        let (first, n) = (1000u64, 20_000u32);
-        let drawn = gpu.samples(Sampler::Qmc, 5, first, n).unwrap();
-        return drawn
-            .iter()
-            .enumerate()
-            .filter(|(k, q)| {
-                let exact = Sampler::Qmc.sample(5, first + *k as u64);
-                let q = glam::DQuat::from_array(q.map(f64::from)).normalize();
-                orientation_angle(exact, q) > 1e-5
-            })
-            .count();
-    }
-    let evaluator = Evaluator::with_gpu(gpu, RunOptions::default());
+/// How many samples drawn on `gpu` differ from the f64 stream.
+fn wrong_samples(gpu: &Gpu) -> usize {
+    let (first, n) = (1000u64, 20_000u32);
+    let drawn = gpu.samples(Sampler::Qmc, 5, first, n).unwrap();
+    drawn
+        .iter()
+        .enumerate()
+        .filter(|(k, q)| {
+            let exact = Sampler::Qmc.sample(5, first + *k as u64);
+            let q = glam::DQuat::from_array(q.map(f64::from)).normalize();
+            orientation_angle(exact, q) > 1e-5
+        })
+        .count()
+}
+
+/// How many rows the check finds wrong on `evaluator`.
+fn caught(evaluator: &Evaluator, joint: &Joint, check: Check) -> usize {
     let qs = inputs(joint);
     let expected = reference(joint, &qs);
     let report = match check {
@@ -193,7 +196,7 @@ fn caught(gpu: Gpu, joint: &Joint, check: Check) -> usize {
             &evaluator.clamp_slice(joint, &qs, Precision::F32).unwrap(),
             Precision::F32,
         ),
-        Check::QmcSamples => unreachable!(),
+        Check::QmcSamples => unreachable!("the samples are checked by wrong_samples"),
     };
     report.failures
 }
@@ -219,8 +222,15 @@ fn every_planted_fault_is_caught_and_none_without_one() {
     for fault in FAULTS {
         assert!(sources.contains(fault.text), "{}: `{}` is not in the shaders", fault.name, fault.text);
         let joint = joint(fault.joint);
-        assert_eq!(caught(gpu(), &joint, fault.check), 0, "{}: the same rows without a fault", fault.name);
-        let wrong = caught(gpu().with_planted_faults(&[(fault.text, fault.replacement)]), &joint, fault.check);
+        let faulty = gpu().with_planted_faults(&[(fault.text, fault.replacement)]);
+        let wrong = if fault.check == Check::QmcSamples {
+            assert_eq!(wrong_samples(&gpu()), 0, "{}: the same samples without a fault", fault.name);
+            wrong_samples(&faulty)
+        } else {
+            let clean = Evaluator::with_gpu(gpu(), RunOptions::default());
+            assert_eq!(caught(&clean, &joint, fault.check), 0, "{}: the same rows without a fault", fault.name);
+            caught(&Evaluator::with_gpu(faulty, RunOptions::default()), &joint, fault.check)
+        };
         println!("{:70} {wrong:6} rows caught ({:?})", fault.name, fault.check);
         if wrong == 0 {
             missed.push(fault.name);
@@ -228,4 +238,37 @@ fn every_planted_fault_is_caught_and_none_without_one() {
     }
     assert!(FAULTS.len() >= 10);
     assert!(missed.is_empty(), "faults the checks missed: {missed:?}");
+}
+
+/// Faults planted in the twin, each with the joint and the check that must catch it.
+const TWIN_FAULTS: &[(TwinFault, &str, Check)] = &[
+    (TwinFault::SwingMarginSign, "shoulder", Check::Classify),
+    (TwinFault::EllipseRadiiSwapped, "shoulder", Check::StatusOnly),
+    (TwinFault::EdgeToVertexAfterNext, "shoulder-polygon", Check::Classify),
+    (TwinFault::SingularFlagDropped, "hip", Check::StatusOnly),
+    (TwinFault::TwistFartherBound, "shoulder-varying-twist", Check::Clamp),
+    (TwinFault::TwistOutAsSwingOut, "shoulder", Check::StatusOnly),
+    (TwinFault::PolygonCrossingMisplaced, "hip", Check::StatusOnly),
+    (TwinFault::TwistWeightsLinear, "shoulder-varying-twist", Check::Classify),
+    (TwinFault::FootPastArcEnd, "shoulder-polygon", Check::Classify),
+    (TwinFault::UncertainBandIgnored, "shoulder", Check::StatusOnly),
+    (TwinFault::QuarterReflectedWrongly, "shoulder", Check::Classify),
+    (TwinFault::TwistRangeAtNearest, "shoulder-varying-twist", Check::Classify),
+];
+
+#[test]
+fn every_fault_planted_in_the_twin_is_caught_and_none_without_one() {
+    let mut missed = Vec::new();
+    for &(fault, spec, check) in TWIN_FAULTS {
+        let joint = joint(spec);
+        let clean = Evaluator::with_planted_twin_faults(TwinFaults::default());
+        assert_eq!(caught(&clean, &joint, check), 0, "{fault:?}: the same rows on the twin without a fault");
+        let wrong = caught(&Evaluator::with_planted_twin_faults(TwinFaults::of(&[fault])), &joint, check);
+        println!("{:70} {wrong:6} rows caught ({check:?})", format!("{fault:?}"));
+        if wrong == 0 {
+            missed.push(fault);
+        }
+    }
+    assert!(TWIN_FAULTS.len() >= 10);
+    assert!(missed.is_empty(), "faults planted in the twin that the checks missed: {missed:?}");
 }

@@ -5,6 +5,7 @@
 
 use super::joint::{FLAG_SINGLE_ROOT, Kernel, PieceRecord, SWING_ELLIPSE};
 use super::math::sin_cos;
+use super::planted::TwinFault;
 use super::swing_twist::{AXIS_ANGLE, PI};
 use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
 use glam::{Vec2, Vec3, Vec4Swizzles};
@@ -148,7 +149,8 @@ impl Kernel<'_> {
         if self.limits.kind[1] != SWING_ELLIPSE {
             return self.sampled_nearest(d);
         }
-        let (flip_x, flip_y) = (d.x < 0.0, d.y > 0.0);
+        let flip_y = if self.planted(TwinFault::QuarterReflectedWrongly) { d.y < 0.0 } else { d.y > 0.0 };
+        let flip_x = d.x < 0.0;
         let q = Vec3::new(d.x.abs(), -d.y.abs(), d.z);
         let mut hit = if self.limits.counts[3] & FLAG_SINGLE_ROOT != 0 {
             self.quarter_newton(q)
@@ -464,7 +466,8 @@ impl Kernel<'_> {
         for i in 0..n {
             let (a, b) = (self.polygon_vertex(i), self.polygon_vertex((i + 1) % n));
             if (a.y > p.y) != (b.y > p.y) {
-                let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+                let across = if self.planted(TwinFault::PolygonCrossingMisplaced) { b.x - a.y } else { b.x - a.x };
+                let x = a.x + (p.y - a.y) / (b.y - a.y) * across;
                 if p.x < x {
                     inside = !inside;
                 }

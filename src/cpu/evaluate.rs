@@ -4,6 +4,7 @@
 //! point as a seed for the host's f64 polish.
 
 use super::joint::{Kernel, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON, TWIST_CONSTANT, TWIST_UNLIMITED};
+use super::planted::TwinFault;
 use super::quat::{quat_is_usable, quat_prescale, quat_rotate};
 use super::swing_twist::{
     SwingTwist, compose, decompose, great_circle_angle, singularity_distance, swing_from_direction,
@@ -13,7 +14,7 @@ use crate::gpu::layout::{
     ClampRow, ClassifyRow, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT, STATUS_VALID,
     UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
-use glam::{Vec2, Vec3, Vec4};
+use glam::{Vec2, Vec2Swizzles, Vec3, Vec4};
 
 const SINGULAR_BAND: f32 = crate::SINGULAR_BAND as f32;
 
@@ -86,6 +87,9 @@ impl Kernel<'_> {
                 self.polygon_contains(parts.swing)
             };
             swing_margin = if inside { distance } else { -distance };
+            if self.planted(TwinFault::SwingMarginSign) {
+                swing_margin = -swing_margin;
+            }
             swing_ok = inside;
         } else if shape == SWING_SPHERICAL_POLYGON {
             let found = self.spherical_polygon_nearest(direction);
@@ -96,7 +100,8 @@ impl Kernel<'_> {
         }
         let mut twist_margin_here = f32::INFINITY;
         if self.limits.kind[2] != TWIST_UNLIMITED {
-            twist_margin_here = twist_margin(parts.twist, self.twist_range_at(direction), f32::INFINITY);
+            let limb = if self.planted(TwinFault::TwistRangeAtNearest) { nearest } else { direction };
+            twist_margin_here = twist_margin(parts.twist, self.twist_range_at(limb), f32::INFINITY);
         }
         let status = status_of(swing_ok, twist_margin_here >= 0.0);
         let singularity = singularity_distance(direction, param);
@@ -154,7 +159,11 @@ impl Kernel<'_> {
         }
         let mut twist = e.parts.twist;
         if self.limits.kind[2] != TWIST_UNLIMITED {
-            twist = twist_clamp(twist, self.twist_range_at(direction));
+            let range = self.twist_range_at(direction);
+            twist = twist_clamp(twist, range);
+            if self.planted(TwinFault::TwistFartherBound) && twist != e.parts.twist {
+                twist = if twist == range.min { range.max } else { range.min };
+            }
         }
         let out = compose(SwingTwist { swing, twist }, param);
         let out = if out.dot(e.q) < 0.0 { -out } else { out };
@@ -178,10 +187,11 @@ impl Kernel<'_> {
         let parts = decompose(scaled, param);
         let direction = quat_rotate(scaled.normalize(), Vec3::Z).normalize();
         let singularity = singularity_distance(direction, param);
-        let band = uncertain_band(singularity);
+        let band = if self.planted(TwinFault::UncertainBandIgnored) { 0.0 } else { uncertain_band(singularity) };
         let (swing_ok, swing_unsure) = match self.limits.kind[1] {
             SWING_ELLIPSE => {
-                let u = parts.swing / Vec2::new(self.limits.swing[0], self.limits.swing[1]);
+                let radii = Vec2::new(self.limits.swing[0], self.limits.swing[1]);
+                let u = parts.swing / if self.planted(TwinFault::EllipseRadiiSwapped) { radii.yx() } else { radii };
                 let smaller = self.limits.swing[0].min(self.limits.swing[1]);
                 let e = u.dot(u);
                 (e <= 1.0, (e - 1.0).abs() < 2.0 * band / smaller)
@@ -200,8 +210,16 @@ impl Kernel<'_> {
         };
         let margin = twist.map_or(f32::INFINITY, |r| twist_margin(parts.twist, r, f32::INFINITY));
         let unsure = swing_unsure || margin.abs() < band || singular_edge(singularity);
-        status_of(swing_ok, margin >= 0.0)
-            | if singularity < SINGULAR_BAND { WORD_SINGULAR } else { 0 }
+        let mut status = status_of(swing_ok, margin >= 0.0);
+        if self.planted(TwinFault::TwistOutAsSwingOut) && status == STATUS_TWIST_OUT {
+            status = STATUS_SWING_OUT;
+        }
+        status
+            | if singularity < SINGULAR_BAND && !self.planted(TwinFault::SingularFlagDropped) {
+                WORD_SINGULAR
+            } else {
+                0
+            }
             | if unsure { WORD_UNCERTAIN } else { 0 }
     }
 }

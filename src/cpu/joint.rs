@@ -1,6 +1,7 @@
 //! Twin of shaders/shared/joint.wgsl: the joint's limits as the shaders read them, from the
 //! same layout (src/gpu/layout.rs), and the accessors of `swing_data`'s records.
 
+use super::planted::{TwinFault, TwinFaults};
 use crate::gpu::layout::{END_RECORDS, JointData, JointLimits, PIECE_RECORDS, SAMPLE_RECORDS, TwistSample};
 pub use crate::gpu::layout::{
     FLAG_SINGLE_ROOT, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON, SWING_UNLIMITED, TWIST_CONSTANT,
@@ -13,6 +14,7 @@ pub struct Kernel<'a> {
     pub limits: &'a JointLimits,
     pub swing_data: &'a [[f32; 4]],
     pub twist_samples: &'a [TwistSample],
+    pub faults: TwinFaults,
 }
 
 /// A curve piece's records: its cap, samples, and what curve it is.
@@ -39,8 +41,14 @@ pub struct SampleRecord {
 }
 
 impl<'a> Kernel<'a> {
-    pub fn new(data: &'a JointData) -> Self {
-        Kernel { limits: &data.limits, swing_data: &data.swing_data, twist_samples: &data.samples }
+    pub fn new(data: &'a JointData, faults: TwinFaults) -> Self {
+        Kernel { limits: &data.limits, swing_data: &data.swing_data, twist_samples: &data.samples, faults }
+    }
+
+    /// Whether the planted-fault test planted `fault` (see `planted`).
+    #[inline]
+    pub fn planted(&self, fault: TwinFault) -> bool {
+        self.faults.has(fault)
     }
 
     #[inline]

@@ -11,6 +11,7 @@ mod evaluate;
 mod joint;
 mod lanes;
 pub mod math;
+mod planted;
 mod quat;
 mod sampling;
 mod spherical_polygon;
@@ -23,6 +24,7 @@ use crate::sampling::Sampler;
 use crate::volume::Comparison;
 use glam::Vec4;
 use joint::Kernel;
+pub use planted::{TwinFault, TwinFaults};
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -32,16 +34,24 @@ const BLOCK: usize = 4096;
 /// A joint's limits, laid out once for the twin.
 pub struct CpuTwin {
     data: JointData,
+    faults: TwinFaults,
 }
 
 impl CpuTwin {
     /// Lays out a joint's limits.
     pub fn new(joint: &crate::Joint) -> CpuTwin {
-        CpuTwin { data: JointData::new(joint) }
+        CpuTwin::with_planted_faults(joint, TwinFaults::default())
+    }
+
+    /// A twin with deliberate errors, for the test that the agreement checks catch them; its
+    /// status stage takes the scalar path, where the faults are.
+    #[doc(hidden)]
+    pub fn with_planted_faults(joint: &crate::Joint, faults: TwinFaults) -> CpuTwin {
+        CpuTwin { data: JointData::new(joint), faults }
     }
 
     fn kernel(&self) -> Kernel<'_> {
-        Kernel::new(&self.data)
+        Kernel::new(&self.data, self.faults)
     }
 
     fn map<T: Send + Copy + Default>(&self, qs: &[[f32; 4]], one: impl Fn(&Kernel, Vec4) -> T + Sync) -> Vec<T> {
@@ -68,7 +78,8 @@ impl CpuTwin {
     /// The status stage: a status word per orientation (see `gpu::layout::WORD_*`); eight at
     /// a time where the model and the group allow (see `lanes`).
     pub fn status(&self, qs: &[[f32; 4]]) -> Vec<u32> {
-        let Some(limits) = lanes::LaneLimits::new(&self.kernel()) else {
+        let lanes = lanes::LaneLimits::new(&self.kernel()).filter(|_| self.faults.is_empty());
+        let Some(limits) = lanes else {
             return self.map(qs, |k, q| k.status_word(q));
         };
         let mut out = vec![0u32; qs.len()];

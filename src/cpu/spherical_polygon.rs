@@ -2,6 +2,7 @@
 
 use super::joint::Kernel;
 use super::math::atan2_accurate;
+use super::planted::TwinFault;
 use super::swing_twist::great_circle_angle;
 use glam::{Vec3, Vec4Swizzles};
 
@@ -27,14 +28,16 @@ impl Kernel<'_> {
         let (mut best_distance, mut best_point) = (1e30_f32, d);
         let mut feature = 1;
         for i in 0..n {
-            let (a, b, normal) = (self.sphere_vertex(i), self.sphere_vertex((i + 1) % n), self.sphere_edge(i).xyz());
+            let next = if self.planted(TwinFault::EdgeToVertexAfterNext) { (i + 2) % n } else { (i + 1) % n };
+            let (a, b, normal) = (self.sphere_vertex(i), self.sphere_vertex(next), self.sphere_edge(i).xyz());
             let foot = d - normal * normal.dot(d);
             let (mut distance_here, mut point_here, mut feature_here) = (1e30_f32, a, 2 * i + 1);
             // Projected twice: near the pole the first projection leaves a large part along
             // the normal.
             let unit_foot = foot.normalize();
             let on_circle = (unit_foot - normal * normal.dot(unit_foot)).normalize();
-            if foot.length() > 1e-30 && on_arc(a, b, normal, on_circle) {
+            let past_end = self.planted(TwinFault::FootPastArcEnd) && a.cross(on_circle).dot(normal) >= 0.0;
+            if foot.length() > 1e-30 && (on_arc(a, b, normal, on_circle) || past_end) {
                 point_here = on_circle;
                 distance_here = atan2_accurate(normal.dot(d).abs(), foot.length());
                 feature_here = 2 * i;

@@ -1,6 +1,7 @@
 //! Twin of shaders/shared/twist.wgsl: twist limits.
 
 use super::joint::{Kernel, TWIST_CONSTANT};
+use super::planted::TwinFault;
 use super::swing_twist::{TAU, great_circle_angle, wrap_angle};
 use glam::{Vec3, Vec4Swizzles};
 
@@ -52,7 +53,7 @@ impl Kernel<'_> {
             if angle < SAMPLE_SNAP {
                 return TwistRange { min: s.range[0], max: s.range[1] };
             }
-            let w = 1.0 / (angle * angle);
+            let w = if self.planted(TwinFault::TwistWeightsLinear) { 1.0 / angle } else { 1.0 / (angle * angle) };
             wsum += w;
             lo += w * s.range[0];
             hi += w * s.range[1];

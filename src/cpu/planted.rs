@@ -1,0 +1,52 @@
+//! Faults planted in the twin, for the test that the agreement checks catch a wrong twin
+//! (tests/planted_faults.rs), as [`crate::gpu::Gpu::with_planted_faults`] plants them in the
+//! shaders. The twin is Rust, not a source assembled at run time, so each fault is a named
+//! branch at one place in the scalar twin, off unless the test builds a twin with it.
+
+/// One deliberate error in the twin, at the place its name says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TwinFault {
+    /// `evaluate`: the swing margin's sign flipped.
+    SwingMarginSign,
+    /// `status_word`: the ellipse's radii swapped.
+    EllipseRadiiSwapped,
+    /// `spherical_polygon_nearest`: each edge taken to the vertex after next.
+    EdgeToVertexAfterNext,
+    /// `status_word`: the singular flag dropped.
+    SingularFlagDropped,
+    /// `clamp_one`: the twist clamped to the farther bound.
+    TwistFartherBound,
+    /// `status_word`: twist-out reported as swing-out.
+    TwistOutAsSwingOut,
+    /// `polygon_contains`: an edge's crossing computed with a wrong coordinate.
+    PolygonCrossingMisplaced,
+    /// `twist_range_at`: the samples weighted by 1/angle instead of 1/angle².
+    TwistWeightsLinear,
+    /// `spherical_polygon_nearest`: an edge's foot accepted past the edge's end.
+    FootPastArcEnd,
+    /// `status_word`: the f32 error band ignored, so no row is handed to the reference.
+    UncertainBandIgnored,
+    /// `nearest_on_curve`: the ellipse's quarter reflected about the wrong axis.
+    QuarterReflectedWrongly,
+    /// `evaluate`: the twist range read at the nearest boundary point, not at the limb.
+    TwistRangeAtNearest,
+}
+
+/// The faults a twin was built with: none, but in the planted-fault test.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TwinFaults(u32);
+
+impl TwinFaults {
+    pub fn of(faults: &[TwinFault]) -> TwinFaults {
+        TwinFaults(faults.iter().fold(0, |bits, &f| bits | 1 << f as u32))
+    }
+
+    #[inline]
+    pub fn has(self, fault: TwinFault) -> bool {
+        self.0 & 1 << fault as u32 != 0
+    }
+
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+}
