@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Mutation testing with cargo-mutants (not in CI): the reference and the twin, module by
+# module, each mutant judged by the fast test binaries that .cargo/mutants.toml names. A module
+# of many mutants is sampled: every Nth mutant of its list (cargo-mutants' round-robin shard
+# 0 of N), so a sample spreads over every file and function of it. Prints caught, missed,
+# timeouts and unviable per module; cargo-mutants' own records (missed.txt, outcomes.json)
+# are kept under mutants.out/MODULE/.
+#
+# It mutates the committed HEAD in a worktree of its own (target/mutants-tree, its build kept
+# between runs: the first builds the tests from scratch, minutes; then a mutant rebuilds in
+# seconds), so the working tree stays free to edit and build while it runs.
+#
+#   scripts/mutants.sh [MODULE...]   MODULE: limits swing_twist joint cpu sampling (default all)
+#
+# Sample rates (1 in N): SAMPLE_limits=40 SAMPLE_swing_twist=16 SAMPLE_joint=1 SAMPLE_cpu=40
+# SAMPLE_sampling=8, each overridable from the environment (1 runs every mutant). Needs
+# cargo-mutants (`cargo install cargo-mutants`) and a GPU adapter (lavapipe) for the tests
+# that run every device.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+tree="$root/target/mutants-tree"
+if [ ! -e "$tree/.git" ]; then
+    rm -rf "$tree"
+    git worktree add --detach "$tree" HEAD >/dev/null
+fi
+git -C "$tree" checkout --quiet --detach "$(git rev-parse HEAD)"
+
+declare -A globs=(
+    [limits]="src/limits/**"
+    [swing_twist]="src/swing_twist.rs"
+    [joint]="src/joint.rs"
+    [cpu]="src/cpu/**"
+    [sampling]="src/sampling.rs"
+)
+declare -A rates=([limits]=40 [swing_twist]=16 [joint]=1 [cpu]=40 [sampling]=8)
+
+modules=("$@")
+[ ${#modules[@]} -gt 0 ] || modules=(limits swing_twist joint cpu sampling)
+status=0
+for module in "${modules[@]}"; do
+    glob="${globs[$module]:?unknown module $module (limits, swing_twist, joint, cpu, sampling)}"
+    rate_var="SAMPLE_$module"
+    rate="${!rate_var:-${rates[$module]}}"
+    out="$root/mutants.out/$module"
+    rm -rf "$out"
+    mkdir -p "$out"
+    echo "== $module ($glob): 1 mutant in $rate" >&2
+    start=$(date +%s)
+    # Exit 2 (some missed) and 3 (some timed out) are results, reported below.
+    (cd "$tree" && cargo mutants --in-place --file "$glob" --shard "0/$rate" --sharding round-robin \
+        --no-shuffle --output "$out") || [ $? -le 3 ] || status=1
+    python3 - "$out/mutants.out/outcomes.json" "$module" "$rate" "$(( $(date +%s) - start ))" <<'PY'
+import json, sys
+path, module, rate, seconds = sys.argv[1:]
+outcomes = [o for o in json.load(open(path))["outcomes"] if o["scenario"] != "Baseline"]
+count = {}
+for o in outcomes:
+    count[o["summary"]] = count.get(o["summary"], 0) + 1
+caught, missed, timeout = count.get("CaughtMutant", 0), count.get("MissedMutant", 0), count.get("Timeout", 0)
+viable = caught + missed + timeout
+share = 100 * (caught + timeout) / viable if viable else float("nan")
+print(f"{module:12} 1 in {rate:>3}: {len(outcomes):4} mutants, {caught:4} caught, {missed:3} missed, "
+      f"{timeout:3} timeouts, {count.get('Unviable', 0):4} unviable; {share:5.1f}% of viable caught; {seconds} s")
+PY
+done
+exit $status
