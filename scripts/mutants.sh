@@ -6,9 +6,9 @@
 # timeouts and unviable per module; cargo-mutants' own records (missed.txt, outcomes.json)
 # are kept under mutants.out/MODULE/.
 #
-# It mutates the committed HEAD in a worktree of its own (target/mutants-tree, its build kept
-# between runs: the first builds the tests from scratch, minutes; then a mutant rebuilds in
-# seconds), so the working tree stays free to edit and build while it runs.
+# It mutates the committed HEAD in a worktree of its own (target/mutants-tree, or the path in
+# MUTANTS_TREE), whose build is kept between runs: the first builds the tests from scratch
+# (minutes), then a mutant rebuilds in seconds. The working tree stays free to edit and build.
 #
 #   scripts/mutants.sh [MODULE...]   MODULE: limits swing_twist joint cpu sampling (default all)
 #
@@ -19,7 +19,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
-tree="$root/target/mutants-tree"
+tree="${MUTANTS_TREE:-$root/target/mutants-tree}"
 if [ ! -e "$tree/.git" ]; then
     rm -rf "$tree"
     git worktree add --detach "$tree" HEAD >/dev/null
