@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing with cargo-mutants (not in CI): the reference and the twin, module by
-# module, each mutant judged by the fast test binaries that .cargo/mutants.toml names. A module
+# module, each mutant judged by the fast test binaries that check that module (below; the slow
+# ones, gpu, cli, streaming, nearest, contract and plot, are left to the full suite). A module
 # of many mutants is sampled: every Nth mutant of its list (cargo-mutants' round-robin shard
 # 0 of N), so a sample spreads over every file and function of it. Prints caught, missed,
 # timeouts and unviable per module; cargo-mutants' own records (missed.txt, outcomes.json)
@@ -12,8 +13,8 @@
 #
 #   scripts/mutants.sh [MODULE...]   MODULE: limits swing_twist joint cpu sampling (default all)
 #
-# Sample rates (1 in N): SAMPLE_limits=40 SAMPLE_swing_twist=16 SAMPLE_joint=1 SAMPLE_cpu=40
-# SAMPLE_sampling=8, each overridable from the environment (1 runs every mutant). Needs
+# Sample rates (1 in N): SAMPLE_limits=80 SAMPLE_swing_twist=16 SAMPLE_joint=1 SAMPLE_cpu=72
+# SAMPLE_sampling=6 (about 25 mutants each), each overridable from the environment (1 runs every mutant). Needs
 # cargo-mutants (`cargo install cargo-mutants`) and a GPU adapter (lavapipe) for the tests
 # that run every device.
 set -euo pipefail
@@ -33,7 +34,19 @@ declare -A globs=(
     [cpu]="src/cpu/**"
     [sampling]="src/sampling.rs"
 )
-declare -A rates=([limits]=40 [swing_twist]=16 [joint]=1 [cpu]=40 [sampling]=8)
+declare -A rates=([limits]=80 [swing_twist]=16 [joint]=1 [cpu]=72 [sampling]=6)
+# The tests that judge a module's mutants: for the reference, its own tests and the checks
+# against it; for the twin, the planted-fault test's clean runs of it (the shaders' planted
+# faults take a minute and test the shaders, not this code), the fuzz corpus on every device
+# and the volume tallies; for the samplers, the streams' tests and the tallies.
+reference_tests="limits swing_twist numerics spherical_polygon clamp stress gradients fuzz_regressions"
+declare -A tests=(
+    [limits]="$reference_tests"
+    [swing_twist]="$reference_tests"
+    [joint]="$reference_tests"
+    [cpu]="planted_faults fuzz_regressions numerics volume"
+    [sampling]="numerics volume"
+)
 
 modules=("$@")
 [ ${#modules[@]} -gt 0 ] || modules=(limits swing_twist joint cpu sampling)
@@ -48,8 +61,12 @@ for module in "${modules[@]}"; do
     echo "== $module ($glob): 1 mutant in $rate" >&2
     start=$(date +%s)
     # Exit 2 (some missed) and 3 (some timed out) are results, reported below.
+    test_args=()
+    for t in ${tests[$module]}; do test_args+=(--test "$t"); done
     (cd "$tree" && cargo mutants --in-place --file "$glob" --shard "0/$rate" --sharding round-robin \
-        --no-shuffle --output "$out") || [ $? -le 3 ] || status=1
+        --no-shuffle --timeout-multiplier 3 --output "$out" \
+        -- "${test_args[@]}" -- --skip every_planted_fault_is_caught_and_none_without_one) ||
+        [ $? -le 3 ] || status=1
     python3 - "$out/mutants.out/outcomes.json" "$module" "$rate" "$(( $(date +%s) - start ))" <<'PY'
 import json, sys
 path, module, rate, seconds = sys.argv[1:]
