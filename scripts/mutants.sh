@@ -26,6 +26,12 @@ if [ ! -e "$tree/.git" ]; then
     git worktree add --detach "$tree" HEAD >/dev/null
 fi
 git -C "$tree" checkout --quiet --detach "$(git rev-parse HEAD)"
+# A mutant relinks every test binary it runs: without debug info, and with gold where it is
+# installed, that is seconds instead of most of a minute.
+export CARGO_PROFILE_TEST_DEBUG=0 CARGO_PROFILE_DEV_DEBUG=0
+if command -v ld.gold >/dev/null; then
+    export CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUSTFLAGS="-C link-arg=-fuse-ld=gold"
+fi
 
 declare -A globs=(
     [limits]="src/limits/**"
