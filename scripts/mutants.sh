@@ -67,11 +67,12 @@ for module in "${modules[@]}"; do
     echo "== $module ($glob): 1 mutant in $rate" >&2
     start=$(date +%s)
     # Exit 2 (some missed) and 3 (some timed out) are results, reported below.
+    # --cargo-arg, so that the build too makes only these test binaries.
     test_args=()
-    for t in ${tests[$module]}; do test_args+=(--test "$t"); done
+    for t in ${tests[$module]}; do test_args+=(--cargo-arg=--test --cargo-arg="$t"); done
     (cd "$tree" && cargo mutants --in-place --file "$glob" --shard "0/$rate" --sharding round-robin \
-        --no-shuffle --timeout-multiplier 3 --output "$out" \
-        -- "${test_args[@]}" -- --skip every_planted_fault_is_caught_and_none_without_one) ||
+        --no-shuffle --timeout-multiplier 3 --output "$out" "${test_args[@]}" \
+        -- --skip every_planted_fault_is_caught_and_none_without_one) ||
         [ $? -le 3 ] || status=1
     python3 - "$out/mutants.out/outcomes.json" "$module" "$rate" "$(( $(date +%s) - start ))" <<'PY'
 import json, sys
