@@ -72,7 +72,7 @@ for module in "${modules[@]}"; do
     for t in ${tests[$module]}; do test_args+=(--cargo-arg=--test --cargo-arg="$t"); done
     (cd "$tree" && cargo mutants --in-place --file "$glob" --shard "0/$rate" --sharding round-robin \
         --no-shuffle --timeout-multiplier 3 --output "$out" "${test_args[@]}" \
-        -- --skip every_planted_fault_is_caught_and_none_without_one) ||
+        -- -- --skip every_planted_fault_is_caught_and_none_without_one) ||
         [ $? -le 3 ] || status=1
     python3 - "$out/mutants.out/outcomes.json" "$module" "$rate" "$(( $(date +%s) - start ))" <<'PY'
 import json, sys
