@@ -45,7 +45,7 @@ declare -A rates=([limits]=80 [swing_twist]=16 [joint]=1 [cpu]=72 [sampling]=6)
 # against it; for the twin, the planted-fault test's clean runs of it (the shaders' planted
 # faults take a minute and test the shaders, not this code), the fuzz corpus on every device
 # and the volume tallies; for the samplers, the streams' tests and the tallies.
-reference_tests="limits swing_twist numerics spherical_polygon clamp stress gradients fuzz_regressions"
+reference_tests="limits swing_twist numerics spherical_polygon clamp stress gradients fuzz_regressions joint_file"
 declare -A tests=(
     [limits]="$reference_tests"
     [swing_twist]="$reference_tests"

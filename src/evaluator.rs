@@ -29,8 +29,12 @@ pub enum Device {
 /// What runs the batches.
 enum Backend {
     Gpu(Box<Gpu>),
-    /// The fast CPU path; faults planted in the twin (tests only) send every row to it.
-    Twin(TwinFaults),
+    /// The fast CPU path: the f64 lanes where the model has them unless `twin_alone` (tests and
+    /// fuzzing), else the f32 twin, with `faults` planted in it (tests only).
+    Twin {
+        twin_alone: bool,
+        faults: TwinFaults,
+    },
     Reference,
 }
 
@@ -48,12 +52,12 @@ impl Evaluator {
     /// Chooses the device; `adapter` picks a GPU adapter by a substring of its name.
     pub fn new(device: Device, adapter: Option<&str>) -> Result<Evaluator> {
         let (backend, fallback) = match device {
-            Device::Cpu => (Backend::Twin(TwinFaults::default()), None),
+            Device::Cpu => (Backend::Twin { twin_alone: false, faults: TwinFaults::default() }, None),
             Device::Reference => (Backend::Reference, None),
             Device::Gpu => (Backend::Gpu(Box::new(Gpu::new(adapter)?)), None),
             Device::Auto => match Gpu::new(adapter) {
                 Ok(gpu) => (Backend::Gpu(Box::new(gpu)), None),
-                Err(e) => (Backend::Twin(TwinFaults::default()), Some(e.to_string())),
+                Err(e) => (Backend::Twin { twin_alone: false, faults: TwinFaults::default() }, Some(e.to_string())),
             },
         };
         Ok(Evaluator { backend, fallback, options: RunOptions::default() })
@@ -64,11 +68,16 @@ impl Evaluator {
         Evaluator { backend: Backend::Gpu(Box::new(gpu)), fallback: None, options }
     }
 
-    /// The fast CPU path with faults planted in its f32 twin, which then takes every row (the
-    /// f64 lanes are not used): for the test that the agreement checks catch a wrong twin.
+    /// The fast CPU path on its f32 twin alone (the f64 lanes not used), for the tests and the
+    /// fuzzer to reach the twin on every model; `faults` planted in it for the test that the
+    /// agreement checks catch a wrong twin (none: `TwinFaults::default()`).
     #[doc(hidden)]
-    pub fn with_planted_twin_faults(faults: TwinFaults) -> Evaluator {
-        Evaluator { backend: Backend::Twin(faults), fallback: None, options: RunOptions::default() }
+    pub fn on_twin(faults: TwinFaults) -> Evaluator {
+        Evaluator {
+            backend: Backend::Twin { twin_alone: true, faults },
+            fallback: None,
+            options: RunOptions::default(),
+        }
     }
 
     /// The GPU, when the batches run on one.
@@ -84,11 +93,13 @@ impl Evaluator {
         self.fallback.as_deref()
     }
 
-    /// "gpu", "cpu" (the fast f32 path) or "reference" (f64).
+    /// "gpu", "cpu" (the fast CPU path) or "reference" (f64); "cpu (the twin alone)" for
+    /// [`Self::on_twin`].
     pub fn device_name(&self) -> &'static str {
         match self.backend {
             Backend::Gpu(_) => "gpu",
-            Backend::Twin(_) => "cpu",
+            Backend::Twin { twin_alone: false, .. } => "cpu",
+            Backend::Twin { twin_alone: true, .. } => "cpu (the twin alone)",
             Backend::Reference => "reference",
         }
     }
@@ -262,10 +273,10 @@ impl Evaluator {
                 }
                 Ok(Timings::default())
             }
-            Backend::Twin(faults) => {
+            Backend::Twin { twin_alone, faults } => {
                 // The f64 lanes where the model has them: the reference's results, faster
                 // than the f32 twin and its finishing.
-                if let Some(lanes) = lanes.as_ref().filter(|_| faults.is_empty()) {
+                if let Some(lanes) = lanes.as_ref().filter(|_| !twin_alone) {
                     for chunk in chunks {
                         sink(O::on_lanes(lanes, &chunk?, precision))?;
                     }
@@ -312,7 +323,7 @@ impl Evaluator {
     ) -> Result<crate::gpu::Tallies> {
         match &self.backend {
             Backend::Gpu(gpu) => gpu.volume(joint, sampler, seed, range, progress),
-            Backend::Twin(faults) => {
+            Backend::Twin { faults, .. } => {
                 Ok(CpuTwin::with_planted_faults(joint, *faults).tally(sampler, seed, range, progress))
             }
             Backend::Reference => Ok(crate::volume::tally_cpu(joint, sampler, seed, range, progress)),
@@ -330,7 +341,7 @@ impl Evaluator {
     ) -> Result<crate::volume::Comparison> {
         let gpu = match &self.backend {
             Backend::Gpu(gpu) => gpu,
-            Backend::Twin(faults) => {
+            Backend::Twin { faults, .. } => {
                 let (a, b) = (CpuTwin::with_planted_faults(a, *faults), CpuTwin::with_planted_faults(b, *faults));
                 return Ok(a.compare(&b, sampler, seed, range));
             }

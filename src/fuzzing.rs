@@ -2,6 +2,7 @@
 //! the fuzzer found through exactly the same code. Each takes arbitrary bytes and panics only
 //! when an invariant breaks.
 
+use crate::cpu::TwinFaults;
 use crate::evaluator::{Device, Evaluator};
 use crate::finish::Precision;
 use crate::io::OrientationReader;
@@ -66,14 +67,21 @@ pub fn evaluate(data: &[u8]) {
 }
 
 /// The fast CPU path (the f64 lanes, and the f32 twin with the host's finishing for the
-/// models without lanes) on the same quaternions as [`evaluate`], against the f64 reference
-/// ([`check_device`]), for every preset.
+/// models without lanes), and the twin alone on every model, on the same quaternions as
+/// [`evaluate`], against the f64 reference ([`check_device`]), for every preset.
 pub fn devices(data: &[u8]) {
-    static CPU: std::sync::OnceLock<Evaluator> = std::sync::OnceLock::new();
-    let cpu = CPU.get_or_init(|| Evaluator::new(Device::Cpu, None).expect("the CPU path needs no adapter"));
+    static PATHS: std::sync::OnceLock<[Evaluator; 2]> = std::sync::OnceLock::new();
+    let paths = PATHS.get_or_init(|| {
+        [
+            Evaluator::new(Device::Cpu, None).expect("the CPU path needs no adapter"),
+            Evaluator::on_twin(TwinFaults::default()),
+        ]
+    });
     let qs = quaternions(data);
     for joint in presets() {
-        check_device(cpu, joint, &qs);
+        for path in paths {
+            check_device(path, joint, &qs);
+        }
     }
 }
 

@@ -50,7 +50,7 @@ fn devices_inputs() {
     replay("devices", swingtwist::fuzzing::devices);
 }
 
-/// The `evaluate` inputs on the f64 reference, the fast CPU path and the GPU (which the
+/// The `evaluate` inputs on the f64 reference, the fast CPU path, the twin alone and the GPU (which the
 /// fuzzer does not reach): statuses, singular flags, margins and float64 and float32 clamps
 /// as the stress checker requires, for every preset.
 #[test]
@@ -58,10 +58,16 @@ fn evaluate_inputs_agree_on_every_device() {
     let qs: Vec<[f64; 4]> =
         corpus("evaluate").iter().flat_map(|p| swingtwist::fuzzing::quaternions(&std::fs::read(p).unwrap())).collect();
     assert!(qs.len() >= 40, "the corpus holds {} quaternions", qs.len());
-    for device in [Device::Reference, Device::Cpu, Device::Gpu] {
-        let evaluator = Evaluator::new(device, None).unwrap_or_else(|e| {
-            panic!("{device:?}: this test needs a GPU adapter (scripts/test.sh installs lavapipe): {e}")
-        });
+    let mut paths: Vec<Evaluator> = [Device::Reference, Device::Cpu, Device::Gpu]
+        .into_iter()
+        .map(|device| {
+            Evaluator::new(device, None).unwrap_or_else(|e| {
+                panic!("{device:?}: this test needs a GPU adapter (scripts/test.sh installs lavapipe): {e}")
+            })
+        })
+        .collect();
+    paths.push(Evaluator::on_twin(swingtwist::cpu::TwinFaults::default()));
+    for evaluator in paths {
         for name in swingtwist::presets::names() {
             swingtwist::fuzzing::check_device(&evaluator, &swingtwist::Joint::load(name).unwrap(), &qs);
         }

@@ -161,6 +161,11 @@ fn missing_tables_mean_unlimited_and_presets_load() {
         assert!(!j.name.is_empty());
         assert!(j.swing_area() > 0.0 && j.swing_area() < 2.0 * std::f64::consts::PI, "{name}");
     }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("shoulder.toml");
+    std::fs::write(&path, swingtwist::presets::source("shoulder").unwrap()).unwrap();
+    let from_file = Joint::load(path.to_str().unwrap()).unwrap();
+    assert_eq!(from_file.swing, Joint::load("shoulder").unwrap().swing, "a joint file loaded by its path");
     match Joint::load("no-such-joint") {
         Err(Error::UnknownJoint { name, presets }) => {
             assert_eq!(name, "no-such-joint");

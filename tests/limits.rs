@@ -318,3 +318,21 @@ fn swing_areas_match_closed_forms() {
     assert_close!(j.swing_area(), 60.0 * DEG * ((30.0 * DEG).sin() + (10.0 * DEG).sin()), 1e-8);
     assert_eq!(SwingLimit::Unlimited.area(Parametrization::AxisAngle), 4.0 * PI);
 }
+
+#[test]
+fn status_names_are_the_reports_names() {
+    let names: Vec<&str> = Status::ALL.iter().map(|s| s.name()).collect();
+    assert_eq!(names, ["valid", "swing_out", "twist_out", "both_out", "invalid"]);
+}
+
+#[test]
+fn classify_all_and_clamp_all_are_the_rows_one_by_one() {
+    let j = common::preset("shoulder");
+    let qs: Vec<[f64; 4]> = (0..1000).map(|i| common::haar(5, i).to_array()).collect();
+    let (classified, clamped) = (j.classify_all(&qs), j.clamp_all(&qs));
+    assert_eq!((classified.len(), clamped.len()), (qs.len(), qs.len()));
+    for ((q, c), clamp) in qs.iter().zip(&classified).zip(&clamped) {
+        assert_eq!(*c, j.classify(*q), "{q:?}");
+        assert_eq!(clamp.map(f64::to_bits), j.clamp(*q).map(f64::to_bits), "{q:?}");
+    }
+}

@@ -1,6 +1,6 @@
 //! Planted faults: each a small change to the shaders (a sign, an index, a constant, a
 //! dropped flag), built into a GPU of its own (`Gpu::with_planted_faults`), or to the f32 CPU
-//! twin (`Evaluator::with_planted_twin_faults`). The agreement checks that the tests and
+//! twin (`Evaluator::on_twin`). The agreement checks that the tests and
 //! `stress` rely on (`swingtwist::stress`, the samplers' comparison with the f64 streams) must
 //! catch every one, and find nothing on the same rows without a fault. The GPU's run on any
 //! Vulkan adapter (lavapipe in CI) and fail, never skip, without one.
@@ -261,9 +261,9 @@ fn every_fault_planted_in_the_twin_is_caught_and_none_without_one() {
     let mut missed = Vec::new();
     for &(fault, spec, check) in TWIN_FAULTS {
         let joint = joint(spec);
-        let clean = Evaluator::with_planted_twin_faults(TwinFaults::default());
+        let clean = Evaluator::on_twin(TwinFaults::default());
         assert_eq!(caught(&clean, &joint, check), 0, "{fault:?}: the same rows on the twin without a fault");
-        let wrong = caught(&Evaluator::with_planted_twin_faults(TwinFaults::of(&[fault])), &joint, check);
+        let wrong = caught(&Evaluator::on_twin(TwinFaults::of(&[fault])), &joint, check);
         println!("{:70} {wrong:6} rows caught ({check:?})", format!("{fault:?}"));
         if wrong == 0 {
             missed.push(fault);
