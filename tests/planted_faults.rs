@@ -258,11 +258,16 @@ const TWIN_FAULTS: &[(TwinFault, &str, Check)] = &[
 
 #[test]
 fn every_fault_planted_in_the_twin_is_caught_and_none_without_one() {
+    // Without a fault, on every preset (each fault's joint among them) and by every check.
+    let clean = Evaluator::on_twin(TwinFaults::default());
+    for name in swingtwist::presets::names() {
+        for check in [Check::Classify, Check::StatusOnly, Check::Clamp] {
+            assert_eq!(caught(&clean, &joint(name), check), 0, "{name}, {check:?}: the twin without a fault");
+        }
+    }
     let mut missed = Vec::new();
     for &(fault, spec, check) in TWIN_FAULTS {
         let joint = joint(spec);
-        let clean = Evaluator::on_twin(TwinFaults::default());
-        assert_eq!(caught(&clean, &joint, check), 0, "{fault:?}: the same rows on the twin without a fault");
         let wrong = caught(&Evaluator::on_twin(TwinFaults::of(&[fault])), &joint, check);
         println!("{:70} {wrong:6} rows caught ({check:?})", format!("{fault:?}"));
         if wrong == 0 {
