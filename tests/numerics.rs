@@ -410,3 +410,13 @@ fn no_unit_tests_hide_in_src() {
         "unit tests in {found:?} would not run ([lib] test = false in Cargo.toml): move them to tests/"
     );
 }
+
+#[test]
+fn seeds_that_differ_only_in_their_high_bits_draw_different_streams() {
+    use swingtwist::sampling::Sampler;
+    for sampler in [Sampler::Random, Sampler::Qmc] {
+        let (low, high) = (5u64, 5u64 | 1 << 40);
+        let same = (0..64).filter(|&i| sampler.sample(low, i) == sampler.sample(high, i)).count();
+        assert_eq!(same, 0, "{sampler:?}: seeds {low} and {high} drew {same} equal samples of 64");
+    }
+}
