@@ -41,6 +41,9 @@ struct Fault {
 /// A joint whose twist range reaches +180°, where a wrong wrap shows.
 const TWIST_TO_180: &str = "name = \"twist to 180\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [60.0, 60.0]\n[twist]\nmin_deg = 100.0\nmax_deg = 180.0";
 
+/// A joint whose twist range is the whole circle, which the twin takes as no twist limit.
+const FULL_TWIST: &str = "name = \"full twist\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [60.0, 40.0]\n[twist]\nmin_deg = -180.0\nmax_deg = 180.0";
+
 const FAULTS: &[Fault] = &[
     Fault {
         name: "a swing margin's sign flipped",
@@ -258,11 +261,12 @@ const TWIN_FAULTS: &[(TwinFault, &str, Check)] = &[
 
 #[test]
 fn every_fault_planted_in_the_twin_is_caught_and_none_without_one() {
-    // Without a fault, on every preset (each fault's joint among them) and by every check.
+    // Without a fault, on every preset (each fault's joint among them) and a full twist range,
+    // by every check.
     let clean = Evaluator::on_twin(TwinFaults::default());
-    for name in swingtwist::presets::names() {
+    for spec in swingtwist::presets::names().iter().copied().chain([FULL_TWIST]) {
         for check in [Check::Classify, Check::StatusOnly, Check::Clamp] {
-            assert_eq!(caught(&clean, &joint(name), check), 0, "{name}, {check:?}: the twin without a fault");
+            assert_eq!(caught(&clean, &joint(spec), check), 0, "{spec}, {check:?}: the twin without a fault");
         }
     }
     let mut missed = Vec::new();
