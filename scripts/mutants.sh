@@ -27,8 +27,13 @@ if [ ! -e "$tree/.git" ]; then
 fi
 git -C "$tree" checkout --quiet --detach "$(git rev-parse HEAD)"
 # A mutant relinks every test binary it runs: without debug info, and with gold where it is
-# installed, that is seconds instead of most of a minute.
-export CARGO_PROFILE_TEST_DEBUG=0 CARGO_PROFILE_DEV_DEBUG=0
+# installed, that is seconds instead of most of a minute. The library is built unoptimized:
+# a change to a function that the lane kernels inline (swing_twist, limits) recompiles most
+# of the crate at opt-level 1 (four to five minutes here), and seconds at 0. Unoptimized, a
+# lane kernel's frame takes megabytes of stack, hence the larger stacks.
+export CARGO_PROFILE_TEST_DEBUG=0 CARGO_PROFILE_DEV_DEBUG=0 RUST_MIN_STACK=$((64 << 20))
+ulimit -s $((1 << 20))
+unoptimized=--cargo-arg=--config=profile.test.package.swingtwist.opt-level=0
 if command -v ld.gold >/dev/null; then
     export CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUSTFLAGS="-C link-arg=-fuse-ld=gold"
 fi
@@ -68,7 +73,7 @@ for module in "${modules[@]}"; do
     start=$(date +%s)
     # Exit 2 (some missed) and 3 (some timed out) are results, reported below.
     # --cargo-arg, so that the build too makes only these test binaries.
-    test_args=()
+    test_args=("$unoptimized")
     for t in ${tests[$module]}; do test_args+=(--cargo-arg=--test --cargo-arg="$t"); done
     (cd "$tree" && cargo mutants --in-place --file "$glob" --shard "0/$rate" --sharding round-robin \
         --no-shuffle --timeout-multiplier 3 --output "$out" "${test_args[@]}" \

@@ -44,6 +44,13 @@ const TWIST_TO_180: &str = "name = \"twist to 180\"\nparametrization = \"axis-an
 /// A joint whose twist range is the whole circle, which the twin takes as no twist limit.
 const FULL_TWIST: &str = "name = \"full twist\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [60.0, 40.0]\n[twist]\nmin_deg = -180.0\nmax_deg = 180.0";
 
+/// Models that no preset has, each a path of the twin of its own: an ellipse in the XY Euler
+/// plane (the status lanes' Euler branch), a small cone whose whole boundary lies where the
+/// axis-angle map takes its series, and a concave parameter polygon under axis-angle.
+const EULER_ELLIPSE: &str = "name = \"euler ellipse\"\nparametrization = \"euler-xy\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [70.0, 40.0]\n[twist]\nmin_deg = -60.0\nmax_deg = 45.0";
+const SMALL_CONE: &str = "name = \"small cone\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [20.0, 12.0]\n[twist]\nmin_deg = -30.0\nmax_deg = 20.0";
+const CONCAVE_AXIS_ANGLE_POLYGON: &str = "name = \"concave polygon\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[25.0, 0.0], [8.0, 8.0], [0.0, 30.0], [-10.0, 10.0], [-40.0, 0.0], [-10.0, -12.0], [0.0, -20.0], [12.0, -6.0]]\n[twist]\nmin_deg = -40.0\nmax_deg = 40.0";
+
 const FAULTS: &[Fault] = &[
     Fault {
         name: "a swing margin's sign flipped",
@@ -261,10 +268,11 @@ const TWIN_FAULTS: &[(TwinFault, &str, Check)] = &[
 
 #[test]
 fn every_fault_planted_in_the_twin_is_caught_and_none_without_one() {
-    // Without a fault, on every preset (each fault's joint among them) and a full twist range,
-    // by every check.
+    // Without a fault, on every preset (each fault's joint among them), a full twist range and
+    // the models no preset has, by every check.
     let clean = Evaluator::on_twin(TwinFaults::default());
-    for spec in swingtwist::presets::names().iter().copied().chain([FULL_TWIST]) {
+    let more = [FULL_TWIST, EULER_ELLIPSE, SMALL_CONE, CONCAVE_AXIS_ANGLE_POLYGON];
+    for spec in swingtwist::presets::names().iter().copied().chain(more) {
         for check in [Check::Classify, Check::StatusOnly, Check::Clamp] {
             assert_eq!(caught(&clean, &joint(spec), check), 0, "{spec}, {check:?}: the twin without a fault");
         }
