@@ -55,7 +55,7 @@ declare -A tests=(
     [limits]="$reference_tests"
     [swing_twist]="$reference_tests"
     [joint]="$reference_tests"
-    [cpu]="planted_faults fuzz_regressions numerics volume"
+    [cpu]="planted_faults hard_searches fuzz_regressions numerics volume"
     [sampling]="numerics volume"
 )
 

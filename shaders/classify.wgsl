@@ -18,5 +18,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let e = evaluate(orientations[i]);
-    rows[i] = ClassifyRow(e.status, select(0u, 1u, e.singular), e.swing_margin, e.twist_margin);
+    rows[i] = ClassifyRow(e.status | select(0u, WORD_UNCERTAIN, uncertain(e)), select(0u, 1u, e.singular), e.swing_margin, e.twist_margin);
 }

@@ -7,13 +7,15 @@
 //!   direction), or whose limb is near the singular band's edge, is decided again by the f64
 //!   reference from the input itself; elsewhere the f32 arithmetic's verdict is certain;
 //! - margins are the device's (within 1e-6 of the reference's) except within 0.2 rad of a
-//!   singular direction, where the f32 twist is coarser and the reference gives them;
+//!   singular direction, where the f32 twist is coarser, and more than [`FAR`] from the
+//!   nearest boundary point, where f32 cannot place that point: the reference gives those;
 //! - a clamp's validity of its input is the reference's (the same rule), a valid input comes
 //!   back bit for bit (float32 output: as its f32 values, where they are valid too), and every
 //!   output classifies valid by the reference: for float64 output the device's result is
 //!   polished in f64 (the reference's clamp, its search started at the device's boundary
 //!   point, so that a few Newton steps suffice); for float32 output the
-//!   device's result is kept where the reference finds it valid, and otherwise replaced by the
+//!   device's result is kept where the reference finds it valid (and the limb moved at most
+//!   [`FAR`]), and otherwise replaced by the
 //!   reference's f32 clamp (the f64 clamp rounded, moved inward by the least step that makes
 //!   it valid).
 //!
@@ -28,7 +30,7 @@ use crate::gpu::layout::{
     WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
 use crate::limits::{Place, SwingLimit};
-use crate::swing_twist::{Parametrization, limb_direction, normalize_quat};
+use crate::swing_twist::{Parametrization, great_circle_angle, limb_direction, normalize_quat};
 use crate::{Classification, Joint, SINGULAR_BAND, Status};
 use glam::DQuat;
 
@@ -44,6 +46,14 @@ pub enum Precision {
 /// Where f32 margins are too coarse for 1e-6: this near a singular direction (the twist's
 /// rounding grows as 6e-8/δ at δ rad from it).
 const COARSE: f64 = 0.2;
+
+/// Beyond this angle (rad) from its nearest boundary point, f32 cannot place that point to
+/// 1e-6: the chords 1 − cos θ that the search compares lie within f32 rounding of one another
+/// over much of a boundary seen from near its antipode (θ near π), and the distance's error
+/// grows as their rounding over sin θ. Such margins are the reference's, and a float32 clamp
+/// that moves the limb this far is the reference's too. Only a small region (or the
+/// complement of one) has such rows at all.
+const FAR: f64 = 2.5;
 
 /// sin δ, δ the unit quaternion's limb distance to the nearest singular direction (a lower
 /// bound of δ, cheap: no trigonometry).
@@ -82,8 +92,9 @@ pub fn classify(joint: &Joint, raw: [f64; 4], row: &ClassifyRow) -> Classificati
 /// classification must be taken.
 pub fn classify_as_is(joint: &Joint, raw: [f64; 4], row: &ClassifyRow) -> Option<Classification> {
     let Some(q) = normalize_quat(raw) else { return Some(Classification::INVALID) };
-    let coarse = singular_sine(joint.parametrization, q) < COARSE;
-    if row.status == STATUS_INVALID || coarse || uncertain(joint, q, row.swing_margin, row.twist_margin) {
+    let coarse = singular_sine(joint.parametrization, q) < COARSE || (row.swing_margin.abs() as f64) > FAR;
+    let flagged = row.status & WORD_UNCERTAIN != 0;
+    if row.status == STATUS_INVALID || coarse || flagged || uncertain(joint, q, row.swing_margin, row.twist_margin) {
         return None;
     }
     // Not uncertain: the limb is over 2·SINGULAR_BAND from a singular direction.
@@ -177,7 +188,8 @@ pub fn clamp_as_is(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Prec
     if precision == Precision::F32 {
         let device = row.q.map(f64::from);
         let device = if DQuat::from_array(device).dot(q) < 0.0 { device.map(|c| -c) } else { device };
-        if joint.status_only(device) == Status::Valid {
+        let moved = great_circle_angle(limb_direction(q), limb_direction(DQuat::from_array(device).normalize()));
+        if moved <= FAR && joint.status_only(device) == Status::Valid {
             return Some((status(code), singular, device));
         }
     }

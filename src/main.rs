@@ -2,7 +2,7 @@
 
 mod bench;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use serde_json::{Value, json};
 use std::io::IsTerminal;
@@ -156,6 +156,10 @@ enum Command {
         json: bool,
         #[command(flatten)]
         device: DeviceArgs,
+        /// Test only (tests/stress.rs): run the f32 twin alone with this fault planted (a
+        /// `swingtwist::cpu::TwinFault` name), to show that stress catches it and exits 1.
+        #[arg(long, hide = true)]
+        planted_fault: Option<String>,
     },
     /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
     Clamp {
@@ -184,8 +188,8 @@ struct BatchArgs {
 #[derive(clap::Args)]
 struct DeviceArgs {
     /// Where to run: a GPU adapter when one can be created (else the CPU, said on stderr),
-    /// the GPU (an error when there is none), the fast CPU path (the shaders' f32 twin, all
-    /// threads), or the f64 reference (all threads).
+    /// the GPU (an error when there is none), the fast CPU path (f64 lanes where the model
+    /// has them, else the shaders' f32 twin; all threads), or the f64 reference (all threads).
     #[arg(long, value_enum, default_value_t = DeviceArg::Auto)]
     device: DeviceArg,
     /// Pick the GPU adapter whose name contains this (case-insensitive), e.g. llvmpipe.
@@ -283,7 +287,9 @@ fn run(cli: Cli) -> Result<()> {
             twist_map(&joint, directions, format, output.as_deref())
         }
         Command::Compare { first, second, stream, device } => compare(&first, &second, &stream, &device),
-        Command::Stress { joint, samples, seed, json, device } => stress(&joint, samples, seed, json, &device),
+        Command::Stress { joint, samples, seed, json, device, planted_fault } => {
+            stress(&joint, samples, seed, json, &device, planted_fault.as_deref())
+        }
         Command::Plot { joint, compare, output, views, layers, samples, seed, font } => {
             let names = compare.unwrap_or_else(|| vec![joint]);
             let joints = names.iter().map(|n| Joint::load(n)).collect::<Result<Vec<_>, _>>()?;
@@ -684,13 +690,30 @@ fn check(name: &str, as_json: bool) -> Result<()> {
     Ok(())
 }
 
-fn stress(joint: &str, samples: usize, seed: u64, json_out: bool, device: &DeviceArgs) -> Result<()> {
+fn stress(
+    joint: &str,
+    samples: usize,
+    seed: u64,
+    json_out: bool,
+    device: &DeviceArgs,
+    planted_fault: Option<&str>,
+) -> Result<()> {
+    use swingtwist::cpu::{TwinFault, TwinFaults};
     use swingtwist::stress::{BAND, families};
     if samples == 0 {
         bail!("--samples 0: give at least one orientation per family");
     }
     let joint = Joint::load(joint)?;
-    let evaluator = evaluator(device)?;
+    let evaluator = match planted_fault {
+        None => evaluator(device)?,
+        Some(name) => {
+            let fault = TwinFault::named(name).with_context(|| {
+                let names: Vec<String> = TwinFault::ALL.iter().map(|f| format!("{f:?}")).collect();
+                format!("--planted-fault {name}: no such fault (one of {})", names.join(", "))
+            })?;
+            Evaluator::on_twin(TwinFaults::of(&[fault]))
+        }
+    };
     let mut rows = Vec::new();
     let mut failures = 0;
     for family in families(&joint, samples, seed) {

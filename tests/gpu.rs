@@ -151,16 +151,21 @@ fn check_row(
         }
         return r;
     };
-    let redecide = swingtwist::finish::uncertain(joint, unit, row.swing_margin, row.twist_margin);
+    let in_band = swingtwist::finish::uncertain(joint, unit, row.swing_margin, row.twist_margin);
+    // The device's flag: in its own band, or its nearest-point search unsettled.
+    let flagged = row.status & WORD_UNCERTAIN != 0;
+    let redecide = in_band || flagged;
     r.redecided = redecide as usize;
-    // Margins, everywhere.
+    let row = &ClassifyRow { status: row.status & !WORD_UNCERTAIN, ..*row };
+    // Margins, everywhere but where the device said its search stopped unsettled.
+    let settled = !flagged || in_band;
     let (swing, twist) = (row.swing_margin as f64, row.twist_margin as f64);
-    if c.swing_margin.is_finite() {
+    if settled && c.swing_margin.is_finite() {
         r.worst_swing_margin = (swing - c.swing_margin).abs();
         if r.worst_swing_margin > MARGIN_BAND {
             r.fail(format!("{q:?}: swing margin {swing} on the device, {} in the reference", c.swing_margin));
         }
-    } else if swing != c.swing_margin {
+    } else if settled && swing != c.swing_margin {
         r.fail(format!("{q:?}: swing margin {swing}, reference {}", c.swing_margin));
     }
     if c.twist_margin.is_finite() && !c.singular {

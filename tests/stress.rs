@@ -126,3 +126,33 @@ fn cli_stress_reports_every_family() {
     let bad = Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(["stress", "--samples", "0"]).output().unwrap();
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("--samples 0"));
 }
+
+#[test]
+fn cli_stress_exits_1_on_a_wrong_device_and_reports_its_largest_differences() {
+    let stress = |extra: &[&str]| {
+        let mut args = vec!["stress", "--joint", "shoulder", "--samples", "300", "--json"];
+        args.extend(extra);
+        Command::new(env!("CARGO_BIN_EXE_swingtwist")).args(args).output().unwrap()
+    };
+    // The twin with a margin's sign flipped: stress prints its report, then fails with status 1.
+    let out = stress(&["--planted-fault", "SwingMarginSign"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("disagree with the reference outside the"), "{stderr}");
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["device"], "cpu (the twin alone)");
+    let failures = report["failures"].as_u64().unwrap();
+    let rows = report["families"].as_array().unwrap();
+    assert!(failures > 0 && failures == rows.iter().map(|r| r["failures"].as_u64().unwrap()).sum::<u64>());
+    // The largest differences include the failing rows: a flipped sign moves a margin by twice
+    // itself, far beyond the band.
+    let worst = rows.iter().map(|r| r["max_swing_margin_diff"].as_f64().unwrap()).fold(0.0, f64::max);
+    assert!(worst > 1e-3, "largest swing-margin difference {worst:e}");
+    // The same rows pass on the fast CPU path (the clean twin alone: tests/planted_faults.rs).
+    let clean = stress(&["--device", "cpu"]);
+    assert!(clean.status.success(), "{}", String::from_utf8_lossy(&clean.stderr));
+    let unknown = stress(&["--planted-fault", "NoSuchFault"]);
+    let stderr = String::from_utf8_lossy(&unknown.stderr);
+    assert_eq!(unknown.status.code(), Some(1));
+    assert!(stderr.contains("NoSuchFault: no such fault") && stderr.contains("SwingMarginSign"), "{stderr}");
+}

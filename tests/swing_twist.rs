@@ -145,6 +145,17 @@ fn swing_direction_and_swing_from_direction_invert_each_other() {
             let recomposed = param.compose(SwingTwist { swing: back, twist: st.twist });
             assert!(orientation_angle(recomposed, q) < 1e-9, "{param:?}: {q:?} vs {recomposed:?}");
         }
+        // Directions on the diagonals |x| = |y| and |y| = |z|, in every octant, where a sum of
+        // squares taken for a difference would vanish.
+        for (a, b) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+            for c in [-0.9f64, -0.5, 0.5, 0.9] {
+                let s = (1.0 - c * c).sqrt() / std::f64::consts::SQRT_2;
+                for d in [DVec3::new(a * s, b * s, c), DVec3::new(c, a * s, b * s)] {
+                    let back = param.swing_direction(param.swing_from_direction(d));
+                    assert!(back.distance(d) < 1e-12, "{param:?}: {d:?} comes back as {back:?}");
+                }
+            }
+        }
     }
 }
 

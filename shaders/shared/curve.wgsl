@@ -27,11 +27,14 @@ struct Frame {
 
 // A nearest boundary point: where, and c = |d − b|²/2; the piece (a polygon edge, 0 for an
 // ellipse) and its parameter (t on the edge, the angle on the whole ellipse).
+// unsettled: the search reached its work limit with parts of the curve unsettled, so that a
+// nearer point may lie there.
 struct CurveHit {
     point: vec3<f32>,
     chord: f32,
     piece: u32,
     t: f32,
+    unsettled: bool,
 }
 
 // b, b′, b″ of the image of p(t) with p′ = p1, p″ = p2 (the reference's swing_map::frame).
@@ -173,7 +176,7 @@ fn quarter_newton(q: vec3<f32>) -> CurveHit {
     if (falls_at_start && risen_at_end) {
         var none: PieceRecord;
         let root = curve_newton(q, 0.0, end, quarter_start(q), none, false);
-        return CurveHit(root.point, 0.0, 0u, root.t);
+        return CurveHit(root.point, 0.0, 0u, root.t, false);
     }
     let first = ellipse_end(0u);
     let last = ellipse_end(3u);
@@ -181,9 +184,9 @@ fn quarter_newton(q: vec3<f32>) -> CurveHit {
     let e1 = q - last;
     let at_end = (falls_at_start && !risen_at_end) || (falls_at_start == risen_at_end && dot(e1, e1) < dot(e0, e0));
     if (at_end) {
-        return CurveHit(last, 0.0, 0u, end);
+        return CurveHit(last, 0.0, 0u, end, false);
     }
-    return CurveHit(first, 0.0, 0u, 0.0);
+    return CurveHit(first, 0.0, 0u, 0.0, false);
 }
 
 // One end of a sampled interval: t, c, F = d·b′, F′ = d·b″, b.
@@ -209,10 +212,12 @@ fn max_abs_dot(d: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>) -> f32 {
     return max(abs(low), abs(high)) * (1.0 + 1e-6) + 1e-30;
 }
 
+// unsettled: a bisection stopped at the work limit.
 struct Search {
     d: vec3<f32>,
     best: CurveHit,
     work: u32,
+    unsettled: bool,
 }
 
 // A root found inside an interval whose nearer end has chord `ends`: it replaces the best point
@@ -229,13 +234,13 @@ fn offer_root(s: ptr<function, Search>, piece: u32, root: Root, ends: f32) {
     if (chord < best.chord || (beside && chord <= best.chord * (1.0 + CURVE_TOLERANCE))) {
         // Its chord is at most the replaced end's in exact arithmetic: keep the smaller, so
         // that the end does not win the tie back.
-        (*s).best = CurveHit(root.point, min(chord, best.chord), piece, root.t);
+        (*s).best = CurveHit(root.point, min(chord, best.chord), piece, root.t, false);
     }
 }
 
 fn offer_end(s: ptr<function, Search>, piece: u32, e: End) {
     if (e.chord < (*s).best.chord) {
-        (*s).best = CurveHit(e.point, e.chord, piece, e.t);
+        (*s).best = CurveHit(e.point, e.chord, piece, e.t, false);
     }
 }
 
@@ -327,6 +332,8 @@ fn bisect(s: ptr<function, Search>, i: u32, piece: PieceRecord, a: End, b: End, 
             return;
         }
     }
+    // Only the work limit ends the loop: the parts not yet settled are left unseen.
+    (*s).unsettled = true;
 }
 
 // Settles the listed intervals (piece, sample).
@@ -370,7 +377,7 @@ fn sampled_nearest(d: vec3<f32>) -> CurveHit {
         }
     }
     let nearest = curve_sample_point(best_sample);
-    var s = Search(d, CurveHit(nearest.xyz, best_chord, best_piece, nearest.w), 0u);
+    var s = Search(d, CurveHit(nearest.xyz, best_chord, best_piece, nearest.w, false), 0u, false);
     // The interval F points into from the nearest sample, where the chord keeps shrinking.
     let p = piece_record(best_piece);
     let forward = dot(d, sample_record(best_sample).b1) > 0.0;
@@ -425,7 +432,9 @@ fn sampled_nearest(d: vec3<f32>) -> CurveHit {
         }
         resume = next;
     }
-    return s.best;
+    var hit = s.best;
+    hit.unsettled = s.unsettled;
+    return hit;
 }
 
 // The nearest point of the ellipse or polygon boundary to the unit direction d.

@@ -16,7 +16,7 @@ struct Evaluation {
     // For clamp: the unit quaternion, its parts, limb direction, the nearest
     // swing boundary point, where it lies (piece and parameter; a spherical polygon's feature
     // in piece: edge i is 2i, vertex i is 2i + 1), and the limb's
-    // distance to a singular direction.
+    // distance to a singular direction; whether the nearest-point search stopped unsettled.
     q: vec4<f32>,
     parts: SwingTwist,
     direction: vec3<f32>,
@@ -24,6 +24,7 @@ struct Evaluation {
     piece: u32,
     t: f32,
     singularity: f32,
+    unsettled: bool,
 }
 
 fn infinity() -> f32 {
@@ -70,6 +71,7 @@ fn evaluate(raw: vec4<f32>) -> Evaluation {
         e.nearest = found.point;
         e.piece = found.piece;
         e.t = found.t;
+        e.unsettled = found.unsettled;
         let distance = great_circle_angle(e.direction, found.point);
         var inside: bool;
         if (JOINT_SHAPE == SWING_ELLIPSE) {
@@ -96,10 +98,11 @@ fn evaluate(raw: vec4<f32>) -> Evaluation {
     return e;
 }
 
-// Whether the evaluation's status (or singular flag) is within the f32 error of flipping.
+// Whether the evaluation's status (or singular flag) is within the f32 error of flipping, or its
+// nearest point (and so its margin and clamp) unsettled.
 fn uncertain(e: Evaluation) -> bool {
     let band = uncertain_band(e.singularity);
-    return abs(e.swing_margin) < band || abs(e.twist_margin) < band || singular_edge(e.singularity);
+    return e.unsettled || abs(e.swing_margin) < band || abs(e.twist_margin) < band || singular_edge(e.singularity);
 }
 
 // The status word: status, singular and uncertain bits, the swing by its shape's direct test

@@ -45,6 +45,9 @@ pub struct CurveHit {
     pub piece: u32,
     /// Its parameter (t on the edge; the angle on the whole ellipse).
     pub t: f32,
+    /// The search reached its work limit with parts of the curve unsettled, so that a nearer
+    /// point may lie there (a near-degenerate query: many boundary points about equally near).
+    pub unsettled: bool,
 }
 
 /// b, b′, b″ of the image of p(t) with p′ = `p1`, p″ = `p2` (the reference's
@@ -199,15 +202,15 @@ impl Kernel<'_> {
         let risen_at_end = (if f1 != 0.0 { f1 } else { -q.dot(self.ellipse_end(5)) }) <= 0.0;
         if falls_at_start && risen_at_end {
             let (t, point) = self.newton(q, 0.0, end, self.quarter_start(q), None);
-            return CurveHit { point, chord: 0.0, piece: 0, t };
+            return CurveHit { point, chord: 0.0, piece: 0, t, unsettled: false };
         }
         let (first, last) = (self.ellipse_end(0), self.ellipse_end(3));
         let at_end = (falls_at_start && !risen_at_end)
             || (falls_at_start == risen_at_end && (q - last).length_squared() < (q - first).length_squared());
         if at_end {
-            return CurveHit { point: last, chord: 0.0, piece: 0, t: end };
+            return CurveHit { point: last, chord: 0.0, piece: 0, t: end, unsettled: false };
         }
-        CurveHit { point: first, chord: 0.0, piece: 0, t: 0.0 }
+        CurveHit { point: first, chord: 0.0, piece: 0, t: 0.0, unsettled: false }
     }
 
     /// Safeguarded Newton for the root of F = d·b′ in (lo, hi) where F falls through zero (the
@@ -274,8 +277,8 @@ impl Kernel<'_> {
             }
         }
         let nearest = self.sample(best_sample);
-        let best = CurveHit { point: nearest.b, chord: best_chord, piece: best_piece, t: nearest.t };
-        let mut search = Search { d, best, work: 0 };
+        let best = CurveHit { point: nearest.b, chord: best_chord, piece: best_piece, t: nearest.t, unsettled: false };
+        let mut search = Search { d, best, work: 0, unsettled: false };
         // The interval F points into from the nearest sample, where the chord keeps shrinking.
         let p = self.piece(best_piece);
         let forward = d.dot(nearest.b1) > 0.0;
@@ -324,7 +327,7 @@ impl Kernel<'_> {
                 None => break,
             }
         }
-        search.best
+        CurveHit { unsettled: search.unsettled, ..search.best }
     }
 
     /// The ends of the interval after sample k, and its bounds [M₂, M₃] for d.
@@ -371,6 +374,8 @@ impl Kernel<'_> {
                 return;
             }
         }
+        // Only the work limit ends the loop: the parts not yet settled are left unseen.
+        search.unsettled = true;
     }
 
     /// The reference's `Search::decide`: ruled out, free of critical points, or holding one
@@ -413,6 +418,8 @@ struct Search {
     d: Vec3,
     best: CurveHit,
     work: u32,
+    /// A bisection stopped at the work limit.
+    unsettled: bool,
 }
 
 impl Search {
@@ -428,13 +435,13 @@ impl Search {
         if chord < self.best.chord || (beside && chord <= self.best.chord * (1.0 + TOLERANCE)) {
             // Its chord is at most the replaced end's in exact arithmetic: keep the smaller, so
             // that the end does not win the tie back.
-            self.best = CurveHit { point, chord: chord.min(self.best.chord), piece, t };
+            self.best = CurveHit { point, chord: chord.min(self.best.chord), piece, t, unsettled: false };
         }
     }
 
     fn offer_end(&mut self, piece: u32, e: &End) {
         if e.chord < self.best.chord {
-            self.best = CurveHit { point: e.point, chord: e.chord, piece, t: e.t };
+            self.best = CurveHit { point: e.point, chord: e.chord, piece, t: e.t, unsettled: false };
         }
     }
 }

@@ -39,6 +39,8 @@ pub struct Evaluation {
     pub place: Place,
     /// The limb's distance to a singular direction.
     pub singularity: f32,
+    /// The nearest-point search stopped before settling (see [`super::curve::CurveHit`]).
+    pub unsettled: bool,
 }
 
 #[inline]
@@ -73,13 +75,14 @@ impl Kernel<'_> {
         let q = scaled.normalize();
         let parts = decompose(scaled, param);
         let direction = quat_rotate(q, Vec3::Z).normalize();
-        let (mut nearest, mut swing_margin, mut place, mut swing_ok) =
-            (direction, f32::INFINITY, Place::default(), true);
+        let (mut nearest, mut swing_margin, mut place, mut swing_ok, mut unsettled) =
+            (direction, f32::INFINITY, Place::default(), true, false);
         let shape = self.limits.kind[1];
         if shape == SWING_ELLIPSE || shape == SWING_POLYGON {
             let found = self.nearest_on_curve(direction);
             nearest = found.point;
             place = Place { piece: found.piece, t: found.t };
+            unsettled = found.unsettled;
             let distance = great_circle_angle(direction, found.point);
             let inside = if shape == SWING_ELLIPSE {
                 self.ellipse_contains(parts.swing)
@@ -117,13 +120,15 @@ impl Kernel<'_> {
             nearest,
             place,
             singularity,
+            unsettled,
         })
     }
 
-    /// Whether the row's status (or singular flag) is within the f32 error of flipping.
+    /// Whether the row's status (or singular flag) is within the f32 error of flipping, or its
+    /// nearest point (and so its margin and clamp) unsettled.
     fn uncertain(e: &Evaluation) -> bool {
         let band = uncertain_band(e.singularity);
-        e.swing_margin.abs() < band || e.twist_margin.abs() < band || singular_edge(e.singularity)
+        e.unsettled || e.swing_margin.abs() < band || e.twist_margin.abs() < band || singular_edge(e.singularity)
     }
 
     /// The classify stage's row.
@@ -131,7 +136,7 @@ impl Kernel<'_> {
         match self.evaluate(raw) {
             None => ClassifyRow { status: STATUS_INVALID, singular: 0, swing_margin: f32::NAN, twist_margin: f32::NAN },
             Some(e) => ClassifyRow {
-                status: e.status,
+                status: e.status | if Self::uncertain(&e) { WORD_UNCERTAIN } else { 0 },
                 singular: e.singular as u32,
                 swing_margin: e.swing_margin,
                 twist_margin: e.twist_margin,

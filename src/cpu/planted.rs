@@ -32,6 +32,29 @@ pub enum TwinFault {
     TwistRangeAtNearest,
 }
 
+impl TwinFault {
+    /// Every fault, in declaration order.
+    pub const ALL: [TwinFault; 12] = [
+        TwinFault::SwingMarginSign,
+        TwinFault::EllipseRadiiSwapped,
+        TwinFault::EdgeToVertexAfterNext,
+        TwinFault::SingularFlagDropped,
+        TwinFault::TwistFartherBound,
+        TwinFault::TwistOutAsSwingOut,
+        TwinFault::PolygonCrossingMisplaced,
+        TwinFault::TwistWeightsLinear,
+        TwinFault::FootPastArcEnd,
+        TwinFault::UncertainBandIgnored,
+        TwinFault::QuarterReflectedWrongly,
+        TwinFault::TwistRangeAtNearest,
+    ];
+
+    /// The fault of this name (its variant's, as `SwingMarginSign`).
+    pub fn named(name: &str) -> Option<TwinFault> {
+        TwinFault::ALL.into_iter().find(|f| format!("{f:?}") == name)
+    }
+}
+
 /// The faults a twin was built with: none, but in the planted-fault test.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct TwinFaults(u32);

@@ -193,7 +193,9 @@ pub struct TwistSample {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct ClassifyRow {
-    /// Status code, as [`crate::Status`].
+    /// Status code, as [`crate::Status`], with [`WORD_UNCERTAIN`] where the row's status is
+    /// within the f32 error of flipping or its nearest-point search stopped unsettled (the
+    /// host then takes the reference's).
     pub status: u32,
     /// 1 when singular.
     pub singular: u32,
@@ -207,7 +209,7 @@ impl ClassifyRow {
     /// The row as a [`Classification`]; an error for a status code no stage writes (a row
     /// the GPU left unwritten).
     pub fn to_classification(&self) -> crate::Result<Classification> {
-        let status = *crate::Status::ALL.get(self.status as usize).ok_or_else(|| {
+        let status = *crate::Status::ALL.get((self.status & !WORD_UNCERTAIN) as usize).ok_or_else(|| {
             crate::Error::Gpu(format!("the GPU returned status code {:#x}, which no stage writes", self.status))
         })?;
         Ok(Classification {

@@ -3,6 +3,7 @@
 
 pub mod cli;
 pub mod exhaustive;
+pub mod hard_cases;
 
 use glam::{DQuat, DVec3};
 use swingtwist::Joint;
