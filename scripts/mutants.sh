@@ -12,6 +12,8 @@
 # (minutes), then a mutant rebuilds in seconds. The working tree stays free to edit and build.
 #
 #   scripts/mutants.sh [MODULE...]   MODULE: limits swing_twist joint cpu sampling (default all)
+#   ITERATE=1 scripts/mutants.sh M   again, only the mutants the last run of M did not catch
+#                                    (after new tests); its counts are of those alone
 #
 # Sample rates (1 in N): SAMPLE_limits=80 SAMPLE_swing_twist=16 SAMPLE_joint=1 SAMPLE_cpu=72
 # SAMPLE_sampling=6 (about 25 mutants each), each overridable from the environment (1 runs every mutant). Needs
@@ -48,9 +50,12 @@ declare -A globs=(
 declare -A rates=([limits]=80 [swing_twist]=16 [joint]=1 [cpu]=72 [sampling]=6)
 # The tests that judge a module's mutants: for the reference, its own tests and the checks
 # against it; for the twin, the planted-fault test's clean runs of it (the shaders' planted
-# faults take a minute and test the shaders, not this code), the fuzz corpus on every device
-# and the volume tallies; for the samplers, the streams' tests and the tallies.
-reference_tests="limits swing_twist numerics spherical_polygon clamp stress gradients fuzz_regressions joint_file"
+# faults take a minute and test the shaders, not this code), the f32 searches on the hard
+# cases, the fuzz corpus on every device and the volume tallies; for the samplers, the
+# streams' tests and the tallies. The reference's also run the f32 searches on the hard cases
+# (a reference that moves a margin or a clamp by more than the f32 band shows there) and the
+# nearest-point tests but their two long runs against the exhaustive oracle.
+reference_tests="limits swing_twist numerics spherical_polygon clamp stress gradients fuzz_regressions joint_file hard_searches nearest"
 declare -A tests=(
     [limits]="$reference_tests"
     [swing_twist]="$reference_tests"
@@ -67,7 +72,12 @@ for module in "${modules[@]}"; do
     rate_var="SAMPLE_$module"
     rate="${!rate_var:-${rates[$module]}}"
     out="$root/mutants.out/$module"
-    rm -rf "$out"
+    iterate=()
+    if [ "${ITERATE:-0}" = 1 ]; then
+        iterate=(--iterate)
+    else
+        rm -rf "$out"
+    fi
     mkdir -p "$out"
     echo "== $module ($glob): 1 mutant in $rate" >&2
     start=$(date +%s)
@@ -76,8 +86,9 @@ for module in "${modules[@]}"; do
     test_args=("$unoptimized")
     for t in ${tests[$module]}; do test_args+=(--cargo-arg=--test --cargo-arg="$t"); done
     (cd "$tree" && cargo mutants --in-place --file "$glob" --shard "0/$rate" --sharding round-robin \
-        --no-shuffle --timeout-multiplier 3 --output "$out" "${test_args[@]}" \
-        -- -- --skip every_planted_fault_is_caught_and_none_without_one) ||
+        --no-shuffle --timeout-multiplier 3 --output "$out" "${iterate[@]}" "${test_args[@]}" \
+        -- -- --skip every_planted_fault_is_caught_and_none_without_one \
+        --skip presets_million_haar_each_model_and_parametrization --skip hard_cases_and_hard_joints) ||
         [ $? -le 3 ] || status=1
     python3 - "$out/mutants.out/outcomes.json" "$module" "$rate" "$(( $(date +%s) - start ))" <<'PY'
 import json, sys

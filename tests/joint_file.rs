@@ -84,6 +84,9 @@ fn bad_parameter_polygons() {
     expect_error(&poly("[[0, 0], [10, 0], [10, 0], [0, 10]]"), "swing.vertices_deg", 5, "same point");
     expect_error(&poly("[[0, 0], [10, 10], [10, 0], [0, 10]]"), "swing.vertices_deg", 5, "intersects itself");
     expect_error(&poly("[[0, 0], [20, 0], [10, 0], [10, 10]]"), "swing.vertices_deg", 5, "intersects itself");
+    // Folded back at a vertex, where only adjacent edges meet (every pair is adjacent in a
+    // triangle).
+    expect_error(&poly("[[0, 0], [10, 0], [5, 0]]"), "swing.vertices_deg", 5, "intersects itself");
     expect_error(&poly("[[0, 0], [190, 0], [0, 10]]"), "swing.vertices_deg", 5, "outside the parameter domain");
     expect_error(&poly("[[0, 0], [10, 0, 3], [0, 10]]"), "swing.vertices_deg", 5, "expected 2 numbers");
     let euler = "name = \"t\"\nparametrization = \"euler-xy\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[0, 0], [10, 95], [0, 10]]\n";

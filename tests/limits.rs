@@ -336,3 +336,31 @@ fn classify_all_and_clamp_all_are_the_rows_one_by_one() {
         assert_eq!(clamp.map(f64::to_bits), j.clamp(*q).map(f64::to_bits), "{q:?}");
     }
 }
+
+#[test]
+fn points_within_the_boundary_tolerance_of_a_polygon_edge_count_as_on_it() {
+    use swingtwist::limits::BOUNDARY_TOLERANCE;
+    for spec in ["hip", "concave"] {
+        let j = if spec == "hip" {
+            common::preset("hip")
+        } else {
+            joint(
+                "name = \"c\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[40, 0], [10, 10], [0, 40], [-10, 10], [-40, 0], [-10, -10], [0, -40], [10, -10]]",
+            )
+        };
+        let SwingLimit::Polygon(p) = &j.swing else { unreachable!() };
+        let v: Vec<glam::DVec2> = p.vertices().map(glam::DVec2::from_array).collect();
+        for (i, &a) in v.iter().enumerate() {
+            let b = v[(i + 1) % v.len()];
+            let normal = (b - a).perp().normalize();
+            for t in [0.25, 0.5, 0.75] {
+                let on = a + (b - a) * t;
+                let outward = if p.contains((on + normal * 1e-6).to_array()) { -normal } else { normal };
+                let at = |d: f64| p.contains((on + outward * d).to_array());
+                assert!(at(0.5 * BOUNDARY_TOLERANCE), "{spec}, edge {i} at {t}: just outside, within the tolerance");
+                assert!(!at(10.0 * BOUNDARY_TOLERANCE), "{spec}, edge {i} at {t}: beyond the tolerance");
+                assert!(at(-1e-9), "{spec}, edge {i} at {t}: inside");
+            }
+        }
+    }
+}
