@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs each fuzz target (fuzz/, cargo-fuzz with libFuzzer) for a bounded time: SECONDS_EACH
-# (default 60). Crashing inputs are copied to tests/data/fuzz/TARGET/, where
+# Runs each fuzz target (fuzz/, cargo-fuzz with libFuzzer), or those named
+# (`scripts/fuzz.sh [TARGET...]`), for a bounded time: SECONDS_EACH (default 60). Crashing inputs are copied to tests/data/fuzz/TARGET/, where
 # tests/fuzz_regressions.rs replays them in the test suite; commit them with the fix.
 # Needs cargo-fuzz (`cargo install cargo-fuzz`) and a nightly toolchain, or stable with
 # RUSTC_BOOTSTRAP=1 (which lets stable accept the sanitizer flags).
@@ -9,7 +9,9 @@ cd "$(dirname "$0")/.."
 seconds="${SECONDS_EACH:-60}"
 if rustup toolchain list 2>/dev/null | grep -q '^nightly'; then toolchain=(+nightly); else toolchain=(); export RUSTC_BOOTSTRAP=1; fi
 status=0
-for target in joint_file npy csv evaluate devices; do
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(joint_file npy csv evaluate devices)
+for target in "${targets[@]}"; do
     corpus="fuzz/corpus/$target"
     mkdir -p "$corpus" "fuzz/artifacts/$target" "tests/data/fuzz/$target"
     # Seeds: the regression inputs, and for the parsers some valid files.
