@@ -94,6 +94,26 @@ fn hard_cases_and_hard_joints() {
 }
 
 #[test]
+fn the_point_found_is_the_curves_point_at_the_parameter_found() {
+    // The search evaluates the boundary through the swing map's frame (by its series below
+    // about 5.7°, where these cones lie, and by the closed forms above); the point it returns
+    // must be the map's image of the ellipse's point at the parameter it returns.
+    for param in ["axis-angle", "euler-xy"] {
+        for radii in [[5.5, 4.0], [5.7, 1.0], [30.0, 20.0], [95.0, 40.0]] {
+            let j = ellipse(param, radii);
+            let SwingLimit::Ellipse(e) = &j.swing else { unreachable!() };
+            let (r1, r2) = (radii[0].to_radians(), radii[1].to_radians());
+            for d in haar_directions(7, 2000) {
+                let hit = e.arc(j.parametrization).nearest(d, None, Aim::Point);
+                let on_curve = j.parametrization.swing_direction([r1 * hit.t.cos(), r2 * hit.t.sin()]);
+                let off = hit.point.distance(on_curve);
+                assert!(off <= 1e-14, "{}: {d:?}: the point is {off:e} off the curve at t = {}", j.name, hit.t);
+            }
+        }
+    }
+}
+
+#[test]
 fn certificate_holds_and_fails_where_expected() {
     let holds = |param: &str, radii: [f64; 2]| match &ellipse(param, radii).swing {
         SwingLimit::Ellipse(e) => e

@@ -78,8 +78,9 @@ fn wrap(a: f32) -> f32 {
 #[inline]
 pub fn group_fits(qs: &[[f32; 4]; LANES]) -> bool {
     qs.iter().all(|q| {
+        // f32::max passes over a NaN, so finiteness is tested apart.
         let m = q.iter().fold(0.0_f32, |m, c| m.max(c.abs()));
-        (9.313_226e-10..=1.073_741_8e9).contains(&m)
+        q.iter().all(|c| c.is_finite()) && (9.313_226e-10..=1.073_741_8e9).contains(&m)
     })
 }
 

@@ -49,8 +49,6 @@ pub struct EllipseHit {
     pub point: DVec3,
     /// Its parameter on the whole ellipse, p = (r₁ cos t, r₂ sin t), t ∈ (−π, π].
     pub t: f64,
-    /// c = |d − b|²/2.
-    pub chord: f64,
     /// Whether the point is a corner (the singular point of a clipped euler-xy arc).
     pub corner: bool,
     /// Whether the result is certified (always, unless the sampled search hit its limit).
@@ -167,7 +165,7 @@ impl QuarterArc {
             (true, false) => -t,
             (true, true) => t - PI,
         };
-        EllipseHit { point, t, chord: 0.5 * (d - point).length_squared(), corner, certified, work }
+        EllipseHit { point, t, corner, certified, work }
     }
 
     /// The nearest point on the quarter arc for a reflected query, under the certificate:
