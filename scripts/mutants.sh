@@ -12,8 +12,8 @@
 # (minutes), then a mutant rebuilds in seconds. The working tree stays free to edit and build.
 #
 #   scripts/mutants.sh [MODULE...]   MODULE: limits swing_twist joint cpu sampling (default all)
-#   ITERATE=1 scripts/mutants.sh M   again, only the mutants the last run of M did not catch
-#                                    (after new tests); its counts are of those alone
+#   SURVIVORS=1 scripts/mutants.sh M again, only the mutants the last run of M missed or
+#                                    timed out on (after new tests); its counts are of those
 #
 # Sample rates (1 in N): SAMPLE_limits=80 SAMPLE_swing_twist=16 SAMPLE_joint=1 SAMPLE_cpu=72
 # SAMPLE_sampling=6 (about 25 mutants each), each overridable from the environment (1 runs every mutant). Needs
@@ -72,9 +72,15 @@ for module in "${modules[@]}"; do
     rate_var="SAMPLE_$module"
     rate="${!rate_var:-${rates[$module]}}"
     out="$root/mutants.out/$module"
-    iterate=()
-    if [ "${ITERATE:-0}" = 1 ]; then
-        iterate=(--iterate)
+    # The mutants to run: a sample, or the last run's survivors, each picked by its place.
+    pick=(--shard "0/$rate" --sharding round-robin)
+    if [ "${SURVIVORS:-0}" = 1 ]; then
+        pick=()
+        while IFS= read -r name; do
+            pick+=(--re "^$(printf '%s' "${name%%: *}" | sed 's/[.]/[.]/g'):")
+        done < <(cat "$out"/mutants.out/missed.txt "$out"/mutants.out/timeout.txt 2>/dev/null)
+        [ ${#pick[@]} -gt 0 ] || { echo "$module: no survivors to run again" >&2; continue; }
+        rm -rf "$out.previous" && mv "$out" "$out.previous"
     else
         rm -rf "$out"
     fi
@@ -85,8 +91,8 @@ for module in "${modules[@]}"; do
     # --cargo-arg, so that the build too makes only these test binaries.
     test_args=("$unoptimized")
     for t in ${tests[$module]}; do test_args+=(--cargo-arg=--test --cargo-arg="$t"); done
-    (cd "$tree" && cargo mutants --in-place --file "$glob" --shard "0/$rate" --sharding round-robin \
-        --no-shuffle --timeout-multiplier 3 --output "$out" "${iterate[@]}" "${test_args[@]}" \
+    (cd "$tree" && cargo mutants --in-place --file "$glob" "${pick[@]}" \
+        --no-shuffle --timeout-multiplier 3 --output "$out" "${test_args[@]}" \
         -- -- --skip every_planted_fault_is_caught_and_none_without_one \
         --skip presets_million_haar_each_model_and_parametrization --skip hard_cases_and_hard_joints) ||
         [ $? -le 3 ] || status=1
