@@ -7,15 +7,17 @@
 //!   direction), or whose limb is near the singular band's edge, is decided again by the f64
 //!   reference from the input itself; elsewhere the f32 arithmetic's verdict is certain;
 //! - margins are the device's (within 1e-6 of the reference's) except within 0.2 rad of a
-//!   singular direction, where the f32 twist is coarser, and more than [`FAR`] from the
-//!   nearest boundary point, where f32 cannot place that point: the reference gives those;
+//!   singular direction, where the f32 twist is coarser, more than `FAR` (2.5 rad) from the
+//!   nearest boundary point, where f32 cannot place that point, and where the device flags
+//!   the row uncertain (its own band, or a nearest-point search stopped at its work limit):
+//!   the reference gives those;
 //! - a clamp's validity of its input is the reference's (the same rule), a valid input comes
 //!   back bit for bit (float32 output: as its f32 values, where they are valid too), and every
 //!   output classifies valid by the reference: for float64 output the device's result is
 //!   polished in f64 (the reference's clamp, its search started at the device's boundary
 //!   point, so that a few Newton steps suffice); for float32 output the
 //!   device's result is kept where the reference finds it valid (and the limb moved at most
-//!   [`FAR`]), and otherwise replaced by the
+//!   `FAR`), and otherwise replaced by the
 //!   reference's f32 clamp (the f64 clamp rounded, moved inward by the least step that makes
 //!   it valid).
 //!
