@@ -14,6 +14,8 @@ targets=("$@")
 for target in "${targets[@]}"; do
     corpus="fuzz/corpus/$target"
     mkdir -p "$corpus" "fuzz/artifacts/$target" "tests/data/fuzz/$target"
+    # An earlier run's crashes are in tests/data already: only this run's are reported below.
+    rm -f fuzz/artifacts/"$target"/*
     # Seeds: the regression inputs, and for the parsers some valid files.
     cp -n tests/data/fuzz/"$target"/* "$corpus"/ 2>/dev/null || true
     case "$target" in
