@@ -15,6 +15,11 @@ use rayon::prelude::*;
 use swingtwist::Joint;
 use swingtwist::limits::{Aim, SwingLimit};
 
+/// Bounds on the quarter Newton's frame evaluations from the table's start: measured 2.3 to
+/// 2.4 on average, at most 7, on the test's ellipses; from the bracket's end, 4.8 on average.
+const MEAN_STEPS: f64 = 3.0;
+const MOST_STEPS: usize = 10;
+
 /// Agreement of the two distances (the oracle's golden-section search ends within about 1e-13).
 const AGREE: f64 = 1e-9;
 
@@ -110,6 +115,26 @@ fn the_point_found_is_the_curves_point_at_the_parameter_found() {
                 assert!(off <= 1e-14, "{}: {d:?}: the point is {off:e} off the curve at t = {}", j.name, hit.t);
             }
         }
+    }
+}
+
+#[test]
+fn the_start_table_puts_newton_within_a_few_steps_of_the_root() {
+    // Newton is safeguarded and would converge from any start in the bracket; the table's
+    // start is what keeps it to a few frame evaluations (a count, not a timing).
+    for radii in [[80.0, 50.0], [95.0, 40.0], [120.0, 60.0]] {
+        let j = ellipse("axis-angle", radii);
+        let SwingLimit::Ellipse(e) = &j.swing else { unreachable!() };
+        let arc = e.arc(j.parametrization);
+        let work: Vec<usize> = haar_directions(11, 20_000)
+            .into_iter()
+            .map(|d| arc.nearest(d, None, Aim::Point).work)
+            .filter(|&w| w > 0)
+            .collect();
+        let mean = work.iter().sum::<usize>() as f64 / work.len() as f64;
+        let most = work.iter().copied().max().unwrap_or(0);
+        println!("{}: {} Newton queries, {mean:.2} frame evaluations on average, at most {most}", j.name, work.len());
+        assert!(work.len() > 5_000 && mean <= MEAN_STEPS && most <= MOST_STEPS, "{}: mean {mean}, most {most}", j.name);
     }
 }
 
