@@ -364,3 +364,66 @@ fn points_within_the_boundary_tolerance_of_a_polygon_edge_count_as_on_it() {
         }
     }
 }
+
+#[test]
+fn polygon_boundary_points_are_corners_at_vertices_and_curves_between() {
+    use swingtwist::limits::{Aim, Place};
+    let mut checked = [0, 0];
+    for j in [
+        common::preset("hip"),
+        joint(
+            "name = \"c\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"polygon\"\nvertices_deg = [[40, 0], [10, 10], [0, 40], [-10, 10], [-40, 0], [-10, -10], [0, -40], [10, -10]]",
+        ),
+    ] {
+        let SwingLimit::Polygon(p) = &j.swing else { unreachable!() };
+        let param = j.parametrization;
+        let v: Vec<glam::DVec2> = p.vertices().map(glam::DVec2::from_array).collect();
+        for (i, &a) in v.iter().enumerate() {
+            let b = v[(i + 1) % v.len()];
+            let normal = (b - a).perp().normalize();
+            let mid = 0.5 * (a + b);
+            let outward = if p.contains((mid + normal * 1e-6).to_array()) { -normal } else { normal };
+            // Just outside an edge's middle: the nearest point is inside that edge.
+            let d = param.swing_direction((mid + outward * 1e-3).to_array());
+            let hit = p.nearest_boundary(param, d, None, Aim::Point);
+            assert!(
+                matches!(hit.place, Place::Curve { piece, t } if piece == i && t > 0.0 && t < 1.0),
+                "{}: edge {i}: {:?}",
+                j.name,
+                hit.place
+            );
+            checked[0] += 1;
+            // Beyond a vertex, along the edge it ends: where the vertex is the nearest point,
+            // it is a corner.
+            let d = param.swing_direction((b + (b - a).normalize() * 2e-2).to_array());
+            let hit = p.nearest_boundary(param, d, None, Aim::Point);
+            if hit.point.distance(param.swing_direction(b.to_array())) < 1e-9 {
+                assert!(
+                    matches!(hit.place, Place::Corner { .. }),
+                    "{}: vertex {}: {:?}",
+                    j.name,
+                    (i + 1) % v.len(),
+                    hit.place
+                );
+                checked[1] += 1;
+            }
+        }
+    }
+    assert!(checked[0] >= 14 && checked[1] >= 4, "edges and corners checked: {checked:?}");
+}
+
+#[test]
+fn slerp_runs_along_the_great_arc() {
+    use swingtwist::limits::outline::slerp;
+    use swingtwist::swing_twist::great_circle_angle;
+    let mut rng = common::Rng::new(3);
+    for _ in 0..200 {
+        let (a, b) = (rng.direction(), rng.direction());
+        let angle = great_circle_angle(a, b);
+        for t in [0.0, 0.1, 0.5, 0.9, 1.0] {
+            let p = slerp(a, b, t);
+            assert_close!(great_circle_angle(a, p), t * angle, 1e-9);
+            assert_close!(great_circle_angle(p, b), (1.0 - t) * angle, 1e-9);
+        }
+    }
+}
