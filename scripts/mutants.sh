@@ -77,7 +77,7 @@ for module in "${modules[@]}"; do
     if [ "${SURVIVORS:-0}" = 1 ]; then
         pick=()
         while IFS= read -r name; do
-            pick+=(--re "^$(printf '%s' "${name%%: *}" | sed 's/[.]/[.]/g'):")
+            pick+=(--re "^$(printf '%s' "$name" | sed 's/[][\.+*?(){}|^$]/\\&/g')\$")
         done < <(cat "$out"/mutants.out/missed.txt "$out"/mutants.out/timeout.txt 2>/dev/null)
         [ ${#pick[@]} -gt 0 ] || { echo "$module: no survivors to run again" >&2; continue; }
         rm -rf "$out.previous" && mv "$out" "$out.previous"
