@@ -402,7 +402,8 @@ fn sampled_nearest(d: vec3<f32>) -> CurveHit {
     var pieces: array<u32, CURVE_CANDIDATES>;
     var samples: array<u32, CURVE_CANDIDATES>;
     var resume = 0u;
-    for (var round = 0u; round < 64u; round++) {
+    var gathered = false;
+    for (var round = 0u; round < CURVE_ROUNDS; round++) {
         var listed = 0u;
         var next = 0xffffffffu;
         for (var i = 0u; i < count; i++) {
@@ -428,12 +429,13 @@ fn sampled_nearest(d: vec3<f32>) -> CurveHit {
         }
         settle(&s, &pieces, &samples, listed);
         if (next == 0xffffffffu) {
+            gathered = true;
             break;
         }
         resume = next;
     }
     var hit = s.best;
-    hit.unsettled = s.unsettled;
+    hit.unsettled = s.unsettled || !gathered;
     return hit;
 }
 

@@ -299,7 +299,8 @@ impl Kernel<'_> {
         // round resumes the scan where it stopped.
         let mut list = [(0u32, 0u32); CANDIDATES];
         let mut resume = 0;
-        loop {
+        let mut gathered = false;
+        for _ in 0..crate::gpu::layout::CURVE_ROUNDS {
             let (mut listed, mut next) = (0, None::<u32>);
             for i in 0..pieces {
                 let q = self.piece(i);
@@ -324,10 +325,13 @@ impl Kernel<'_> {
             self.settle(&mut search, &list, listed);
             match next {
                 Some(k) => resume = k,
-                None => break,
+                None => {
+                    gathered = true;
+                    break;
+                }
             }
         }
-        CurveHit { unsettled: search.unsettled, ..search.best }
+        CurveHit { unsettled: search.unsettled || !gathered, ..search.best }
     }
 
     /// The ends of the interval after sample k, and its bounds [M₂, M₃] for d.

@@ -55,6 +55,9 @@ impl TwinFault {
     }
 }
 
+// ALL holds every variant: its length is the last one's number plus one.
+const _: () = assert!(TwinFault::ALL.len() == TwinFault::TwistRangeAtNearest as usize + 1);
+
 /// The faults a twin was built with: none, but in the planted-fault test.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct TwinFaults(u32);

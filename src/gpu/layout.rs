@@ -14,7 +14,7 @@ use bytemuck::{Pod, Zeroable};
 /// stage: one definition for the host, the twin and the shaders.
 pub fn wgsl_constants() -> String {
     use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
-    let constants: [(&str, u32); 22] = [
+    let constants: [(&str, u32); 23] = [
         ("STATUS_VALID", STATUS_VALID),
         ("STATUS_SWING_OUT", STATUS_SWING_OUT),
         ("STATUS_TWIST_OUT", STATUS_TWIST_OUT),
@@ -37,6 +37,7 @@ pub fn wgsl_constants() -> String {
         ("TABLE_AZIMUTHS", TABLE_AZIMUTHS as u32),
         ("TABLE_HEIGHTS", TABLE_HEIGHTS as u32),
         ("CURVE_CANDIDATES", CURVE_CANDIDATES),
+        ("CURVE_ROUNDS", CURVE_ROUNDS),
     ];
     let reals: [(&str, f32); 3] = [
         ("SINGULAR_BAND", crate::SINGULAR_BAND as f32),
@@ -133,6 +134,9 @@ impl Variant {
 
 /// Intervals the f32 sampled search gathers before settling them (a fixed array in WGSL).
 pub const CURVE_CANDIDATES: u32 = 8;
+/// Rounds of gathering and settling at most; a search still unfinished after them is
+/// unsettled.
+pub const CURVE_ROUNDS: u32 = 64;
 
 /// Swing shape codes (`JointLimits.kind[1]`).
 pub const SWING_UNLIMITED: u32 = 0;
