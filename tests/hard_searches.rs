@@ -10,10 +10,19 @@ mod common;
 use common::Rng;
 use common::hard_cases::{haar_directions, hard_directions, hard_joints};
 use glam::{DQuat, DVec3};
-use swingtwist::cpu::TwinFaults;
+use swingtwist::cpu::{CpuTwin, TwinFaults};
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::finish::Precision;
 use swingtwist::stress::{compare_clamps, compare_with_reference, reference};
+
+/// Bounds on the twin's searches' work, with what they measure (1.42 frames a
+/// Newton search, 2.30 sample records read a sampled search for each sample of its curve, at
+/// most 46 frames) and what a search wrongly doing more work measured: a Newton start at a
+/// fixed parameter 4.05 frames, a scan that skips no piece beyond the best point 2.87 reads a
+/// sample, a work count that never reaches its limit 226,841 frames (a bisection to 2^20 parts).
+const NEWTON_MEAN_FRAMES: f64 = 2.0;
+const SAMPLE_READS: f64 = 2.5;
+const MOST_FRAMES: u32 = 100;
 
 /// An orientation that points the limb along each direction, with a random twist about it.
 fn orientations(directions: &[DVec3], rng: &mut Rng) -> Vec<[f64; 4]> {
@@ -65,4 +74,44 @@ fn the_f32_searches_agree_with_the_reference_on_the_hard_cases() {
         }
     }
     assert!(failed.is_empty(), "disagreements with the reference:\n{}", failed.join("\n"));
+}
+
+/// What the twin's curve searches evaluate on the hard joints: the work no result shows (a
+/// search that finds the same point with more steps passes every other test).
+#[test]
+fn the_twins_curve_searches_take_few_steps() {
+    let mut rng = Rng::new(92);
+    let mut joints = hard_joints();
+    joints.extend(["hip", "shoulder"].map(common::preset));
+    // (frames, searches) of the ellipses' Newton searches (those that evaluate any frame);
+    // (sample records read, curve samples × searches) of the sampled searches.
+    let (mut newton, mut scans) = ((0u64, 0u64), (0u64, 0u64));
+    let mut most = (0, String::new());
+    for joint in &joints {
+        let twin = CpuTwin::new(joint);
+        let mut directions = hard_directions(joint, &mut rng);
+        directions.extend(haar_directions(rng.next_u64(), 20_000));
+        let ds: Vec<[f32; 3]> = directions.iter().map(|d| d.as_vec3().to_array()).collect();
+        let searches = twin.curve_searches(&ds).expect("a joint with a swing curve");
+        let curve_samples = twin.curve_records().samples.len() as u64;
+        for s in &searches {
+            if s.samples == 0 && s.frames > 0 {
+                newton = (newton.0 + s.frames as u64, newton.1 + 1);
+            } else if s.samples > 0 {
+                scans = (scans.0 + s.samples as u64, scans.1 + curve_samples);
+            }
+            if s.frames > most.0 {
+                most = (s.frames, joint.name.clone());
+            }
+        }
+    }
+    let newton_mean = newton.0 as f64 / newton.1 as f64;
+    let reads = scans.0 as f64 / scans.1 as f64;
+    println!(
+        "Newton: {newton_mean:.2} frames a search over {} searches; sampled: {reads:.2} records read for each of the curve's samples; at most {} frames ({})",
+        newton.1, most.0, most.1
+    );
+    assert!(newton_mean <= NEWTON_MEAN_FRAMES, "the Newton searches take {newton_mean:.2} frames on average");
+    assert!(reads <= SAMPLE_READS, "the sampled searches read {reads:.2} records for each of the curve's samples");
+    assert!(most.0 <= MOST_FRAMES, "a search of {} took {} frames", most.1, most.0);
 }

@@ -164,9 +164,11 @@ fn curve_newton(d: vec3<f32>, lo_in: f32, hi_in: f32, start: f32, piece: PieceRe
 }
 
 // The quarter arc's nearest point for a reflected query under the certificate (the
-// reference's QuarterArc::newton). A zero end counts as falling (start) or risen (end); the
-// cases the certificate rules out, where the reference turns to its sampled search, take the
-// nearer end, so that this variant carries no sampled search at all.
+// reference's QuarterArc::newton). A zero end counts as falling (start) or risen (end).
+// Unless F falls through zero inside, it keeps one sign there, the chord is monotone and the
+// nearer end is the nearest point; the cases the certificate rules out, where the reference
+// turns to its sampled search, take the nearer end too, so that this variant carries no
+// sampled search at all.
 fn quarter_newton(q: vec3<f32>) -> CurveHit {
     let end = limits.swing.z;
     let f0 = dot(q, ellipse_end(1u));
@@ -182,8 +184,7 @@ fn quarter_newton(q: vec3<f32>) -> CurveHit {
     let last = ellipse_end(3u);
     let e0 = q - first;
     let e1 = q - last;
-    let at_end = (falls_at_start && !risen_at_end) || (falls_at_start == risen_at_end && dot(e1, e1) < dot(e0, e0));
-    if (at_end) {
+    if (dot(e1, e1) < dot(e0, e0)) {
         return CurveHit(last, 0.0, 0u, end, false);
     }
     return CurveHit(first, 0.0, 0u, 0.0, false);

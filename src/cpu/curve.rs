@@ -3,7 +3,7 @@
 //! ellipse's quarter arc by bracketed Newton where its single-root certificate holds, and the
 //! sampled search with its second-order bounds otherwise (polygon edges, uncertified arcs).
 
-use super::joint::{FLAG_SINGLE_ROOT, Kernel, PieceRecord, SWING_ELLIPSE};
+use super::joint::{FLAG_SINGLE_ROOT, Kernel, PieceRecord, SWING_ELLIPSE, SearchWork};
 use super::math::sin_cos;
 use super::planted::TwinFault;
 use super::swing_twist::{AXIS_ANGLE, PI};
@@ -133,12 +133,14 @@ impl Kernel<'_> {
 
     /// The frame of the whole ellipse at angle t.
     pub fn ellipse_frame(&self, t: f32) -> Frame {
+        self.count(SearchWork { frames: 1, samples: 0 });
         let [p, p1, p2] = ellipse_point(self.ellipse_radii(), t);
         swing_frame(p, p1, p2, self.parametrization())
     }
 
     /// The frame of a sampled piece at t.
     pub fn piece_frame(&self, piece: &PieceRecord, t: f32) -> Frame {
+        self.count(SearchWork { frames: 1, samples: 0 });
         if piece.kind == 1 {
             let [p, p1, p2] = ellipse_point(piece.shape.xy(), t);
             return swing_frame(p, p1, p2, self.parametrization());
@@ -192,9 +194,11 @@ impl Kernel<'_> {
     }
 
     /// The quarter arc's nearest point for a reflected query under the certificate (the
-    /// reference's `QuarterArc::newton`). A zero end counts as falling (start) or risen (end);
-    /// the cases the certificate rules out, where the reference turns to its sampled search,
-    /// take the nearer end, so that this path needs no sampled search at all.
+    /// reference's `QuarterArc::newton`). A zero end counts as falling (start) or risen (end).
+    /// Unless F falls through zero inside, it keeps one sign there, the chord is monotone and
+    /// the nearer end is the nearest point; the cases the certificate rules out, where the
+    /// reference turns to its sampled search, take the nearer end too, so that this path needs
+    /// no sampled search at all.
     pub fn quarter_newton(&self, q: Vec3) -> CurveHit {
         let end = self.limits.swing[2];
         let (f0, f1) = (q.dot(self.ellipse_end(1)), q.dot(self.ellipse_end(4)));
@@ -205,9 +209,7 @@ impl Kernel<'_> {
             return CurveHit { point, chord: 0.0, piece: 0, t, unsettled: false };
         }
         let (first, last) = (self.ellipse_end(0), self.ellipse_end(3));
-        let at_end = (falls_at_start && !risen_at_end)
-            || (falls_at_start == risen_at_end && (q - last).length_squared() < (q - first).length_squared());
-        if at_end {
+        if (q - last).length_squared() < (q - first).length_squared() {
             return CurveHit { point: last, chord: 0.0, piece: 0, t: end, unsettled: false };
         }
         CurveHit { point: first, chord: 0.0, piece: 0, t: 0.0, unsettled: false }

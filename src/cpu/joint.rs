@@ -8,6 +8,7 @@ pub use crate::gpu::layout::{
     TWIST_UNLIMITED,
 };
 use glam::{Vec2, Vec3, Vec4, Vec4Swizzles};
+use std::cell::Cell;
 
 /// The shaders' bindings 0 to 2: what every function of the twin reads the limits from.
 pub struct Kernel<'a> {
@@ -15,6 +16,16 @@ pub struct Kernel<'a> {
     pub swing_data: &'a [[f32; 4]],
     pub twist_samples: &'a [TwistSample],
     pub faults: TwinFaults,
+    /// What the curve searches have evaluated (the twin's own count, which the shaders do
+    /// not keep: the tests bound it, as the work of a search no result shows).
+    pub work: Cell<SearchWork>,
+}
+
+/// Frames (b, b′, b″ at a parameter) and curve sample records a search evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SearchWork {
+    pub frames: u32,
+    pub samples: u32,
 }
 
 /// A curve piece's records: its cap, samples, and what curve it is.
@@ -42,7 +53,13 @@ pub struct SampleRecord {
 
 impl<'a> Kernel<'a> {
     pub fn new(data: &'a JointData, faults: TwinFaults) -> Self {
-        Kernel { limits: &data.limits, swing_data: &data.swing_data, twist_samples: &data.samples, faults }
+        Kernel {
+            limits: &data.limits,
+            swing_data: &data.swing_data,
+            twist_samples: &data.samples,
+            faults,
+            work: Cell::default(),
+        }
     }
 
     /// Whether the planted-fault test planted `fault` (see `planted`).
@@ -59,6 +76,12 @@ impl<'a> Kernel<'a> {
     #[inline]
     pub fn record(&self, i: u32) -> Vec4 {
         Vec4::from_array(self.swing_data[i as usize])
+    }
+
+    #[inline]
+    pub fn count(&self, more: SearchWork) {
+        let w = self.work.get();
+        self.work.set(SearchWork { frames: w.frames + more.frames, samples: w.samples + more.samples });
     }
 
     /// A parameter-plane polygon's vertex.
@@ -95,6 +118,7 @@ impl<'a> Kernel<'a> {
 
     #[inline]
     pub fn sample(&self, i: u32) -> SampleRecord {
+        self.count(SearchWork { frames: 0, samples: 1 });
         let at = self.limits.offsets[2] + SAMPLE_RECORDS * i;
         let (b, b1) = (self.record(at), self.record(at + 1));
         SampleRecord { t: b.w, b: b.xyz(), b1: b1.xyz(), b2: self.record(at + 2).xyz(), slack: b1.w }

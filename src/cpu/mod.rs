@@ -20,13 +20,38 @@ mod twist;
 
 use crate::gpu::Tallies;
 use crate::gpu::layout::{ClampRow, ClassifyRow, JointData, STATUS_VALID};
+use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
 use crate::sampling::Sampler;
 use crate::volume::Comparison;
 use glam::Vec4;
-use joint::Kernel;
+use joint::{Kernel, SearchWork};
+#[doc(hidden)]
+pub use joint::{PieceRecord, SampleRecord};
 pub use planted::{TwinFault, TwinFaults};
 use rayon::prelude::*;
 use std::ops::Range;
+
+/// One curve search of [`CpuTwin::curve_searches`].
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug)]
+pub struct CurveSearch {
+    pub point: [f32; 3],
+    /// It ran out of work with parts of the curve unsettled (the host then takes the reference's).
+    pub unsettled: bool,
+    /// Frames (b, b′, b″ at a parameter) evaluated, by Newton and bisection.
+    pub frames: u32,
+    /// Curve sample records read, by the scans and the intervals' ends.
+    pub samples: u32,
+}
+
+/// What [`CpuTwin::curve_records`] reads.
+#[doc(hidden)]
+pub struct CurveRecords {
+    pub pieces: Vec<PieceRecord>,
+    pub samples: Vec<(SampleRecord, [glam::Vec3; 4])>,
+    pub ends: Vec<glam::Vec3>,
+    pub start_table: Vec<f32>,
+}
 
 /// Rows per parallel block.
 const BLOCK: usize = 4096;
@@ -103,6 +128,47 @@ impl CpuTwin {
             }
         });
         out
+    }
+
+    /// The nearest point of the swing limit's curve to each unit direction, with what each
+    /// search evaluated: for the tests that bound the twin's work, which no result shows. None
+    /// where the swing limit has no curve (unlimited, spherical polygon).
+    #[doc(hidden)]
+    pub fn curve_searches(&self, directions: &[[f32; 3]]) -> Option<Vec<CurveSearch>> {
+        let kernel = self.kernel();
+        if ![joint::SWING_ELLIPSE, joint::SWING_POLYGON].contains(&kernel.limits.kind[1]) {
+            return None;
+        }
+        let search = |d: &[f32; 3]| {
+            kernel.work.set(SearchWork::default());
+            let hit = kernel.nearest_on_curve(glam::Vec3::from_array(*d));
+            let work = kernel.work.get();
+            CurveSearch {
+                point: hit.point.to_array(),
+                unsettled: hit.unsettled,
+                frames: work.frames,
+                samples: work.samples,
+            }
+        };
+        Some(directions.iter().map(search).collect())
+    }
+
+    /// The swing curve's records as the twin reads them from the layout, for the test that it
+    /// reads what the layout wrote: every piece, every sample with its boxes (B₂ low, high,
+    /// B₃ low, high), and for an ellipse its six end records (b, b′, b″ at 0, then at its end)
+    /// and its start table.
+    #[doc(hidden)]
+    pub fn curve_records(&self) -> CurveRecords {
+        let k = self.kernel();
+        let [_, pieces, samples, _] = k.limits.counts;
+        let ellipse = k.limits.kind[1] == joint::SWING_ELLIPSE;
+        let table = TABLE_AZIMUTHS * TABLE_HEIGHTS;
+        CurveRecords {
+            pieces: (0..pieces).map(|i| k.piece(i)).collect(),
+            samples: (0..samples).map(|i| (k.sample(i), k.sample_boxes(i))).collect(),
+            ends: if ellipse { (0..6).map(|i| k.ellipse_end(i)).collect() } else { Vec::new() },
+            start_table: if ellipse { (0..table as u32).map(|i| k.start_table(i)).collect() } else { Vec::new() },
+        }
     }
 
     /// Samples `range` of the stream, classifies each sample by status alone and tallies.
