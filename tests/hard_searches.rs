@@ -9,10 +9,12 @@ mod common;
 
 use common::Rng;
 use common::hard_cases::{haar_directions, hard_directions, hard_joints};
-use glam::{DQuat, DVec3};
+use glam::{DQuat, DVec3, Vec3};
 use swingtwist::cpu::{CpuTwin, TwinFaults};
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::finish::Precision;
+use swingtwist::limits::SwingLimit;
+use swingtwist::limits::curve::piece::PieceCurve;
 use swingtwist::stress::{compare_clamps, compare_with_reference, reference};
 
 /// Bounds on the twin's searches' work, with what they measure (1.42 frames a
@@ -22,7 +24,10 @@ use swingtwist::stress::{compare_clamps, compare_with_reference, reference};
 /// sample, a work count that never reaches its limit 226,841 frames (a bisection to 2^20 parts).
 const NEWTON_MEAN_FRAMES: f64 = 2.0;
 const SAMPLE_READS: f64 = 2.5;
+const SAMPLED_MEAN_FRAMES: f64 = 2.0;
 const MOST_FRAMES: u32 = 100;
+/// A point found in f32 lies within this of the curve's point at its f32 parameter.
+const PLACE_TOLERANCE: f64 = 1e-5;
 
 /// An orientation that points the limb along each direction, with a random twist about it.
 fn orientations(directions: &[DVec3], rng: &mut Rng) -> Vec<[f64; 4]> {
@@ -84,8 +89,9 @@ fn the_twins_curve_searches_take_few_steps() {
     let mut joints = hard_joints();
     joints.extend(["hip", "shoulder"].map(common::preset));
     // (frames, searches) of the ellipses' Newton searches (those that evaluate any frame);
-    // (sample records read, curve samples × searches) of the sampled searches.
-    let (mut newton, mut scans) = ((0u64, 0u64), (0u64, 0u64));
+    // (sample records read, curve samples × searches) and (frames, searches) of the sampled
+    // searches.
+    let (mut newton, mut scans, mut sampled) = ((0u64, 0u64), (0u64, 0u64), (0u64, 0u64));
     let mut most = (0, String::new());
     for joint in &joints {
         let twin = CpuTwin::new(joint);
@@ -99,6 +105,7 @@ fn the_twins_curve_searches_take_few_steps() {
                 newton = (newton.0 + s.frames as u64, newton.1 + 1);
             } else if s.samples > 0 {
                 scans = (scans.0 + s.samples as u64, scans.1 + curve_samples);
+                sampled = (sampled.0 + s.frames as u64, sampled.1 + 1);
             }
             if s.frames > most.0 {
                 most = (s.frames, joint.name.clone());
@@ -107,11 +114,45 @@ fn the_twins_curve_searches_take_few_steps() {
     }
     let newton_mean = newton.0 as f64 / newton.1 as f64;
     let reads = scans.0 as f64 / scans.1 as f64;
+    let sampled_mean = sampled.0 as f64 / sampled.1 as f64;
     println!(
-        "Newton: {newton_mean:.2} frames a search over {} searches; sampled: {reads:.2} records read for each of the curve's samples; at most {} frames ({})",
+        "Newton: {newton_mean:.2} frames a search over {} searches; sampled: {reads:.2} records read for each of the curve's samples and {sampled_mean:.2} frames a search; at most {} frames ({})",
         newton.1, most.0, most.1
     );
     assert!(newton_mean <= NEWTON_MEAN_FRAMES, "the Newton searches take {newton_mean:.2} frames on average");
     assert!(reads <= SAMPLE_READS, "the sampled searches read {reads:.2} records for each of the curve's samples");
+    assert!(sampled_mean <= SAMPLED_MEAN_FRAMES, "the sampled searches take {sampled_mean:.2} frames on average");
     assert!(most.0 <= MOST_FRAMES, "a search of {} took {} frames", most.1, most.0);
+}
+
+/// The place a twin's search reports (what seeds the host's f64 search) is where its point
+/// lies: the point is the reference curve's at that piece and parameter.
+#[test]
+fn the_place_the_twin_finds_is_its_points_place() {
+    let mut rng = Rng::new(93);
+    let mut joints = hard_joints();
+    joints.extend(["hip", "shoulder"].map(common::preset));
+    for joint in &joints {
+        let param = joint.parametrization;
+        let curve_at = |piece: u32, t: f64| match &joint.swing {
+            SwingLimit::Ellipse(e) => PieceCurve::Ellipse { radii: e.radii() }.frame(param, t).b,
+            SwingLimit::Polygon(p) => p.sampled(param).pieces()[piece as usize].piece.curve.frame(param, t).b,
+            _ => unreachable!("a joint with a swing curve"),
+        };
+        let mut directions = hard_directions(joint, &mut rng);
+        directions.extend(haar_directions(rng.next_u64(), 5_000));
+        let ds: Vec<[f32; 3]> = directions.iter().map(|d| d.as_vec3().to_array()).collect();
+        let twin = CpuTwin::new(joint);
+        for (d, s) in ds.iter().zip(twin.curve_searches(&ds).expect("a joint with a swing curve")) {
+            let off = Vec3::from_array(s.point).as_dvec3().distance(curve_at(s.piece, s.t as f64));
+            assert!(
+                off <= PLACE_TOLERANCE,
+                "{}: from {d:?} the point {:?} is {off:e} from the curve's at piece {}, t = {}",
+                joint.name,
+                s.point,
+                s.piece,
+                s.t
+            );
+        }
+    }
 }

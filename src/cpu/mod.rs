@@ -36,6 +36,10 @@ use std::ops::Range;
 #[derive(Clone, Copy, Debug)]
 pub struct CurveSearch {
     pub point: [f32; 3],
+    /// Where the point lies: its piece (0 on an ellipse) and parameter (the angle on the whole
+    /// ellipse), which seed the host's search.
+    pub piece: u32,
+    pub t: f32,
     /// It ran out of work with parts of the curve unsettled (the host then takes the reference's).
     pub unsettled: bool,
     /// Frames (b, b′, b″ at a parameter) evaluated, by Newton and bisection.
@@ -145,6 +149,8 @@ impl CpuTwin {
             let work = kernel.work.get();
             CurveSearch {
                 point: hit.point.to_array(),
+                piece: hit.piece,
+                t: hit.t,
                 unsettled: hit.unsettled,
                 frames: work.frames,
                 samples: work.samples,
