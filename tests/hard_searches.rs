@@ -10,6 +10,8 @@ mod common;
 use common::Rng;
 use common::hard_cases::{haar_directions, hard_directions, hard_joints};
 use glam::{DQuat, DVec3, Vec3};
+use std::f64::consts::FRAC_PI_2;
+use swingtwist::Parametrization;
 use swingtwist::cpu::{CpuTwin, TwinFaults};
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::finish::Precision;
@@ -28,6 +30,12 @@ const SAMPLED_MEAN_FRAMES: f64 = 2.0;
 const MOST_FRAMES: u32 = 100;
 /// A point found in f32 lies within this of the curve's point at its f32 parameter.
 const PLACE_TOLERANCE: f64 = 1e-5;
+/// At a point found away from a corner, |d·b′|/|b′| is at most this (measured: 9.9e-5, on
+/// `hip`, a sample as near as the root beside it within the search's tolerance; a search
+/// that keeps such a sample even where the root is in its own interval, 5.3e-3).
+const CRITICAL_RATE: f64 = 1e-3;
+/// A polygon edge's parameter this near either end counts as its corner.
+const CORNER: f64 = 1e-5;
 
 /// An orientation that points the limb along each direction, with a random twist about it.
 fn orientations(directions: &[DVec3], rng: &mut Rng) -> Vec<[f64; 4]> {
@@ -155,4 +163,46 @@ fn the_place_the_twin_finds_is_its_points_place() {
             );
         }
     }
+}
+
+/// Away from a polygon's corners, the point a twin's settled search finds is a critical point
+/// of the chord: F = d·b′ nearly vanishes there (a search that keeps a sample beside the
+/// minimum, as near within rounding but not at it, fails this).
+#[test]
+fn the_twin_finds_critical_points() {
+    let mut rng = Rng::new(94);
+    let mut joints = hard_joints();
+    joints.extend(["hip", "shoulder"].map(common::preset));
+    let mut worst = (0.0f64, String::new());
+    // An euler-xy ellipse with a radius of 90° or more meets a singular direction or wraps
+    // round, and its image has corners there.
+    let smooth = |j: &swingtwist::Joint| match &j.swing {
+        SwingLimit::Ellipse(e) => {
+            j.parametrization == Parametrization::AxisAngle || e.radii().iter().all(|&r| r < FRAC_PI_2)
+        }
+        _ => true,
+    };
+    for joint in joints.iter().filter(|j| smooth(j)) {
+        let param = joint.parametrization;
+        let frame_at = |piece: u32, t: f64| match &joint.swing {
+            SwingLimit::Ellipse(e) => Some(PieceCurve::Ellipse { radii: e.radii() }.frame(param, t)),
+            SwingLimit::Polygon(p) => {
+                let corner = !(CORNER..=1.0 - CORNER).contains(&t);
+                (!corner).then(|| p.sampled(param).pieces()[piece as usize].piece.curve.frame(param, t))
+            }
+            _ => unreachable!("a joint with a swing curve"),
+        };
+        let directions = haar_directions(rng.next_u64(), 20_000);
+        let ds: Vec<[f32; 3]> = directions.iter().map(|d| d.as_vec3().to_array()).collect();
+        let twin = CpuTwin::new(joint);
+        for (d, s) in directions.iter().zip(twin.curve_searches(&ds).expect("a joint with a swing curve")) {
+            let Some(f) = frame_at(s.piece, s.t as f64).filter(|_| !s.unsettled) else { continue };
+            let rate = d.dot(f.b1).abs() / f.b1.length();
+            if rate > worst.0 {
+                worst = (rate, format!("{}: from {d:?}, piece {}, t = {}", joint.name, s.piece, s.t));
+            }
+        }
+    }
+    println!("largest |d·b′|/|b′| at a point found: {:e} ({})", worst.0, worst.1);
+    assert!(worst.0 <= CRITICAL_RATE, "not a critical point: |d·b′|/|b′| = {:e} ({})", worst.0, worst.1);
 }
