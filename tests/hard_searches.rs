@@ -12,11 +12,12 @@ use common::hard_cases::{haar_directions, hard_directions, hard_joints};
 use glam::{DQuat, DVec3, Vec3};
 use std::f64::consts::FRAC_PI_2;
 use swingtwist::Parametrization;
-use swingtwist::cpu::{CpuTwin, TwinFaults};
+use swingtwist::cpu::{CpuTwin, CurveSearch, TwinFaults};
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::finish::Precision;
 use swingtwist::limits::SwingLimit;
 use swingtwist::limits::curve::piece::PieceCurve;
+use swingtwist::limits::curve::swing_map::Frame;
 use swingtwist::stress::{compare_clamps, compare_with_reference, reference};
 
 /// Bounds on the twin's searches' work, with what they measure (1.42 frames a
@@ -36,6 +37,31 @@ const PLACE_TOLERANCE: f64 = 1e-5;
 const CRITICAL_RATE: f64 = 1e-3;
 /// A polygon edge's parameter this near either end counts as its corner.
 const CORNER: f64 = 1e-5;
+
+/// The hard joints with hip and shoulder: the joints whose swing curves the twin's own
+/// searches are tested on.
+fn joints_with_curves() -> Vec<swingtwist::Joint> {
+    let mut joints = hard_joints();
+    joints.extend(["hip", "shoulder"].map(common::preset));
+    joints
+}
+
+/// The twin's searches from each direction, rounded to f32.
+fn twin_searches(twin: &CpuTwin, directions: &[DVec3]) -> Vec<CurveSearch> {
+    let ds: Vec<[f32; 3]> = directions.iter().map(|d| d.as_vec3().to_array()).collect();
+    twin.curve_searches(&ds).expect("a joint with a swing curve")
+}
+
+/// The reference curve's frame at a twin's place (piece, t): the whole ellipse at angle t, or
+/// the polygon's piece at t.
+fn curve_frame(joint: &swingtwist::Joint, piece: u32, t: f64) -> Frame {
+    let param = joint.parametrization;
+    match &joint.swing {
+        SwingLimit::Ellipse(e) => PieceCurve::Ellipse { radii: e.radii() }.frame(param, t),
+        SwingLimit::Polygon(p) => p.sampled(param).pieces()[piece as usize].piece.curve.frame(param, t),
+        _ => unreachable!("a joint with a swing curve"),
+    }
+}
 
 /// An orientation that points the limb along each direction, with a random twist about it.
 fn orientations(directions: &[DVec3], rng: &mut Rng) -> Vec<[f64; 4]> {
@@ -94,8 +120,7 @@ fn the_f32_searches_agree_with_the_reference_on_the_hard_cases() {
 #[test]
 fn the_twins_curve_searches_take_few_steps() {
     let mut rng = Rng::new(92);
-    let mut joints = hard_joints();
-    joints.extend(["hip", "shoulder"].map(common::preset));
+    let joints = joints_with_curves();
     // (frames, searches) of the ellipses' Newton searches (those that evaluate any frame);
     // (sample records read, curve samples × searches) and (frames, searches) of the sampled
     // searches.
@@ -105,8 +130,7 @@ fn the_twins_curve_searches_take_few_steps() {
         let twin = CpuTwin::new(joint);
         let mut directions = hard_directions(joint, &mut rng);
         directions.extend(haar_directions(rng.next_u64(), 20_000));
-        let ds: Vec<[f32; 3]> = directions.iter().map(|d| d.as_vec3().to_array()).collect();
-        let searches = twin.curve_searches(&ds).expect("a joint with a swing curve");
+        let searches = twin_searches(&twin, &directions);
         let curve_samples = twin.curve_records().samples.len() as u64;
         for s in &searches {
             if s.samples == 0 && s.frames > 0 {
@@ -138,21 +162,11 @@ fn the_twins_curve_searches_take_few_steps() {
 #[test]
 fn the_place_the_twin_finds_is_its_points_place() {
     let mut rng = Rng::new(93);
-    let mut joints = hard_joints();
-    joints.extend(["hip", "shoulder"].map(common::preset));
-    for joint in &joints {
-        let param = joint.parametrization;
-        let curve_at = |piece: u32, t: f64| match &joint.swing {
-            SwingLimit::Ellipse(e) => PieceCurve::Ellipse { radii: e.radii() }.frame(param, t).b,
-            SwingLimit::Polygon(p) => p.sampled(param).pieces()[piece as usize].piece.curve.frame(param, t).b,
-            _ => unreachable!("a joint with a swing curve"),
-        };
+    for joint in &joints_with_curves() {
         let mut directions = hard_directions(joint, &mut rng);
         directions.extend(haar_directions(rng.next_u64(), 5_000));
-        let ds: Vec<[f32; 3]> = directions.iter().map(|d| d.as_vec3().to_array()).collect();
-        let twin = CpuTwin::new(joint);
-        for (d, s) in ds.iter().zip(twin.curve_searches(&ds).expect("a joint with a swing curve")) {
-            let off = Vec3::from_array(s.point).as_dvec3().distance(curve_at(s.piece, s.t as f64));
+        for (d, s) in directions.iter().zip(twin_searches(&CpuTwin::new(joint), &directions)) {
+            let off = Vec3::from_array(s.point).as_dvec3().distance(curve_frame(joint, s.piece, s.t as f64).b);
             assert!(
                 off <= PLACE_TOLERANCE,
                 "{}: from {d:?} the point {:?} is {off:e} from the curve's at piece {}, t = {}",
@@ -171,8 +185,6 @@ fn the_place_the_twin_finds_is_its_points_place() {
 #[test]
 fn the_twin_finds_critical_points() {
     let mut rng = Rng::new(94);
-    let mut joints = hard_joints();
-    joints.extend(["hip", "shoulder"].map(common::preset));
     let mut worst = (0.0f64, String::new());
     // An euler-xy ellipse with a radius of 90° or more meets a singular direction or wraps
     // round, and its image has corners there.
@@ -182,21 +194,15 @@ fn the_twin_finds_critical_points() {
         }
         _ => true,
     };
-    for joint in joints.iter().filter(|j| smooth(j)) {
-        let param = joint.parametrization;
-        let frame_at = |piece: u32, t: f64| match &joint.swing {
-            SwingLimit::Ellipse(e) => Some(PieceCurve::Ellipse { radii: e.radii() }.frame(param, t)),
-            SwingLimit::Polygon(p) => {
-                let corner = !(CORNER..=1.0 - CORNER).contains(&t);
-                (!corner).then(|| p.sampled(param).pieces()[piece as usize].piece.curve.frame(param, t))
-            }
-            _ => unreachable!("a joint with a swing curve"),
-        };
+    for joint in joints_with_curves().iter().filter(|j| smooth(j)) {
+        let polygon = matches!(joint.swing, SwingLimit::Polygon(_));
         let directions = haar_directions(rng.next_u64(), 20_000);
-        let ds: Vec<[f32; 3]> = directions.iter().map(|d| d.as_vec3().to_array()).collect();
-        let twin = CpuTwin::new(joint);
-        for (d, s) in directions.iter().zip(twin.curve_searches(&ds).expect("a joint with a swing curve")) {
-            let Some(f) = frame_at(s.piece, s.t as f64).filter(|_| !s.unsettled) else { continue };
+        for (d, s) in directions.iter().zip(twin_searches(&CpuTwin::new(joint), &directions)) {
+            let t = s.t as f64;
+            if s.unsettled || (polygon && !(CORNER..=1.0 - CORNER).contains(&t)) {
+                continue;
+            }
+            let f = curve_frame(joint, s.piece, t);
             let rate = d.dot(f.b1).abs() / f.b1.length();
             if rate > worst.0 {
                 worst = (rate, format!("{}: from {d:?}, piece {}, t = {}", joint.name, s.piece, s.t));
