@@ -49,7 +49,7 @@ declare -A globs=(
 )
 declare -A rates=([limits]=80 [swing_twist]=16 [joint]=1 [cpu]=72 [sampling]=6)
 # The tests that judge a module's mutants: for the reference, its own tests and the checks
-# against it; for the twin, the planted-fault test's clean runs of it (the shaders' planted
+# against it; for the twin, its raw rows' contract (twin), the planted-fault test's clean runs of it (the shaders' planted
 # faults take a minute and test the shaders, not this code), the f32 searches on the hard
 # cases with the bounds on their work, the twin's reading of the layout (shaders), the fuzz
 # corpus on every device and the volume tallies; for the samplers, the
@@ -61,7 +61,7 @@ declare -A tests=(
     [limits]="$reference_tests"
     [swing_twist]="$reference_tests"
     [joint]="$reference_tests"
-    [cpu]="planted_faults hard_searches shaders fuzz_regressions numerics volume"
+    [cpu]="twin planted_faults hard_searches shaders fuzz_regressions numerics volume"
     [sampling]="numerics volume"
 )
 

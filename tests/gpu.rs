@@ -17,6 +17,8 @@
 
 mod common;
 
+use common::device_rows::{self, DeviceRows, models};
+
 use rayon::prelude::*;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 use swingtwist::cpu::CpuTwin;
@@ -78,23 +80,16 @@ enum Path {
 
 const PATHS: [Path; 2] = [Path::Gpu, Path::Twin];
 
-/// One path's raw rows for f32 inputs.
-struct Rows {
-    classified: Vec<ClassifyRow>,
-    clamped: Vec<ClampRow>,
-    words: Vec<u32>,
-}
-
-fn run_path(path: Path, joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> Rows {
+fn run_path(path: Path, joint: &Joint, qs: &[[f32; 4]], options: RunOptions) -> DeviceRows {
     match path {
-        Path::Gpu => Rows {
+        Path::Gpu => DeviceRows {
             classified: run_classify(joint, qs, options),
             clamped: run_clamp(joint, qs, options),
             words: run_status(joint, qs, options),
         },
         Path::Twin => {
             let twin = CpuTwin::new(joint);
-            Rows { classified: twin.classify(qs), clamped: twin.clamp(qs), words: twin.status(qs) }
+            DeviceRows { classified: twin.classify(qs), clamped: twin.clamp(qs), words: twin.status(qs) }
         }
     }
 }
@@ -256,30 +251,6 @@ fn assert_clean(report: &RowReport, what: &str) {
     assert!(report.failures == 0, "{what}: {} failures, e.g.\n{}", report.failures, report.examples.join("\n"));
 }
 
-/// Every swing model under both parametrizations, with both twist models among them.
-fn models() -> Vec<(&'static str, Joint)> {
-    let varying = "[[twist.samples]]\nswing_deg = [0.0, 0.0]\nmin_deg = -70.0\nmax_deg = 90.0\n\
-                   [[twist.samples]]\nswing_deg = [40.0, 20.0]\nmin_deg = -30.0\nmax_deg = 40.0\n\
-                   [[twist.samples]]\ndirection = [0.0, -1.0, 0.2]\nmin_deg = -100.0\nmax_deg = 10.0\n";
-    let constant = "[twist]\nmin_deg = -50.0\nmax_deg = 55.0\n";
-    let ellipse = "[swing]\nshape = \"ellipse\"\nradii_deg = [80.0, 50.0]\n";
-    let polygon = "[swing]\nshape = \"polygon\"\nvertices_deg = [[30.0, 0.0], [20.0, 30.0], [0.0, 45.0], [-60.0, 45.0], [-120.0, 20.0], [-120.0, -15.0], [-60.0, -30.0], [0.0, -30.0], [20.0, -20.0]]\n";
-    let spherical = "[swing]\nshape = \"spherical-polygon\"\nvertices = [[0.9962, 0.0, 0.0872], [0.809, 0.5878, 0.0], [0.3043, 0.9366, 0.1736], [-0.2676, 0.8236, 0.5], [-0.5721, 0.4156, 0.7071], [-0.8192, 0.0, 0.5736], [-0.7602, -0.5523, 0.342], [-0.1986, -0.6113, 0.766], [0.2985, -0.9187, 0.2588], [0.7967, -0.5789, 0.1736]]\n";
-    let mut out = Vec::new();
-    for (p, param) in [("aa", "axis-angle"), ("eu", "euler-xy")] {
-        for (name, swing, twist) in
-            [("ellipse", ellipse, constant), ("polygon", polygon, varying), ("spherical", spherical, constant)]
-        {
-            let label: &'static str = Box::leak(format!("{name} {p}").into_boxed_str());
-            out.push((
-                label,
-                common::joint(&format!("name = \"{label}\"\nparametrization = \"{param}\"\n{swing}{twist}")),
-            ));
-        }
-    }
-    out
-}
-
 fn haar_chunk(seed: u64, start: u64, n: usize) -> Vec<[f32; 4]> {
     (0..n as u64).into_par_iter().map(|i| common::haar(seed, start + i).to_array().map(|c| c as f32)).collect()
 }
@@ -350,28 +321,10 @@ fn adversarial_orientations_agree_with_the_reference() {
 }
 
 #[test]
-fn q_and_minus_q_and_scale_give_the_same_gpu_results() {
+fn the_gpus_rows_keep_the_device_contract() {
     let _turn = one_at_a_time();
-    let mut rng = common::Rng::new(8);
     for (name, j) in models() {
-        let unit: Vec<[f32; 4]> = (0..20_000).map(|_| rng.quat().to_array().map(|c| c as f32)).collect();
-        let scaled = |k: f32| -> Vec<[f32; 4]> { unit.iter().map(|q| q.map(|c| c * k)).collect() };
-        let base = run_classify(&j, &unit, RunOptions::default());
-        let negated = run_classify(&j, &scaled(-1.0), RunOptions::default());
-        // −q decomposes with other roundings: the same statuses, margins within the band.
-        for (a, b) in base.iter().zip(&negated) {
-            assert_eq!(a.status, b.status, "{name}");
-            let near = |x: f32, y: f32| (x - y).abs() <= MARGIN_BAND as f32 || x == y;
-            assert!(
-                near(a.swing_margin, b.swing_margin) && near(a.twist_margin, b.twist_margin),
-                "{name}: {a:?} {b:?}"
-            );
-        }
-        // A power-of-two scale is undone exactly by the shader's prescaling: the same rows, bit
-        // for bit, over scales whose components stay normal f32 numbers.
-        for (k, same_as) in [(2f32.powi(-100), &base), (-(2f32.powi(100)), &negated)] {
-            assert_eq!(&run_classify(&j, &scaled(k), RunOptions::default()), same_as, "{name}: scale {k:e}");
-        }
+        device_rows::check(name, &j, &|qs| run_path(Path::Gpu, &j, qs, RunOptions::default()));
     }
 }
 

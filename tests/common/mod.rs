@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod cli;
+pub mod device_rows;
 pub mod exhaustive;
 pub mod hard_cases;
 
