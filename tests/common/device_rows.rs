@@ -5,7 +5,9 @@
 
 use super::{Rng, joint};
 use swingtwist::Joint;
-use swingtwist::gpu::layout::{ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID};
+use swingtwist::gpu::layout::{
+    ClampRow, ClassifyRow, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_VALID, WORD_SWING_MOVED,
+};
 use swingtwist::stress::MARGIN_BAND;
 use swingtwist::swing_twist::Parametrization;
 
@@ -91,6 +93,18 @@ pub fn check(name: &str, joint: &Joint, run: &dyn Fn(&[[f32; 4]]) -> DeviceRows)
         }
     };
     valid_as_is(&unit, &base);
+    // Any other input's clamp lies in its hemisphere, and says whether its swing moved (the
+    // host seeds its search from the boundary point only then).
+    for (q, k) in unit.iter().zip(&base.clamped).take(unit.len() - invalid.len()) {
+        let code = k.word & 0xff;
+        if code == STATUS_VALID {
+            continue;
+        }
+        let dot: f32 = q.iter().zip(&k.q).map(|(a, b)| a * b).sum();
+        assert!(dot >= 0.0, "{name}: {q:?} clamped to {k:?}, in the other hemisphere");
+        let swing_out = code == STATUS_SWING_OUT || code == STATUS_BOTH_OUT;
+        assert_eq!(k.word & WORD_SWING_MOVED != 0, swing_out, "{name}: {q:?} clamped to {k:?}");
+    }
     // −q decomposes with other roundings: the same statuses, margins within the band.
     let negated = run(&scaled(&unit, -1.0));
     for (i, (a, b)) in base.classified.iter().zip(&negated.classified).enumerate() {
