@@ -47,6 +47,14 @@ pub enum Error {
     /// A picture cannot be drawn as asked.
     #[error("plot: {0}")]
     Plot(String),
+    /// An output cannot be written where it was asked for.
+    #[error("{path}: {message}", path = path.display())]
+    Output {
+        /// The output asked for.
+        path: PathBuf,
+        /// Why not, and what to do.
+        message: String,
+    },
     /// An operating-system I/O failure, with the path it concerned. The message holds the
     /// underlying error's (it is not also given as `source()`, which would print it twice in a
     /// chain of causes).

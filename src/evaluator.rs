@@ -5,11 +5,11 @@ use crate::Result;
 use crate::cpu::{CpuTwin, TwinFaults};
 use crate::fast::FastLanes;
 use crate::finish::{self, Clamped, Precision};
-use crate::gpu::layout::{ClampRow, ClassifyRow};
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::gradient::Gradients;
 use crate::io::OrientationReader;
 use crate::joint::{Classification, Joint};
+use crate::layout::{ClampRow, ClassifyRow};
 use rayon::prelude::*;
 
 /// Which device to use.

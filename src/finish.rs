@@ -27,7 +27,7 @@
 //! stage instead of its clamp stage, and keeps only a valid input as it stands
 //! ([`clamp_from_word_as_is`]): the lanes clamp every other row.
 
-use crate::gpu::layout::{
+use crate::layout::{
     ClampRow, ClassifyRow, STATUS_INVALID, STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR,
     WORD_SWING_MOVED, WORD_UNCERTAIN,
 };

@@ -223,4 +223,30 @@ impl Joint {
     pub fn swing_area(&self) -> f64 {
         self.swing.area(self.parametrization)
     }
+
+    /// What may not be what the author meant: a singular direction inside the allowed swing
+    /// (where the twist is undefined), a spherical polygon's inside larger than a hemisphere
+    /// (its vertices perhaps in the wrong order).
+    pub fn warnings(&self) -> Vec<String> {
+        let param = self.parametrization;
+        let mut warnings = Vec::new();
+        for &d in param.singular_directions() {
+            let swing = param.swing_from_direction(d);
+            if self.swing.query(param, swing, d).is_none_or(|q| q.margin >= 0.0) {
+                warnings.push(format!(
+                    "the allowed swing region contains the {} singular direction {:?}, where the twist is undefined",
+                    param.name(),
+                    d.to_array()
+                ));
+            }
+        }
+        if matches!(self.swing, SwingLimit::SphericalPolygon(_)) && self.swing_area() > 2.0 * std::f64::consts::PI {
+            warnings.push(
+                "the inside is larger than a hemisphere: if you meant the smaller region, list the vertices in the \
+                 opposite order (the inside lies on the left)"
+                    .into(),
+            );
+        }
+        warnings
+    }
 }

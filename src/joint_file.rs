@@ -87,8 +87,15 @@ impl Source<'_> {
             .find_map(|prefix| message.strip_prefix(prefix).and_then(|rest| rest.split('`').next()));
         let line_text = self.text.lines().nth(self.line(&span) - 1).unwrap_or("");
         let on_line = line_text.split('=').next().unwrap_or("").trim().trim_matches(['[', ']']);
-        let key = named.unwrap_or(if on_line.is_empty() { "(document)" } else { on_line });
-        self.error(&span, key, message)
+        // A missing field of a table is named with its table (`swing.shape`).
+        let table = line_text.trim_start().starts_with('[').then_some(on_line).filter(|t| !t.is_empty());
+        let key = match (named, table) {
+            (Some(field), Some(table)) if message.starts_with("missing") => format!("{table}.{field}"),
+            (Some(field), _) => field.to_string(),
+            (None, _) if on_line.is_empty() => "(document)".to_string(),
+            (None, _) => on_line.to_string(),
+        };
+        self.error(&span, &key, message)
     }
 
     fn finite(&self, value: &Spanned<f64>, key: &str) -> Result<f64> {
@@ -116,6 +123,9 @@ impl Source<'_> {
 pub fn parse(text: &str, source_name: &str) -> Result<Joint> {
     let src = Source { text, name: source_name };
     let raw: RawJoint = toml::from_str(text).map_err(|e| src.toml_error(e))?;
+    if raw.name.get_ref().trim().is_empty() {
+        return Err(src.error(&raw.name.span(), "name", "the name is empty: give the joint a name"));
+    }
     let parametrization = match raw.parametrization.get_ref().as_str() {
         "axis-angle" => Parametrization::AxisAngle,
         "euler-xy" => Parametrization::EulerXy,

@@ -40,9 +40,9 @@ impl Sampler {
     /// The code the shaders use.
     pub fn code(self) -> u32 {
         match self {
-            Sampler::Random => 0,
-            Sampler::Qmc => 1,
-            Sampler::Grid { .. } => 2,
+            Sampler::Random => crate::layout::SAMPLER_RANDOM,
+            Sampler::Qmc => crate::layout::SAMPLER_QMC,
+            Sampler::Grid { .. } => crate::layout::SAMPLER_GRID,
         }
     }
 
@@ -88,6 +88,14 @@ impl Sampler {
                 let shuffled = nested_scramble(j, keys[3]);
                 [0, 1, 2].map(|dim| nested_scramble(sobol(shuffled, dim), keys[dim as usize]))
             }
+        }
+    }
+
+    /// How many tallies its samples count in: the QMC randomizations, one for the others.
+    pub fn randomizations(self) -> usize {
+        match self {
+            Sampler::Random | Sampler::Grid { .. } => 1,
+            Sampler::Qmc => QMC_RANDOMIZATIONS as usize,
         }
     }
 

@@ -55,12 +55,17 @@ pub fn add_tallies(mut a: Tallies, b: Tallies) -> Tallies {
 /// A fingerprint of a joint's limits (CRC-32 of their GPU layout), so that merged shards are
 /// known to come from the same model.
 pub fn fingerprint(joint: &Joint) -> String {
-    let data = crate::gpu::layout::JointData::new(joint);
+    let data = crate::layout::JointData::new(joint);
     let mut crc = crc32fast::Hasher::new();
     crc.update(&data.definition());
     crc.update(&[joint.parametrization as u8]);
     format!("{:08x}", crc.finalize())
 }
+
+/// What a grid run's report says of its accuracy (`accuracy`): measured, a million-sample grid
+/// misses the shoulder's fraction by 1.1e-3 where random sampling's σ is 2.7e-4.
+pub const GRID_ACCURACY: &str =
+    "deterministic, but without an error bound and not more accurate than random sampling of the same size";
 
 /// One run's (or a merge's) counts and what they were counted over.
 #[derive(Clone, Debug, PartialEq)]
@@ -114,8 +119,9 @@ impl VolumeCounts {
             "samples": samples, "valid": valid, "fraction": fraction, "ci95": ci95,
             "volume": fraction * SO3_VOLUME, "volume_ci95": ci95.map(|c| c.map(|x| x * SO3_VOLUME)),
             "swing_area_fraction": swing_inside as f64 / n,
-            "counts": counts, "tallies": self.tallies.to_vec(),
+            "counts": counts, "tallies": self.tallies[..self.sampler.randomizations()].to_vec(),
             "grid": matches!(self.sampler, Sampler::Grid { .. }).then(|| [self.sampler.grid_shape().0, self.sampler.grid_shape().1]),
+            "accuracy": matches!(self.sampler, Sampler::Grid { .. }).then_some(GRID_ACCURACY),
         })
     }
 
@@ -139,15 +145,20 @@ impl VolumeCounts {
             .map(|r| Some(r[0].as_u64()?..r[1].as_u64()?))
             .collect::<Option<Vec<_>>>()
             .ok_or_else(|| bad("ranges"))?;
+        // A row per randomization of the sampler (older versions wrote eight for every sampler,
+        // the rows it does not have all zero).
         let rows = v["tallies"]
             .as_array()
-            .filter(|rows| rows.len() == QMC_RANDOMIZATIONS as usize)
+            .filter(|rows| rows.len() == sampler.randomizations() || rows.len() == QMC_RANDOMIZATIONS as usize)
             .ok_or_else(|| bad("tallies"))?;
         let mut tallies: Tallies = Default::default();
-        for (row, values) in tallies.iter_mut().zip(rows) {
+        for (i, (row, values)) in tallies.iter_mut().zip(rows).enumerate() {
             let values = values.as_array().filter(|a| a.len() == 5).ok_or_else(|| bad("tallies"))?;
             for (x, y) in row.iter_mut().zip(values) {
                 *x = y.as_u64().ok_or_else(|| bad("tallies"))?;
+            }
+            if i >= sampler.randomizations() && row.iter().any(|&x| x != 0) {
+                return Err(bad("tallies of randomizations the sampler does not have"));
             }
         }
         Ok(VolumeCounts {

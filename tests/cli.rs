@@ -501,7 +501,10 @@ fn volume_keys_grid_sampler_and_merge_refusals() {
 
     let grid = volume(&["--sampler", "grid"]);
     assert_eq!(grid["sampler"], "grid");
+    assert_eq!(grid["tallies"].as_array().unwrap().len(), 1, "one tally without randomizations: {grid}");
     assert!(grid["ci95"].is_null() && grid["volume_ci95"].is_null(), "{grid}");
+    assert!(grid["accuracy"].as_str().is_some_and(|a| a.contains("without an error bound")), "{grid}");
+    assert!(qmc["accuracy"].is_null(), "{qmc}");
     let (samples, fraction) = (grid["samples"].as_u64().unwrap(), grid["fraction"].as_f64().unwrap());
     assert!((150_000..=250_000).contains(&samples), "the nearest grid to 200000: {samples}");
     assert!((fraction - qmc["fraction"].as_f64().unwrap()).abs() < 0.01, "{fraction}");
@@ -522,6 +525,14 @@ fn volume_keys_grid_sampler_and_merge_refusals() {
         let err = run_err(&["merge", s(&first), s(other)]);
         assert!(err.contains("cannot merge runs of different streams"), "{err}");
     }
+    // A random run's single tally row; the eight rows older versions wrote still merge.
+    let random_half = volume(&["--shard", "1/2"]);
+    assert_eq!(random_half["tallies"].as_array().unwrap().len(), 1, "{random_half}");
+    let mut old_form = random_half.clone();
+    old_form["tallies"].as_array_mut().unwrap().resize(8, serde_json::json!([0, 0, 0, 0, 0]));
+    let merged = run_ok(&["merge", s(&write("random1.json", &old_form)), s(&random)]);
+    assert_eq!(merged["complete"], true);
+    assert_eq!(merged["tallies"].as_array().unwrap().len(), 1, "{merged}");
     let err = run_err(&["merge", s(&first), s(&first)]);
     assert!(err.contains("cannot merge runs that overlap"), "{err}");
 }
@@ -565,6 +576,15 @@ fn twist_map_and_compare_write_what_they_say() {
     let json_out = run(&["twist-map", "--joint", "shoulder", "--directions", "1000", "--format", "json"]);
     let map: Value = serde_json::from_slice(&json_out.stdout).unwrap();
     assert_eq!(map["rows"].as_array().unwrap().len(), 1000);
+    // The format follows the output's extension unless --format says otherwise.
+    let json_file = p(&dir, "map.json");
+    assert!(run(&["twist-map", "--directions", "100", "-o", s(&json_file)]).status.success());
+    let map: Value = serde_json::from_str(&std::fs::read_to_string(&json_file).unwrap()).unwrap();
+    assert_eq!(map["rows"].as_array().unwrap().len(), 100);
+    assert!(run(&["twist-map", "--directions", "100", "--format", "csv", "-o", s(&json_file)]).status.success());
+    assert!(std::fs::read_to_string(&json_file).unwrap().starts_with("x,y,z,"));
+    let err = run_err(&["twist-map", "-o", s(&p(&dir, "map.txt"))]);
+    assert!(err.contains("map.txt: give an output ending in .csv or .json, or --format"), "{err}");
     let compared =
         run_ok(&["compare", "shoulder-polygon", "shoulder-polygon", "--samples", "50000", "--device", "cpu"]);
     assert_eq!(compared["jaccard"], 1.0);

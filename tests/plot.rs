@@ -70,7 +70,7 @@ fn png_shades_inside_and_outside_directions_in_every_view() {
         [common::preset("shoulder"), common::preset("shoulder-polygon"), common::preset("hip"), euler_ellipse()];
     for joint in &joints {
         let (image, figure) = png(&[joint], &spec(&View::ALL, &[Layer::Boundary]));
-        assert_eq!(figure.panels.len(), 3);
+        assert_eq!(figure.panels.len(), 4);
         let (mut inside, mut outside) = (0, 0);
         for panel in &figure.panels {
             for (d, margin) in clear_directions(panel, |d| swing_margin(joint, d)) {
@@ -114,6 +114,12 @@ fn png_marks_singular_points_where_they_project_and_not_behind() {
     }
     assert_eq!(side.pixel(DVec3::X), None);
     assert_eq!(colour_at(&image, side.pixel(DVec3::NEG_X).unwrap()), palette::SINGULAR);
+    // The other side, seen from +x: +x at its centre, −x behind it.
+    let (image, figure) = png(&[&common::preset("hip")], &spec(&[View::OtherSide], &[Layer::Singularities]));
+    let other = figure.panels[0];
+    assert_eq!(other.pixel(DVec3::NEG_X), None);
+    assert_eq!(other.pixel(DVec3::X), Some(other.at(DVec2::ZERO)));
+    assert_eq!(colour_at(&image, other.pixel(DVec3::X).unwrap()), palette::SINGULAR);
 }
 
 /// The point lists of the SVG polylines stroked in `colour`.
@@ -271,9 +277,103 @@ fn colour_layers_follow_the_twist_map_and_the_sampled_density() {
     assert!(inside > 50 && outside > 50, "{inside} inside, {outside} outside");
 }
 
+/// The outside of the square cap (its vertices in the other order): a region larger than a
+/// hemisphere, with a twist range.
+fn square_cap_outside() -> Joint {
+    let s = 40f64.to_radians().sin() / 2f64.sqrt();
+    let c = 40f64.to_radians().cos();
+    common::joint(&format!(
+        "name = \"square cap outside\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"spherical-polygon\"\n\
+         vertices = [[{s}, -{s}, {c}], [-{s}, -{s}, {c}], [-{s}, {s}, {c}], [{s}, {s}, {c}]]\n\
+         [twist]\nmin_deg = -40.0\nmax_deg = 40.0\n"
+    ))
+}
+
+/// The SVG's text elements: (x, y, font size, text).
+fn svg_texts(svg: &str) -> Vec<(f64, f64, f64, String)> {
+    let attribute = |tag: &str, name: &str| -> f64 {
+        tag.split(&format!(" {name}=\""))
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::NAN)
+    };
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|rest| {
+            let (tag, body) = rest.split_once('>')?;
+            let text = body.split("</text>").next()?.to_string();
+            Some((attribute(tag, "x"), attribute(tag, "y"), attribute(tag, "font-size"), text))
+        })
+        .collect()
+}
+
+/// With one view the legend wraps into rows and the colour bar's caption into lines, every
+/// label inside the figure; an SVG drawn with --font embeds that font and names it.
+#[test]
+fn labels_fit_a_narrow_figure_and_svg_embeds_the_given_font() {
+    let layers = [Layer::Boundary, Layer::ZeroTwist, Layer::TwistRange, Layer::Singularities, Layer::Density];
+    let spec1 = PlotSpec { samples: 20_000, density_bands: 8, ..spec(&[View::Front], &layers) };
+    let (text, figure) = svg(&[&common::preset("shoulder-varying-twist")], &spec1);
+    let below: Vec<_> = svg_texts(&text).into_iter().filter(|t| t.1 > 500.0).collect();
+    assert!(below.len() >= 6, "{below:?}");
+    for (x, _, size, label) in &below {
+        // DejaVu Sans averages under 0.6 em a character.
+        let right = x + 0.6 * size * label.chars().count() as f64;
+        assert!(*x >= 0.0 && right <= figure.width as f64, "`{label}` at {x} runs to {right} of {}", figure.width);
+    }
+    let legend_rows: std::collections::BTreeSet<i64> =
+        below.iter().filter(|t| t.2 == 15.0).map(|t| t.1 as i64).collect();
+    assert!(legend_rows.len() >= 2, "the legend in one row: {below:?}");
+    assert!(below.iter().filter(|t| t.2 == 14.0).count() >= 2, "the caption on one line: {below:?}");
+    assert!(figure.height > 500 + 48 + 64, "{} px tall", figure.height);
+
+    let font = std::path::PathBuf::from("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf");
+    let bytes = std::fs::read(&font).expect("DejaVu Sans (scripts/test.sh installs it)");
+    let (text, _) =
+        svg(&[&common::preset("shoulder")], &PlotSpec { font: Some(font), ..spec(&[View::Front], &[Layer::Boundary]) });
+    let data = text.split("base64,").nth(1).and_then(|r| r.split(')').next()).expect("an embedded font");
+    assert_eq!(data.len(), bytes.len().div_ceil(3) * 4);
+    assert!(data.starts_with("AAEAAA"), "a TrueType font's first bytes, 00 01 00 00: {}", &data[..8]);
+    assert!(text.contains("font-family=\"swingtwist-labels, sans-serif\""));
+    assert!(!text.contains("font-family=\"sans-serif\""));
+}
+
+/// The density layer's cells: equal areas, and compact everywhere, at the poles too (no cell
+/// much taller than wide or wider than tall).
+#[test]
+fn density_cells_have_equal_areas_and_stay_compact() {
+    for n in [2usize, 8, 4608] {
+        let cells = marks::Cells::new(n);
+        assert!(cells.len().abs_diff(n) <= 1, "{n}: {} cells", cells.len());
+        let points = 400 * cells.len() as u32;
+        // Per cell: directions counted, the colatitude range, the azimuth range.
+        let mut seen = vec![(0u32, f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY); cells.len()];
+        for m in 0..points {
+            let d = fibonacci_direction(m, points);
+            let c = &mut seen[cells.of(d)];
+            let (theta, phi) = (d.z.clamp(-1.0, 1.0).acos(), d.y.atan2(d.x));
+            *c = (c.0 + 1, c.1.min(theta), c.2.max(theta), c.3.min(phi), c.4.max(phi));
+        }
+        for (k, &(count, t0, t1, p0, p1)) in seen.iter().enumerate() {
+            assert!((count as f64 - 400.0).abs() < 40.0, "{n} cells: cell {k} holds {count} of about 400");
+            let (height, middle) = (t1 - t0, 0.5 * (t0 + t1));
+            let polar = t0 < 1e-3 || t1 > std::f64::consts::PI - 1e-3;
+            if n > 8 && !polar {
+                let width = (p1 - p0) * middle.sin();
+                assert!(
+                    (0.4..2.5).contains(&(width / height)),
+                    "{n} cells: cell {k} is {width:.3} wide, {height:.3} tall"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn zero_twist_and_twist_arcs_follow_the_parametrization() {
-    for joint in [common::preset("shoulder"), common::preset("hip"), common::preset("shoulder-varying-twist")] {
+    let presets = [common::preset("shoulder"), common::preset("hip"), common::preset("shoulder-varying-twist")];
+    for joint in presets.into_iter().chain([square_cap_outside()]) {
         let param = joint.parametrization;
         for m in 0..500 {
             let d = fibonacci_direction(m, 500);
@@ -289,6 +389,8 @@ fn zero_twist_and_twist_arcs_follow_the_parametrization() {
         let arcs = marks::twist_arcs(&joint, 0.16);
         assert!(arcs.len() >= 5, "{}: {} arcs", joint.name, arcs.len());
         for arc in arcs {
+            let swing = param.swing_from_direction(arc.at);
+            assert!(joint.swing.contains(swing, arc.at), "{}: an arc outside the region at {}", joint.name, arc.at);
             let range = joint.twist.range_at(arc.at).unwrap();
             let [x, y] = marks::zero_twist_frame(param, arc.at);
             assert_eq!(arc.arc.len(), marks::ARC_POINTS);
@@ -320,16 +422,8 @@ fn cli_writes_pictures_and_refuses_bad_requests() {
     let (_, figure) = render(&[&common::preset("shoulder")], &PlotSpec::default(), Format::Png).unwrap();
     assert_eq!((image.width(), image.height()), (figure.width, figure.height));
     let svg_out = dir.path().join("cmp.svg");
-    let ok = cli(&[
-        "plot",
-        "--compare",
-        "shoulder",
-        "shoulder-polygon",
-        "--layers",
-        "boundary",
-        "-o",
-        svg_out.to_str().unwrap(),
-    ]);
+    // With --compare the default layers are those that apply to two joints.
+    let ok = cli(&["plot", "--compare", "shoulder", "shoulder-polygon", "-o", svg_out.to_str().unwrap()]);
     assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
     assert!(std::fs::read_to_string(&svg_out).unwrap().starts_with("<svg"));
 

@@ -8,8 +8,8 @@ use common::hard_cases::hard_joints;
 use glam::{DVec3, Vec3};
 use std::mem::{offset_of, size_of};
 use swingtwist::cpu::CpuTwin;
-use swingtwist::gpu::layout::{ClampRow, ClassifyRow, JointLimits, StreamParams, TwistSample, Variant};
 use swingtwist::gpu::shaders::{STAGES, assemble};
+use swingtwist::layout::{ClampRow, ClassifyRow, JointLimits, StreamParams, TwistSample, Variant};
 use swingtwist::limits::SwingLimit;
 use swingtwist::limits::curve::piece::PieceCurve;
 use swingtwist::limits::curve::sampled::Box3;
@@ -87,6 +87,132 @@ fn rust_and_wgsl_layouts_agree() {
     for stage in ["volume", "sample", "mask"] {
         assert_eq!(wgsl_layout(&module(stage), "StreamParams"), rust_layout!(StreamParams, first, counts));
     }
+}
+
+/// The names a source file declares with `const NAME` (Rust or WGSL).
+fn declared_constants(source: &str) -> Vec<String> {
+    source
+        .lines()
+        .filter_map(|line| line.trim_start().trim_start_matches("pub ").strip_prefix("const "))
+        .map(|rest| rest.split(|c: char| !(c.is_alphanumeric() || c == '_')).next().unwrap_or("").to_string())
+        .collect()
+}
+
+#[test]
+fn shared_constants_are_defined_once() {
+    let shared: Vec<String> = declared_constants(&swingtwist::layout::wgsl_constants());
+    assert!(shared.len() >= 40 && shared.iter().any(|n| n == "NEWTON_DONE"), "{shared:?}");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["shaders", "shaders/shared", "src/cpu"] {
+        for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "wgsl" || e == "rs") {
+                files.push(path);
+            }
+        }
+    }
+    assert!(files.len() >= 20, "{files:?}");
+    for path in files {
+        let source = std::fs::read_to_string(&path).unwrap();
+        for name in declared_constants(&source) {
+            assert!(
+                !shared.contains(&name),
+                "{} defines `{name}` again: take it from src/layout/constants.rs",
+                path.display()
+            );
+        }
+    }
+}
+
+/// The functions a source file defines (`fn NAME`, free or in an impl).
+fn defined_functions(source: &str) -> std::collections::BTreeSet<String> {
+    source
+        .split("fn ")
+        .skip(1)
+        .map(|rest| rest.split(|c: char| !(c.is_alphanumeric() || c == '_')).next().unwrap_or("").to_string())
+        .filter(|name| !name.is_empty())
+        .collect()
+}
+
+/// The functions only one of a twin pair defines, each with why: (file, name, side).
+const ONE_SIDED: &[(&str, &str, &str)] = &[
+    // WGSL folds the ellipse's point and radii into one frame function; Rust keeps the point
+    // (shared with the twin's lanes) and the radii accessor apart.
+    ("curve", "arc_frame", "wgsl"),
+    ("curve", "ellipse_point", "twin"),
+    ("curve", "ellipse_radii", "twin"),
+    // A sampled interval's ends: WGSL reads one sample's end at a time, the twin both ends
+    // and the interval's bounds together.
+    ("curve", "sample_end", "wgsl"),
+    ("curve", "chord_to", "wgsl"),
+    ("curve", "interval_ends", "twin"),
+    // WGSL has no infinity literal.
+    ("curve", "infinity_curve", "wgsl"),
+    ("evaluate", "infinity", "wgsl"),
+    ("evaluate", "not_a_number", "wgsl"),
+    // The per-row stage functions, which the shaders keep in their stage files.
+    ("evaluate", "classify_one", "twin"),
+    ("evaluate", "clamp_one", "twin"),
+    // Record accessors: WGSL reads storage arrays by index, the twin decodes the records
+    // into structs (the layout's reading is checked by the_twin_reads_the_curve_records_the_layout_wrote).
+    ("joint", "curve_sample_point", "wgsl"),
+    ("joint", "piece_record", "wgsl"),
+    ("joint", "sample_box", "wgsl"),
+    ("joint", "sample_record", "wgsl"),
+    ("joint", "sample_slack", "wgsl"),
+    ("joint", "count", "twin"),
+    ("joint", "new", "twin"),
+    ("joint", "piece", "twin"),
+    ("joint", "planted", "twin"),
+    ("joint", "record", "twin"),
+    ("joint", "sample", "twin"),
+    ("joint", "sample_boxes", "twin"),
+    // round() is a WGSL built-in and a library call on baseline x86-64.
+    ("math", "round_to_integer", "twin"),
+    // WGSL has no is_finite built-in.
+    ("quat", "is_finite", "wgsl"),
+    // The twin takes the unit-cube point from the reference's integer streams
+    // (crate::sampling) and only maps it in f32; the shaders draw the streams themselves.
+    ("sampling", "add_index", "wgsl"),
+    ("sampling", "grid_sample", "wgsl"),
+    ("sampling", "hash4", "wgsl"),
+    ("sampling", "nested_scramble", "wgsl"),
+    ("sampling", "sample_point", "wgsl"),
+    ("sampling", "sobol", "wgsl"),
+    ("sampling", "stream_sample", "wgsl"),
+    ("sampling", "turn_angle", "wgsl"),
+    ("sampling", "random_group", "twin"),
+    ("sampling", "sin_cos_turn", "twin"),
+];
+
+#[test]
+fn each_twin_defines_the_functions_of_its_shader() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut pairs = 0;
+    for entry in std::fs::read_dir(root.join("shaders/shared")).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_stem().unwrap().to_str().unwrap().to_string();
+        let twin_path = root.join("src/cpu").join(format!("{name}.rs"));
+        let wgsl = defined_functions(&std::fs::read_to_string(&path).unwrap());
+        let twin = defined_functions(
+            &std::fs::read_to_string(&twin_path)
+                .unwrap_or_else(|_| panic!("shaders/shared/{name}.wgsl has no twin at {}", twin_path.display())),
+        );
+        let excused = |f: &String, side: &str| ONE_SIDED.contains(&(name.as_str(), f.as_str(), side));
+        let only_wgsl: Vec<_> = wgsl.difference(&twin).filter(|f| !excused(f, "wgsl")).collect();
+        let only_twin: Vec<_> = twin.difference(&wgsl).filter(|f| !excused(f, "twin")).collect();
+        assert!(
+            only_wgsl.is_empty() && only_twin.is_empty(),
+            "{name}: only in the WGSL {only_wgsl:?}, only in the twin {only_twin:?} (name them alike, or say why in ONE_SIDED)"
+        );
+        for &(file, f, side) in ONE_SIDED.iter().filter(|e| e.0 == name) {
+            let (here, there) = if side == "wgsl" { (&wgsl, &twin) } else { (&twin, &wgsl) };
+            assert!(here.contains(f) && !there.contains(f), "{file}: ONE_SIDED lists `{f}` ({side}) wrongly");
+        }
+        pairs += 1;
+    }
+    assert!(pairs >= 9, "{pairs} pairs");
 }
 
 #[test]

@@ -5,19 +5,6 @@
 #import swing_twist
 #import joint
 
-// Below this v = |s|², axis-angle's sinc(√v), cos(√v) and their derivatives come from series.
-const SERIES_BELOW: f32 = 0.25;
-// A Newton step this small, relative to the root's conditioning, ends the iteration.
-const NEWTON_DONE: f32 = 3e-4;
-const BRACKET_DONE: f32 = 2.4e-7;
-const NEWTON_STEPS: u32 = 32u;
-// Points within this relative chord tolerance count as equally near.
-const CURVE_TOLERANCE: f32 = 1e-6;
-// Most frame evaluations a sampled search spends on bisection and Newton steps.
-const CURVE_WORK_LIMIT: u32 = 48u;
-// Deepest bisection of a sampled interval (1/2^20 of it).
-const BISECTION_LEVELS: u32 = 20u;
-
 // b, b′, b″ of a mapped curve at one parameter.
 struct Frame {
     b: vec3<f32>,

@@ -1,4 +1,4 @@
-// The joint's limits, laid out as src/gpu/layout.rs lays them out (its constants, SWING_* and
+// The joint's limits, laid out as src/layout/ lays them out (its constants, SWING_* and
 // the record counts, are prepended to every stage by src/gpu/shaders.rs).
 
 struct JointLimits {
@@ -21,7 +21,7 @@ struct TwistSample {
 }
 
 @group(0) @binding(0) var<uniform> limits: JointLimits;
-// Records of four floats: see JointData in src/gpu/layout.rs.
+// Records of four floats: see JointData in src/layout/.
 @group(0) @binding(1) var<storage, read> swing_data: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> twist_samples: array<TwistSample>;
 

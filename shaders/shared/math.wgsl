@@ -1,8 +1,6 @@
 // atan2 to about 1e-7 rad on every adapter: WGSL lets built-in atan2 be off by 4096 ULP, and
 // software adapters use that room.
 
-const ATAN_PI: f32 = 3.14159265358979;
-
 // atan(z) for z in [0, 1]: shifted to |u| ≤ tan(π/8) about π/4 when large, then the Taylor
 // series to u^15 (the first term left out is below 2e-8 there).
 fn atan_unit(z: f32) -> f32 {
@@ -17,7 +15,7 @@ fn atan_unit(z: f32) -> f32 {
     p = p * u2 + 1.0 / 5.0;
     p = p * u2 - 1.0 / 3.0;
     p = p * u2 + 1.0;
-    return select(0.0, 0.25 * ATAN_PI, large) + u * p;
+    return select(0.0, 0.25 * PI, large) + u * p;
 }
 
 fn atan2_accurate(y: f32, x: f32) -> f32 {
@@ -25,18 +23,13 @@ fn atan2_accurate(y: f32, x: f32) -> f32 {
     let ay = abs(y);
     let big = max(ax, ay);
     if (big == 0.0) {
-        return select(0.0, ATAN_PI, x < 0.0 || bitcast<u32>(x) == 0x80000000u) * select(1.0, -1.0, bitcast<u32>(y) >= 0x80000000u);
+        return select(0.0, PI, x < 0.0 || bitcast<u32>(x) == 0x80000000u) * select(1.0, -1.0, bitcast<u32>(y) >= 0x80000000u);
     }
     var a = atan_unit(min(ax, ay) / big);
-    a = select(a, 0.5 * ATAN_PI - a, ay > ax);
-    a = select(a, ATAN_PI - a, x < 0.0);
+    a = select(a, 0.5 * PI - a, ay > ax);
+    a = select(a, PI - a, x < 0.0);
     return select(a, -a, y < 0.0);
 }
-
-// π/2 in three parts (Cody & Waite): k·HI is exact for |k| < 2^16.
-const HALF_PI_HI: f32 = 1.5703125;
-const HALF_PI_MID: f32 = 4.837512969970703e-4;
-const HALF_PI_LO: f32 = 7.549789954891882e-8;
 
 // (sin x, cos x) for |x| < 2^16 to about 2e-7 on every adapter (the built-ins' accuracy is
 // the adapter's): x = kπ/2 + r with |r| ≤ π/4, Taylor polynomials to r⁹ and r¹⁰, turned by k

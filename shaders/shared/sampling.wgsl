@@ -2,20 +2,13 @@
 // of (s, i), both 64-bit, given as (low, high) word pairs.
 #import swing_twist
 
-// The stream a dispatch draws from; laid out as StreamParams in src/gpu/layout.rs.
+// The stream a dispatch draws from; laid out as StreamParams in src/layout/.
 struct StreamParams {
     // first sample index (low, high), seed (low, high)
     first: vec4<u32>,
     // samples in this dispatch, sampler, grid twists per direction, grid directions
     counts: vec4<u32>,
 }
-
-const SAMPLER_RANDOM: u32 = 0u;
-const SAMPLER_QMC: u32 = 1u;
-const SAMPLER_GRID: u32 = 2u;
-// 2³²/φ: the golden angle's turn fraction in 32-bit fixed point.
-const GOLDEN_TURN: u32 = 2654435769u;
-const QMC_RANDOMIZATIONS: u32 = 8u;
 
 // A pcg4d-style hash (Jarzynski & Olano 2020): four words in, four well-mixed words out.
 fn hash4(v_in: vec4<u32>) -> vec4<u32> {

@@ -49,7 +49,7 @@ fn spherical_polygon_nearest(d: vec3<f32>) -> SphericalNearest {
         }
         // A foot on an edge is never farther than the edge's ends in exact arithmetic: it takes
         // the place of a vertex found as near within f32's resolution.
-        let foot_over_vertex = feature_here % 2u == 0u && feature % 2u == 1u && distance_here <= best_distance + 4e-7;
+        let foot_over_vertex = feature_here % 2u == 0u && feature % 2u == 1u && distance_here <= best_distance + FOOT_PREFERENCE;
         if (distance_here < best_distance || foot_over_vertex) {
             best_distance = min(distance_here, best_distance);
             best_point = point_here;

@@ -2,13 +2,6 @@
 #import quat
 #import math
 
-const PI: f32 = 3.14159265358979;
-const TAU: f32 = 6.28318530717959;
-const HALF_PI: f32 = 1.57079632679490;
-const AXIS_ANGLE: u32 = 0u;
-const EULER_XY: u32 = 1u;
-const ROUNDING_SINGULARITY: f32 = 1e-14;
-
 struct SwingTwist {
     swing: vec2<f32>,
     twist: f32,

@@ -2,8 +2,6 @@
 #import swing_twist
 #import joint
 
-const SAMPLE_SNAP: f32 = 1e-7;
-
 struct TwistRange {
     min: f32,
     max: f32,

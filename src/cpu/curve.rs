@@ -6,27 +6,14 @@
 use super::joint::{FLAG_SINGLE_ROOT, Kernel, PieceRecord, SWING_ELLIPSE, SearchWork};
 use super::math::sin_cos;
 use super::planted::TwinFault;
-use super::swing_twist::{AXIS_ANGLE, PI};
-use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
+use crate::layout::{
+    AXIS_ANGLE, BISECTION_LEVELS, BRACKET_DONE, CURVE_CANDIDATES, CURVE_TOLERANCE, CURVE_WORK_LIMIT, NEWTON_DONE,
+    NEWTON_STEPS, PI, SERIES_BELOW, TABLE_AZIMUTHS, TABLE_HEIGHTS,
+};
 use glam::{Vec2, Vec3, Vec4Swizzles};
 
-/// Below this v = |s|², axis-angle's sinc(√v), cos(√v) and their v-derivatives come from
-/// their series (omitted terms below 1e-8 of the value; 5e-7 of the second derivative's).
-const SERIES_BELOW: f32 = 0.25;
-/// A Newton step this small, relative to the root's conditioning (|F′|/|b′|²), ends the
-/// iteration: the error after it is about its square, 1e-7.
-const NEWTON_DONE: f32 = 3e-4;
-/// A bracket this narrow ends it too.
-const BRACKET_DONE: f32 = 2.4e-7;
-const NEWTON_STEPS: u32 = 32;
-/// Points within this relative chord tolerance count as equally near.
-const TOLERANCE: f32 = 1e-6;
-/// Most frame evaluations a sampled search spends on bisection and Newton steps.
-const WORK_LIMIT: u32 = 48;
 /// Intervals a sampled search gathers before settling them.
-const CANDIDATES: usize = crate::gpu::layout::CURVE_CANDIDATES as usize;
-/// Deepest bisection of a sampled interval (1/2^20 of it).
-const BISECTION_LEVELS: u32 = 20;
+const CANDIDATES: usize = CURVE_CANDIDATES as usize;
 
 /// b, b′, b″ of a mapped curve at one parameter.
 #[derive(Clone, Copy, Debug, Default)]
@@ -205,7 +192,7 @@ impl Kernel<'_> {
         let falls_at_start = (if f0 != 0.0 { f0 } else { q.dot(self.ellipse_end(2)) }) >= 0.0;
         let risen_at_end = (if f1 != 0.0 { f1 } else { -q.dot(self.ellipse_end(5)) }) <= 0.0;
         if falls_at_start && risen_at_end {
-            let (t, point) = self.newton(q, 0.0, end, self.quarter_start(q), None);
+            let (t, point) = self.curve_newton(q, 0.0, end, self.quarter_start(q), None);
             return CurveHit { point, chord: 0.0, piece: 0, t, unsettled: false };
         }
         let (first, last) = (self.ellipse_end(0), self.ellipse_end(3));
@@ -217,7 +204,7 @@ impl Kernel<'_> {
 
     /// Safeguarded Newton for the root of F = d·b′ in (lo, hi) where F falls through zero (the
     /// reference's `bracketed_root`): on the ellipse, or on a sampled piece when given.
-    fn newton(&self, d: Vec3, lo_in: f32, hi_in: f32, start: f32, piece: Option<&PieceRecord>) -> (f32, Vec3) {
+    fn curve_newton(&self, d: Vec3, lo_in: f32, hi_in: f32, start: f32, piece: Option<&PieceRecord>) -> (f32, Vec3) {
         let (mut lo, mut hi) = (lo_in, hi_in);
         let mut t = if start > lo && start < hi { start } else { 0.5 * (lo + hi) };
         let frame = |t: f32| match piece {
@@ -302,7 +289,7 @@ impl Kernel<'_> {
         let mut list = [(0u32, 0u32); CANDIDATES];
         let mut resume = 0;
         let mut gathered = false;
-        for _ in 0..crate::gpu::layout::CURVE_ROUNDS {
+        for _ in 0..crate::layout::CURVE_ROUNDS {
             let (mut listed, mut next) = (0, None::<u32>);
             for i in 0..pieces {
                 let q = self.piece(i);
@@ -314,7 +301,7 @@ impl Kernel<'_> {
                     let after = 0.5 * (d - self.sample(k + 1).b).length_squared();
                     let floor = before.min(after) - self.sample(k).slack;
                     before = after;
-                    if k >= resume && floor < search.best.chord * (1.0 - TOLERANCE) && Some(k) != first_interval {
+                    if k >= resume && floor < search.best.chord * (1.0 - CURVE_TOLERANCE) && Some(k) != first_interval {
                         if listed < CANDIDATES {
                             list[listed] = (i, k);
                             listed += 1;
@@ -360,7 +347,7 @@ impl Kernel<'_> {
     /// `level` with `index` covers 1/2^level of (a, b); its ends are evaluated afresh.
     fn bisect(&self, search: &mut Search, i: u32, piece: &PieceRecord, a: End, b: End, bounds: [f32; 2]) {
         let (mut level, mut index) = (1u32, 0u32);
-        while level > 0 && search.work < WORK_LIMIT {
+        while level > 0 && search.work < CURVE_WORK_LIMIT {
             let width = (b.t - a.t) / (1u32 << level) as f32;
             let lo = a.t + width * index as f32;
             let hi = if index + 1 == 1u32 << level { b.t } else { lo + width };
@@ -397,7 +384,7 @@ impl Kernel<'_> {
         let best = search.best.chord;
         let leads_in = (a.chord <= best && inside_a > 0.0) || (b.chord <= best && inside_b < 0.0);
         let floor = a.chord.min(b.chord) - m2 * h * h / 8.0;
-        if floor >= best * (1.0 - TOLERANCE) && !leads_in {
+        if floor >= best * (1.0 - CURVE_TOLERANCE) && !leads_in {
             return true;
         }
         let falling = a.slope + m3 * h < 0.0 || b.slope + m3 * h < 0.0;
@@ -405,7 +392,7 @@ impl Kernel<'_> {
         if inside_a > 0.0 && inside_b < 0.0 {
             if falling {
                 let start = a.t + (b.t - a.t) * a.rate / (a.rate - b.rate);
-                let (t, point) = self.newton(search.d, a.t, b.t, start, Some(piece));
+                let (t, point) = self.curve_newton(search.d, a.t, b.t, start, Some(piece));
                 search.work += 3;
                 search.offer_root(index, t, point, a.chord.min(b.chord));
                 return true;
@@ -438,7 +425,7 @@ impl Search {
         // The best so far is no nearer than the interval's nearer end: it is that end (or the
         // same point, a vertex shared with the next edge).
         let beside = self.best.chord >= ends;
-        if chord < self.best.chord || (beside && chord <= self.best.chord * (1.0 + TOLERANCE)) {
+        if chord < self.best.chord || (beside && chord <= self.best.chord * (1.0 + CURVE_TOLERANCE)) {
             // Its chord is at most the replaced end's in exact arithmetic: keep the smaller, so
             // that the end does not win the tie back.
             self.best = CurveHit { point, chord: chord.min(self.best.chord), piece, t, unsettled: false };

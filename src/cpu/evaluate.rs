@@ -10,13 +10,11 @@ use super::swing_twist::{
     SwingTwist, compose, decompose, great_circle_angle, singularity_distance, swing_from_direction,
 };
 use super::twist::{TwistRange, twist_clamp, twist_margin};
-use crate::gpu::layout::{
-    ClampRow, ClassifyRow, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT, STATUS_VALID,
-    UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+use crate::layout::{
+    ClampRow, ClassifyRow, SINGULAR_BAND, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT,
+    STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
 use glam::{Vec2, Vec2Swizzles, Vec3, Vec4};
-
-const SINGULAR_BAND: f32 = crate::SINGULAR_BAND as f32;
 
 /// Where on the boundary the nearest point lies: the piece and its parameter (curves), or the
 /// feature (spherical polygons: edge i is 2i, vertex i is 2i + 1).

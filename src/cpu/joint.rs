@@ -1,9 +1,9 @@
 //! Twin of shaders/shared/joint.wgsl: the joint's limits as the shaders read them, from the
-//! same layout (src/gpu/layout.rs), and the accessors of `swing_data`'s records.
+//! same layout (src/layout/), and the accessors of `swing_data`'s records.
 
 use super::planted::{TwinFault, TwinFaults};
-use crate::gpu::layout::{END_RECORDS, JointData, JointLimits, PIECE_RECORDS, SAMPLE_RECORDS, TwistSample};
-pub use crate::gpu::layout::{
+use crate::layout::{END_RECORDS, JointData, JointLimits, PIECE_RECORDS, SAMPLE_RECORDS, TwistSample};
+pub use crate::layout::{
     FLAG_SINGLE_ROOT, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON, SWING_UNLIMITED, TWIST_CONSTANT,
     TWIST_UNLIMITED,
 };

@@ -6,9 +6,9 @@
 //! only the atan2 of the swing angle and of the twist.
 
 use super::joint::{Kernel, SWING_ELLIPSE, SWING_UNLIMITED, TWIST_CONSTANT, TWIST_UNLIMITED};
-use super::math::{ATAN_PI, atan_unit};
-use super::swing_twist::{AXIS_ANGLE, HALF_PI, PI, TAU};
-use crate::gpu::layout::{UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_UNCERTAIN};
+use super::math::atan_unit;
+use crate::layout::{AXIS_ANGLE, HALF_PI, PI, TAU};
+use crate::layout::{UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_UNCERTAIN};
 
 /// Orientations per group.
 pub const LANES: usize = 8;
@@ -60,8 +60,8 @@ impl LaneLimits {
 fn atan2_lane(y: f32, x: f32) -> f32 {
     let (ax, ay) = (x.abs(), y.abs());
     let mut a = atan_unit(ax.min(ay) / ax.max(ay));
-    a = if ay > ax { 0.5 * ATAN_PI - a } else { a };
-    a = if x < 0.0 { ATAN_PI - a } else { a };
+    a = if ay > ax { 0.5 * PI - a } else { a };
+    a = if x < 0.0 { PI - a } else { a };
     if y < 0.0 { -a } else { a }
 }
 

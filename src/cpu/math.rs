@@ -1,7 +1,7 @@
 //! Twin of shaders/shared/math.wgsl: atan2 and sin/cos to about 1e-7, without library calls
 //! or branches (every branch a select), so that the lane loops vectorize them.
 
-pub const ATAN_PI: f32 = std::f32::consts::PI;
+use crate::layout::{HALF_PI_HI, HALF_PI_LO, HALF_PI_MID, PI};
 
 /// atan(z) for z in [0, 1]: shifted to |u| ≤ tan(π/8) about π/4 when large, then the Taylor
 /// series to u^15.
@@ -18,7 +18,7 @@ pub fn atan_unit(z: f32) -> f32 {
     p = p * u2 + 1.0 / 5.0;
     p = p * u2 - 1.0 / 3.0;
     p = p * u2 + 1.0;
-    (if large { 0.25 * ATAN_PI } else { 0.0 }) + u * p
+    (if large { 0.25 * PI } else { 0.0 }) + u * p
 }
 
 #[inline]
@@ -26,25 +26,21 @@ pub fn atan2_accurate(y: f32, x: f32) -> f32 {
     let (ax, ay) = (x.abs(), y.abs());
     let big = ax.max(ay);
     if big == 0.0 {
-        let a = if x < 0.0 || x.to_bits() == 0x8000_0000 { ATAN_PI } else { 0.0 };
+        let a = if x < 0.0 || x.to_bits() == 0x8000_0000 { PI } else { 0.0 };
         return if y.to_bits() >= 0x8000_0000 { -a } else { a };
     }
     let mut a = atan_unit(ax.min(ay) / big);
     if ay > ax {
-        a = 0.5 * ATAN_PI - a;
+        a = 0.5 * PI - a;
     }
     if x < 0.0 {
-        a = ATAN_PI - a;
+        a = PI - a;
     }
     if y < 0.0 { -a } else { a }
 }
 
 /// 2/π.
 const FRAC_2_PI: f32 = std::f32::consts::FRAC_2_PI;
-/// π/2 in three parts (Cody & Waite): k·HI is exact for |k| < 2^16.
-const HALF_PI_HI: f32 = 1.570_312_5;
-const HALF_PI_MID: f32 = 4.837_513e-4;
-const HALF_PI_LO: f32 = 7.549_79e-8;
 
 /// x rounded to the nearest integer (ties to even), for |x| < 2^22: adding and subtracting
 /// 1.5·2²³ does it in two additions, where round() is a library call on baseline x86-64.

@@ -19,7 +19,7 @@ mod swing_twist;
 mod twist;
 
 use crate::gpu::Tallies;
-use crate::gpu::layout::{ClampRow, ClassifyRow, JointData, STATUS_VALID};
+use crate::layout::{ClampRow, ClassifyRow, JointData, STATUS_VALID};
 use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
 use crate::sampling::Sampler;
 use crate::volume::Comparison;
@@ -104,7 +104,7 @@ impl CpuTwin {
         self.map(qs, |k, q| k.clamp_one(q))
     }
 
-    /// The status stage: a status word per orientation (see `gpu::layout::WORD_*`); eight at
+    /// The status stage: a status word per orientation (see `layout::WORD_*`); eight at
     /// a time where the model and the group allow (see `lanes`).
     pub fn status(&self, qs: &[[f32; 4]]) -> Vec<u32> {
         let lanes = lanes::LaneLimits::new(&self.kernel()).filter(|_| self.faults.is_empty());

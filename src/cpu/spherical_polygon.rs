@@ -4,10 +4,8 @@ use super::joint::Kernel;
 use super::math::atan2_accurate;
 use super::planted::TwinFault;
 use super::swing_twist::great_circle_angle;
+use crate::layout::FOOT_PREFERENCE;
 use glam::{Vec3, Vec4Swizzles};
-
-/// Distances within this (rad) are the same to f32 arithmetic.
-const FOOT_PREFERENCE: f32 = 4e-7;
 
 pub struct SphericalNearest {
     pub distance: f32,

@@ -2,13 +2,8 @@
 
 use super::math::{atan2_accurate, sin_cos};
 use super::quat::{quat_conj, quat_mul, quat_rotation_x, quat_rotation_y, quat_rotation_z};
+use crate::layout::{AXIS_ANGLE, HALF_PI, PI, ROUNDING_SINGULARITY, TAU};
 use glam::{Vec2, Vec3, Vec3Swizzles, Vec4, Vec4Swizzles};
-
-pub const PI: f32 = std::f32::consts::PI;
-pub const TAU: f32 = std::f32::consts::TAU;
-pub const HALF_PI: f32 = std::f32::consts::FRAC_PI_2;
-pub const AXIS_ANGLE: u32 = 0;
-const ROUNDING_SINGULARITY: f32 = 1e-14;
 
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SwingTwist {

@@ -2,10 +2,9 @@
 
 use super::joint::{Kernel, TWIST_CONSTANT};
 use super::planted::TwinFault;
-use super::swing_twist::{TAU, great_circle_angle, wrap_angle};
+use super::swing_twist::{great_circle_angle, wrap_angle};
+use crate::layout::{SAMPLE_SNAP, TAU};
 use glam::{Vec3, Vec4Swizzles};
-
-const SAMPLE_SNAP: f32 = 1e-7;
 
 #[derive(Clone, Copy, Debug)]
 pub struct TwistRange {

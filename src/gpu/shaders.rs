@@ -3,11 +3,12 @@
 //! A line `#import NAME` stands for `shaders/shared/NAME.wgsl`. Each shared file is included
 //! once per stage, after the files it imports itself, so every stage is one self-contained
 //! WGSL module with no copy of shared code in the stage files. The constants the host and the
-//! shaders share (shape codes, record sizes) come first, generated from src/gpu/layout.rs, and
+//! shaders share (status codes, shape codes, record sizes, tolerances, the searches' parameters)
+//! come first, generated from src/layout/constants.rs, and
 //! then the joint's variant (its parametrization, shape, twist kind, certificate) as constants,
 //! so that every branch on them is decided when the pipeline is built.
 
-use super::layout::Variant;
+use crate::layout::Variant;
 use crate::{Error, Result};
 
 const SHARED: &[(&str, &str)] = &[
@@ -37,8 +38,8 @@ pub fn assemble(stage: &str, variant: &Variant) -> Result<String> {
     let (_, source) =
         STAGES.iter().find(|s| s.0 == stage).ok_or_else(|| Error::Gpu(format!("no shader stage named `{stage}`")))?;
     let mut out = format!(
-        "// ---- constants of src/gpu/layout.rs\n{}// ---- the joint's variant\n{}",
-        super::layout::wgsl_constants(),
+        "// ---- constants of src/layout/\n{}// ---- the joint's variant\n{}",
+        crate::layout::wgsl_constants(),
         variant.wgsl()
     );
     let mut included = Vec::new();

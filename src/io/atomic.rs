@@ -50,8 +50,18 @@ impl AtomicOutput {
         // the umask), as any file the user creates.
         #[cfg(unix)]
         builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        if !dir.is_dir() {
+            let what = if dir.exists() { "is not a directory" } else { "does not exist" };
+            return Err(Error::Output {
+                path: dest.to_path_buf(),
+                message: format!("the directory {} {what}", dir.display()),
+            });
+        }
         let mut list = partial();
-        let tmp = builder.tempfile_in(dir).map_err(|e| Error::io(dest, e))?;
+        // The OS's error alone: tempfile's adds the temporary file's name, which is no name of
+        // the user's.
+        let os_error = |e: std::io::Error| e.raw_os_error().map_or(e, std::io::Error::from_raw_os_error);
+        let tmp = builder.tempfile_in(dir).map_err(|e| Error::io(dest, os_error(e)))?;
         list.push((tmp.path().to_path_buf(), dest.to_path_buf()));
         Ok(AtomicOutput { tmp: Some(tmp), dest: dest.to_path_buf() })
     }

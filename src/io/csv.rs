@@ -1,5 +1,5 @@
 //! CSV orientations: one `x,y,z,w` quaternion a row, with an optional `x,y,z,w` header line;
-//! blank lines are skipped.
+//! blank lines are skipped, and so is a UTF-8 byte-order mark at the start.
 
 /// Parses lines one at a time, remembering whether the first non-blank line has been seen.
 #[derive(Clone, Debug, Default)]
@@ -11,6 +11,8 @@ impl LineParser {
     /// Parses line `index` (0-based): a quaternion, `None` for a blank or header line, or
     /// `(location, message)`.
     pub fn line(&mut self, index: usize, line: &str) -> Result<Option<[f64; 4]>, (String, String)> {
+        // A byte-order mark, as spreadsheet programs write before the first line.
+        let line = if index == 0 { line.trim_start_matches('\u{feff}') } else { line };
         let line = line.trim();
         if line.is_empty() {
             return Ok(None);
@@ -37,9 +39,10 @@ impl LineParser {
 }
 
 /// Formats one quaternion as a CSV row, each number in the shortest form that reads back to
-/// the same f64.
+/// the same f64 ([`crate::numbers::shortest`]).
 pub fn format_row(q: &[f64; 4]) -> String {
-    format!("{},{},{},{}\n", q[0], q[1], q[2], q[3])
+    let [x, y, z, w] = q.map(crate::numbers::shortest);
+    format!("{x},{y},{z},{w}\n")
 }
 
 /// The header line written before the rows.

@@ -49,10 +49,13 @@ pub struct OrientationReader {
 }
 
 impl OrientationReader {
-    /// Opens and checks an orientation file.
+    /// Opens and checks an orientation file; `-` is standard input. An input that cannot be
+    /// read twice (standard input, a pipe) is read once, into an unnamed temporary file, so
+    /// that it is checked whole before any output is written, as a file is.
     pub fn open(path: &Path) -> Result<Self> {
+        let (path, mut file) = Self::seekable(path)?;
+        let path = path.as_path();
         let io_error = |e| Error::io(path, e);
-        let mut file = File::open(path).map_err(io_error)?;
         let length = file.metadata().map_err(io_error)?.len();
         let mut prefix = Vec::new();
         (&mut file).take(12).read_to_end(&mut prefix).map_err(io_error)?;
@@ -76,8 +79,10 @@ impl OrientationReader {
                 source: Source::Npy { file: BufReader::with_capacity(1 << 20, file), header },
             });
         }
-        let rows = Self::check_csv(path)?;
-        let lines = BufReader::new(File::open(path).map_err(io_error)?).lines();
+        file.rewind().map_err(io_error)?;
+        let rows = Self::check_csv(path, file.try_clone().map_err(io_error)?)?;
+        file.rewind().map_err(io_error)?;
+        let lines = BufReader::new(file).lines();
         Ok(OrientationReader {
             path: path.to_path_buf(),
             rows,
@@ -100,8 +105,30 @@ impl OrientationReader {
         npy::parse_orientation_header(&bytes).map_err(|e| input_error(path, e))
     }
 
-    fn check_csv(path: &Path) -> Result<usize> {
-        let reader = BufReader::new(File::open(path).map_err(|e| Error::io(path, e))?);
+    /// The input as a file that can be read again from its start, and the name errors give it.
+    fn seekable(path: &Path) -> Result<(PathBuf, File)> {
+        let stdin = path == Path::new("-");
+        let name = if stdin { PathBuf::from("standard input") } else { path.to_path_buf() };
+        let error = |e| Error::io(&name, e);
+        let mut spool = if stdin {
+            let mut spool = tempfile::tempfile().map_err(error)?;
+            std::io::copy(&mut std::io::stdin().lock(), &mut spool).map_err(error)?;
+            spool
+        } else {
+            let mut file = File::open(path).map_err(error)?;
+            if file.metadata().map_err(error)?.is_file() {
+                return Ok((name, file));
+            }
+            let mut spool = tempfile::tempfile().map_err(error)?;
+            std::io::copy(&mut file, &mut spool).map_err(error)?;
+            spool
+        };
+        spool.rewind().map_err(error)?;
+        Ok((name, spool))
+    }
+
+    fn check_csv(path: &Path, file: File) -> Result<usize> {
+        let reader = BufReader::new(file);
         let mut parser = csv::LineParser::default();
         let mut rows = 0;
         for (index, line) in reader.split(b'\n').enumerate() {

@@ -37,8 +37,14 @@ impl Layer {
     pub const ALL: [Layer; 6] =
         [Layer::Boundary, Layer::ZeroTwist, Layer::Singularities, Layer::TwistRange, Layer::Density, Layer::TwistMap];
 
-    /// The layers drawn unless asked otherwise.
+    /// The layers drawn for one joint unless asked otherwise.
     pub const DEFAULT: [Layer; 4] = [Layer::Boundary, Layer::ZeroTwist, Layer::Singularities, Layer::TwistRange];
+
+    /// The layers drawn unless asked otherwise for `joints` joints: with two, those that
+    /// apply to both (the others belong to one joint).
+    pub fn defaults(joints: usize) -> Vec<Layer> {
+        Layer::DEFAULT.into_iter().filter(|l| joints < 2 || !l.per_joint()).collect()
+    }
 
     /// The name used on the command line.
     pub fn name(self) -> &'static str {
@@ -73,8 +79,7 @@ pub struct PlotSpec {
     pub samples: u64,
     /// Seed of the density layer's samples.
     pub seed: u64,
-    /// Bands of equal height in z of the density layer's cells (each split into twice as many
-    /// sectors: equal areas).
+    /// The density layer has 2·density_bands² cells of equal area ([`marks::Cells`]).
     pub density_bands: usize,
     /// A TrueType font for the labels, instead of the system's DejaVu Sans.
     pub font: Option<PathBuf>,
@@ -83,7 +88,7 @@ pub struct PlotSpec {
 impl Default for PlotSpec {
     fn default() -> Self {
         PlotSpec {
-            views: View::ALL.to_vec(),
+            views: View::DEFAULT.to_vec(),
             layers: Layer::DEFAULT.to_vec(),
             samples: 4_000_000,
             seed: 0,
@@ -105,7 +110,7 @@ impl PlotSpec {
     fn check(&self, joints: usize) -> Result<()> {
         let bad = |m: String| Err(Error::Plot(m));
         if self.views.is_empty() {
-            return bad("no views: give at least one of front, side, rear".into());
+            return bad("no views: give at least one of front, side, rear, other-side".into());
         }
         if self.has(Layer::Density) && self.has(Layer::TwistMap) {
             return bad("density and twist-map are both colour layers: choose one".into());
@@ -225,7 +230,7 @@ pub fn render(joints: &[&Joint], spec: &PlotSpec, format: Format) -> Result<(Vec
     }
     spec.check(joints.len())?;
     load_font(spec.font.as_deref())?;
-    let (w, h) = render::figure_size(spec);
+    let (w, h) = render::figure_size(joints, spec);
     match format {
         Format::Svg => {
             let mut svg = String::new();
@@ -234,6 +239,10 @@ pub fn render(joints: &[&Joint], spec: &PlotSpec, format: Format) -> Result<(Vec
                 let figure = render::draw(&root, joints, spec)?;
                 root.present().map_err(render::plot_error)?;
                 figure
+            };
+            let svg = match &spec.font {
+                Some(path) => with_font(svg, &std::fs::read(path).map_err(|e| Error::io(path, e))?),
+                None => svg,
             };
             Ok((svg.into_bytes(), figure))
         }
@@ -251,6 +260,37 @@ pub fn render(joints: &[&Joint], spec: &PlotSpec, format: Format) -> Result<(Vec
             Ok((png.into_inner(), figure))
         }
     }
+}
+
+/// The font-family an SVG's labels name when a font is given.
+const SVG_FONT_FAMILY: &str = "swingtwist-labels";
+
+/// The SVG with `font` embedded (a data URL in an @font-face rule) and named first in every
+/// label's font-family, so that a viewer draws the labels in it as the PNG does.
+fn with_font(svg: String, font: &[u8]) -> String {
+    let mime = if font.starts_with(b"OTTO") { "font/otf" } else { "font/ttf" };
+    let face = format!(
+        "<defs><style>@font-face{{font-family:\"{SVG_FONT_FAMILY}\";src:url(data:{mime};base64,{});}}</style></defs>",
+        base64(font)
+    );
+    let svg = svg.replace("font-family=\"sans-serif\"", &format!("font-family=\"{SVG_FONT_FAMILY}, sans-serif\""));
+    match svg.find("<svg").and_then(|start| svg[start..].find('>').map(|end| start + end + 1)) {
+        Some(at) => format!("{}{face}{}", &svg[..at], &svg[at..]),
+        None => svg,
+    }
+}
+
+/// Standard base64 with padding (RFC 4648).
+fn base64(bytes: &[u8]) -> String {
+    const DIGITS: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for group in bytes.chunks(3) {
+        let word = group.iter().enumerate().fold(0u32, |w, (i, &b)| w | (b as u32) << (16 - 8 * i));
+        for k in 0..4 {
+            out.push(if k <= group.len() { DIGITS[(word >> (18 - 6 * k) & 63) as usize] as char } else { '=' });
+        }
+    }
+    out
 }
 
 /// Renders to `path` (format by extension), written whole or not at all.

@@ -13,8 +13,17 @@ use std::f64::consts::TAU;
 
 const PANEL_WIDTH: u32 = 460;
 const PANEL_HEIGHT: u32 = 500;
-const LEGEND_HEIGHT: u32 = 48;
-const COLOUR_BAR_HEIGHT: u32 = 64;
+/// A legend row's height, and the room above the first and below the last.
+const LEGEND_ROW: u32 = 24;
+const LEGEND_PAD: u32 = 12;
+/// The colour bar with its value labels, and each line of its caption.
+const COLOUR_BAR_HEIGHT: u32 = 44;
+const CAPTION_LINE: u32 = 18;
+/// Text widths are estimated before drawing, so that the figure can be sized to hold every
+/// label: DejaVu Sans averages about 0.55 em a character; this leaves room.
+const CHAR_WIDTH: f64 = 0.62;
+const LEGEND_FONT: f64 = 15.0;
+const CAPTION_FONT: f64 = 14.0;
 const MARGIN: u32 = 8;
 const X_LABEL_AREA: u32 = 36;
 const Y_LABEL_AREA: u32 = 44;
@@ -23,6 +32,8 @@ const EXTENT: f64 = 1.1;
 /// Colour-layer values are drawn in this many steps, which keeps SVG output compact.
 const COLOUR_STEPS: f64 = 64.0;
 const SINGULAR_RADIUS: i32 = 6;
+/// Twist-range arcs' radius on the sphere (rad).
+const TWIST_ARC_RADIUS: f64 = 0.16;
 
 /// A colour layer: its value at a direction, drawn from 0 to `top` across the colour map.
 struct ColourField<'a> {
@@ -41,10 +52,35 @@ pub(super) fn plot_error(e: impl std::fmt::Display) -> Error {
     Error::Plot(e.to_string())
 }
 
-/// The size in pixels of a figure for this request.
-pub(super) fn figure_size(spec: &PlotSpec) -> (u32, u32) {
-    let colour = if spec.colour_layer().is_some() { COLOUR_BAR_HEIGHT } else { 0 };
-    (PANEL_WIDTH * spec.views.len() as u32, PANEL_HEIGHT + LEGEND_HEIGHT + colour)
+/// The size in pixels of a figure for this request: its panels side by side, and below them
+/// the legend and the colour bar, their text wrapped to the figure's width.
+pub(super) fn figure_size(joints: &[&Joint], spec: &PlotSpec) -> (u32, u32) {
+    let width = PANEL_WIDTH * spec.views.len() as u32;
+    let colour = match spec.colour_layer() {
+        Some(layer) => COLOUR_BAR_HEIGHT + CAPTION_LINE * wrap(&colour_caption(layer, spec), width).len() as u32,
+        None => 0,
+    };
+    (width, PANEL_HEIGHT + legend_height(joints, spec, width) + colour)
+}
+
+fn text_width(text: &str, size: f64) -> i32 {
+    (text.chars().count() as f64 * size * CHAR_WIDTH).ceil() as i32
+}
+
+/// `text` in lines that fit `width` pixels (with the colour bar's margins) at the caption's size.
+fn wrap(text: &str, width: u32) -> Vec<String> {
+    let room = width as i32 - 32;
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split(' ') {
+        match lines.last_mut() {
+            Some(line) if text_width(&format!("{line} {word}"), CAPTION_FONT) <= room => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
 }
 
 /// Draws the figure on `root` (already sized by [`figure_size`]).
@@ -57,13 +93,14 @@ pub(super) fn draw<DB: DrawingBackend>(
     let (width, height) = root.dim_in_pixel();
     let (top, bottom) = root.split_vertically(PANEL_HEIGHT);
     let field = colour_field(joints[0], spec);
+    let legend_height = legend_height(joints, spec, width);
     let mut panels = Vec::new();
     for (area, &view) in top.split_evenly((1, spec.views.len())).iter().zip(&spec.views) {
         let panel = draw_axes(area, view)?;
         draw_panel(root, &panel, joints, spec, field.as_ref())?;
         panels.push(panel);
     }
-    let (legend, bar) = bottom.split_vertically(LEGEND_HEIGHT);
+    let (legend, bar) = bottom.split_vertically(legend_height);
     draw_legend(&legend, joints, spec)?;
     if let Some(field) = &field {
         draw_colour_bar(&bar, field)?;
@@ -77,19 +114,25 @@ fn colour_field<'a>(joint: &'a Joint, spec: &PlotSpec) -> Option<ColourField<'a>
             let rows = crate::volume::twist_map(joint, 20_000);
             let top = rows.iter().map(|r| r.allowed / TAU).fold(0.0, f64::max);
             let value = move |d| crate::volume::twist_map_row(joint, d).allowed / TAU;
-            ("allowed twist as a fraction of a full turn, by limb direction".into(), top, Box::new(value))
+            (colour_caption(Layer::TwistMap, spec), top, Box::new(value))
         }
-        _ => {
+        layer => {
             let map = DensityMap::sample(joint, spec.samples, spec.seed, spec.density_bands);
-            let caption = format!(
-                "valid fraction of {} sampled orientations by limb direction (~{:.0} per cell)",
-                spec.samples,
-                map.samples_per_cell()
-            );
-            (caption, map.largest_fraction(), Box::new(move |d| map.fraction_at(d)))
+            (colour_caption(layer, spec), map.largest_fraction(), Box::new(move |d| map.fraction_at(d)))
         }
     };
     Some(ColourField { caption, top: if top > 0.0 { top } else { 1.0 }, value })
+}
+
+fn colour_caption(layer: Layer, spec: &PlotSpec) -> String {
+    match layer {
+        Layer::TwistMap => "allowed twist as a fraction of a full turn, by limb direction".into(),
+        _ => format!(
+            "valid fraction of {} sampled orientations by limb direction (~{:.0} per cell)",
+            spec.samples,
+            spec.samples as f64 / DensityMap::cells(spec.density_bands) as f64
+        ),
+    }
 }
 
 /// Titles a panel and draws its axes; returns where its disc lies in pixels.
@@ -173,7 +216,7 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
     if spec.has(Layer::TwistRange) {
-        for arc in marks::twist_arcs(joint, 0.16) {
+        for arc in marks::twist_arcs(joint, TWIST_ARC_RADIUS) {
             if !view.sees(arc.at) || !arc.arc.iter().all(|&p| view.sees(p)) {
                 continue;
             }
@@ -253,9 +296,11 @@ fn inside_colour(joints: &[&Joint], d: DVec3) -> RGBColor {
     }
 }
 
-fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, joints: &[&Joint], spec: &PlotSpec) -> Result<()> {
-    // (fill, outline, label)
-    let mut entries: Vec<(Option<RGBColor>, RGBColor, String)> = Vec::new();
+/// A legend entry: its swatch's fill (none for a line), its outline, its label.
+type LegendEntry = (Option<RGBColor>, RGBColor, String);
+
+fn legend_entries(joints: &[&Joint], spec: &PlotSpec) -> Vec<LegendEntry> {
+    let mut entries: Vec<LegendEntry> = Vec::new();
     if spec.has(Layer::Boundary) {
         match joints {
             [a, b] => {
@@ -269,7 +314,8 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, joints: &[&Joi
     if spec.has(Layer::ZeroTwist) {
         entries.push((None, palette::ARROW, "zero twist (rotated x axis)".into()));
     }
-    if spec.has(Layer::TwistRange) {
+    // Listed only where arcs are drawn (none without a twist limit).
+    if spec.has(Layer::TwistRange) && !marks::twist_arcs(joints[0], TWIST_ARC_RADIUS).is_empty() {
         entries.push((None, palette::TWIST, "twist range".into()));
     }
     if spec.has(Layer::Singularities) {
@@ -277,17 +323,39 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, joints: &[&Joi
         names.dedup();
         entries.push((Some(palette::SINGULAR), palette::SINGULAR, format!("singular ({})", names.join(", "))));
     }
-    let mut x = 16;
-    let y = 16;
-    for (fill, outline, label) in entries {
+    entries
+}
+
+/// Where each legend entry goes, left to right in rows that fit `width`: (entry, x, row).
+fn legend_layout(entries: Vec<LegendEntry>, width: u32) -> Vec<(LegendEntry, i32, u32)> {
+    let (mut x, mut row) = (16, 0);
+    let mut placed = Vec::new();
+    for entry in entries {
+        let span = 22 + text_width(&entry.2, LEGEND_FONT);
+        if x > 16 && x + span > width as i32 - 16 {
+            (x, row) = (16, row + 1);
+        }
+        placed.push((entry, x, row));
+        x += span + 24;
+    }
+    placed
+}
+
+fn legend_height(joints: &[&Joint], spec: &PlotSpec, width: u32) -> u32 {
+    let rows = legend_layout(legend_entries(joints, spec), width).last().map_or(0, |(_, _, row)| row + 1);
+    2 * LEGEND_PAD + rows.max(1) * LEGEND_ROW
+}
+
+fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, joints: &[&Joint], spec: &PlotSpec) -> Result<()> {
+    let (width, _) = area.dim_in_pixel();
+    for ((fill, outline, label), x, row) in legend_layout(legend_entries(joints, spec), width) {
+        let y = (LEGEND_PAD + row * LEGEND_ROW) as i32 + 4;
         if let Some(fill) = fill {
             area.draw(&Rectangle::new([(x, y), (x + 16, y + 16)], fill.filled())).map_err(plot_error)?;
         }
         area.draw(&Rectangle::new([(x, y), (x + 16, y + 16)], outline.stroke_width(2))).map_err(plot_error)?;
-        let font = ("sans-serif", 15).into_font().color(&BLACK);
-        let (w, _) = area.estimate_text_size(&label, &font).map_err(plot_error)?;
+        let font = ("sans-serif", LEGEND_FONT).into_font().color(&BLACK);
         area.draw(&Text::new(label, (x + 22, y + 1), font)).map_err(plot_error)?;
-        x += 22 + w as i32 + 24;
     }
     Ok(())
 }
@@ -305,7 +373,10 @@ fn draw_colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, field: &Co
         let label = format!("{:.3}", value * field.top);
         area.draw(&Text::new(label, (x - 10, y1 + 3), font.clone())).map_err(plot_error)?;
     }
-    let caption = Text::new(field.caption.clone(), (x0, y1 + 22), ("sans-serif", 14).into_font().color(&BLACK));
-    area.draw(&caption).map_err(plot_error)?;
+    for (k, line) in wrap(&field.caption, w).into_iter().enumerate() {
+        let y = y1 + 22 + (k as u32 * CAPTION_LINE) as i32;
+        let caption = Text::new(line, (x0, y), ("sans-serif", CAPTION_FONT).into_font().color(&BLACK));
+        area.draw(&caption).map_err(plot_error)?;
+    }
     Ok(())
 }

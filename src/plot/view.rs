@@ -1,6 +1,6 @@
 //! Orthographic views of the unit sphere of limb directions, as in Table 1 of Baerlocher &
-//! Boulic: front (x/y), side (z/y), rear (−x/y). A view shows the hemisphere facing the viewer,
-//! whose direction is right × up.
+//! Boulic: front (x/y), side (z/y), rear (−x/y), and the other side (−z/y, from +x). A view
+//! shows the hemisphere facing the viewer, whose direction is right × up.
 
 use glam::{DVec2, DVec3};
 
@@ -13,11 +13,16 @@ pub enum View {
     Side,
     /// Screen axes −x (right) and y (up); the viewer stands at −z, behind the joint.
     Rear,
+    /// Screen axes −z (right) and y (up); the viewer stands at +x, opposite the side view.
+    OtherSide,
 }
 
 impl View {
-    /// Every view, in the order of the paper's Table 1.
-    pub const ALL: [View; 3] = [View::Front, View::Side, View::Rear];
+    /// Every view: the paper's Table 1, in its order, then the other side.
+    pub const ALL: [View; 4] = [View::Front, View::Side, View::Rear, View::OtherSide];
+
+    /// The views drawn unless asked otherwise: the paper's.
+    pub const DEFAULT: [View; 3] = [View::Front, View::Side, View::Rear];
 
     /// The name used on the command line.
     pub fn name(self) -> &'static str {
@@ -25,6 +30,7 @@ impl View {
             View::Front => "front",
             View::Side => "side",
             View::Rear => "rear",
+            View::OtherSide => "other-side",
         }
     }
 
@@ -45,6 +51,7 @@ impl View {
             View::Front => ["x", "y"],
             View::Side => ["z", "y"],
             View::Rear => ["−x", "y"],
+            View::OtherSide => ["−z", "y"],
         }
     }
 
@@ -53,6 +60,7 @@ impl View {
             View::Front => [DVec3::X, DVec3::Y],
             View::Side => [DVec3::Z, DVec3::Y],
             View::Rear => [DVec3::NEG_X, DVec3::Y],
+            View::OtherSide => [DVec3::NEG_Z, DVec3::Y],
         }
     }
 

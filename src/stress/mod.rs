@@ -3,6 +3,7 @@
 
 use crate::limits::SwingLimit;
 use crate::limits::outline::boundary_loop;
+use crate::rng::Rng;
 use crate::sampling::Sampler;
 use crate::swing_twist::wrap_angle;
 use crate::{Joint, SwingTwist};
@@ -20,32 +21,9 @@ pub struct Family {
     pub quats: Vec<[f64; 4]>,
 }
 
-/// SplitMix64: a small seeded generator for the families.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    fn uniform(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn twist(&mut self) -> f64 {
-        (2.0 * self.uniform() - 1.0) * PI
-    }
-
-    fn direction(&mut self) -> DVec3 {
-        let z = 2.0 * self.uniform() - 1.0;
-        let phi = 2.0 * PI * self.uniform();
-        let r = (1.0 - z * z).sqrt();
-        DVec3::new(r * phi.cos(), r * phi.sin(), z)
-    }
+/// A uniform twist in [−π, π).
+fn random_twist(rng: &mut Rng) -> f64 {
+    (2.0 * rng.uniform() - 1.0) * PI
 }
 
 /// Distances from a boundary (radians) that the boundary families sit at, each on both sides.
@@ -90,7 +68,7 @@ fn f32_exact(q: [f64; 4]) -> [f64; 4] {
 }
 
 fn raw_families(joint: &Joint, count: usize, seed: u64) -> Vec<Family> {
-    let mut rng = Rng(seed ^ 0x5157_2e55);
+    let mut rng = Rng::new(seed ^ 0x5157_2e55);
     let mut out = Vec::new();
     if let Some(line) = boundary_loop(&joint.swing, joint.parametrization) {
         for offset in BOUNDARY_OFFSETS {
@@ -139,7 +117,7 @@ fn boundary_hugging(line: &[DVec3], offset: f64, count: usize, rng: &mut Rng) ->
             }
             let side = if k % 2 == 0 { 1.0 } else { -1.0 };
             let d = towards(b, normal.normalize(), side * offset);
-            Some(pointing(d, rng.twist()).to_array())
+            Some(pointing(d, random_twist(rng)).to_array())
         })
         .collect()
 }
@@ -163,7 +141,7 @@ fn around_corners(corners: &[DVec3], count: usize, rng: &mut Rng) -> Vec<[f64; 4
             let angle = 2.0 * PI * ((k / (3 * corners.len())) % 16) as f64 / 16.0;
             let e1 = c.any_orthonormal_vector();
             let t = e1 * angle.cos() + c.cross(e1) * angle.sin();
-            pointing(towards(c, t, offset), rng.twist()).to_array()
+            pointing(towards(c, t, offset), random_twist(rng)).to_array()
         })
         .collect()
 }
@@ -211,7 +189,7 @@ fn near_singularities(joint: &Joint, count: usize, rng: &mut Rng) -> Vec<[f64; 4
             let s = singular[k % singular.len()];
             let distance = 10f64.powi(-(1 + (k / singular.len() % 9) as i32));
             let t = s.cross(rng.direction()).normalize();
-            pointing(towards(s, t, distance), rng.twist()).to_array()
+            pointing(towards(s, t, distance), random_twist(rng)).to_array()
         })
         .collect()
 }
@@ -222,7 +200,7 @@ fn scales_and_bad_values(count: usize, rng: &mut Rng) -> Vec<[f64; 4]> {
     const SCALES: [f64; 10] = [1e-310, 1e-45, 1e-40, 1e-30, 1e-5, 1.0, 3.0, 1e10, 1e30, 1e300];
     let mut out: Vec<[f64; 4]> = (0..count.saturating_sub(5))
         .map(|k| {
-            let q = pointing(rng.direction(), rng.twist()).to_array();
+            let q = pointing(rng.direction(), random_twist(rng)).to_array();
             let sign = if (k / SCALES.len()).is_multiple_of(2) { 1.0 } else { -1.0 };
             q.map(|c| c * sign * SCALES[k % SCALES.len()])
         })

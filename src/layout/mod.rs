@@ -10,73 +10,9 @@ use crate::limits::curve::swing_map::Frame;
 use crate::limits::{SwingLimit, TwistLimit};
 use bytemuck::{Pod, Zeroable};
 
-/// The constants above, as the WGSL `const` block that `shaders::assemble` prepends to every
-/// stage: one definition for the host, the twin and the shaders.
-pub fn wgsl_constants() -> String {
-    use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
-    let constants: [(&str, u32); 23] = [
-        ("STATUS_VALID", STATUS_VALID),
-        ("STATUS_SWING_OUT", STATUS_SWING_OUT),
-        ("STATUS_TWIST_OUT", STATUS_TWIST_OUT),
-        ("STATUS_BOTH_OUT", STATUS_BOTH_OUT),
-        ("STATUS_INVALID", STATUS_INVALID),
-        ("WORD_SINGULAR", WORD_SINGULAR),
-        ("WORD_UNCERTAIN", WORD_UNCERTAIN),
-        ("WORD_SWING_MOVED", WORD_SWING_MOVED),
-        ("SWING_UNLIMITED", SWING_UNLIMITED),
-        ("SWING_ELLIPSE", SWING_ELLIPSE),
-        ("SWING_POLYGON", SWING_POLYGON),
-        ("SWING_SPHERICAL_POLYGON", SWING_SPHERICAL_POLYGON),
-        ("TWIST_UNLIMITED", TWIST_UNLIMITED),
-        ("TWIST_CONSTANT", TWIST_CONSTANT),
-        ("TWIST_VARYING", TWIST_VARYING),
-        ("FLAG_SINGLE_ROOT", FLAG_SINGLE_ROOT),
-        ("PIECE_RECORDS", PIECE_RECORDS),
-        ("SAMPLE_RECORDS", SAMPLE_RECORDS),
-        ("END_RECORDS", END_RECORDS),
-        ("TABLE_AZIMUTHS", TABLE_AZIMUTHS as u32),
-        ("TABLE_HEIGHTS", TABLE_HEIGHTS as u32),
-        ("CURVE_CANDIDATES", CURVE_CANDIDATES),
-        ("CURVE_ROUNDS", CURVE_ROUNDS),
-    ];
-    let reals: [(&str, f32); 3] = [
-        ("SINGULAR_BAND", crate::SINGULAR_BAND as f32),
-        ("UNCERTAIN_MARGIN", UNCERTAIN_MARGIN as f32),
-        ("UNCERTAIN_ROUNDING", UNCERTAIN_ROUNDING as f32),
-    ];
-    let whole = constants.iter().map(|(name, value)| format!("const {name}: u32 = {value}u;\n"));
-    let real = reals.iter().map(|(name, value)| format!("const {name}: f32 = {value:e};\n"));
-    whole.chain(real).collect()
-}
+mod constants;
 
-/// Status codes as the stages write them ([`crate::Status`]'s).
-pub const STATUS_VALID: u32 = crate::Status::Valid as u32;
-/// Swing outside.
-pub const STATUS_SWING_OUT: u32 = crate::Status::SwingOut as u32;
-/// Twist outside.
-pub const STATUS_TWIST_OUT: u32 = crate::Status::TwistOut as u32;
-/// Both outside.
-pub const STATUS_BOTH_OUT: u32 = crate::Status::BothOut as u32;
-/// Invalid input.
-pub const STATUS_INVALID: u32 = crate::Status::InvalidInput as u32;
-
-/// Status words (status stage, [`ClampRow::word`]): the status code in the low byte, and these
-/// bits. Singular: the limb lies within [`crate::SINGULAR_BAND`] of a singular direction.
-pub const WORD_SINGULAR: u32 = 1 << 8;
-/// The f32 arithmetic cannot vouch for the status (or the singular flag): a margin lies within
-/// its error band (see [`UNCERTAIN_MARGIN`]); the host decides such rows with the reference.
-pub const WORD_UNCERTAIN: u32 = 1 << 9;
-/// Clamp: the limb was moved to the swing boundary ([`ClampRow::t`] and `piece` say where).
-pub const WORD_SWING_MOVED: u32 = 1 << 10;
-
-/// Where the f32 paths' status may differ from the reference's, so that the host decides
-/// instead: a margin within UNCERTAIN_MARGIN + UNCERTAIN_ROUNDING/δ of zero (radians; δ the
-/// limb's distance to a singular direction, where rounding an f64 input to f32 moves the twist
-/// and the euler-xy α by up to about 6e-8/δ), or a singularity distance within a quarter of
-/// the singular band of it. The f32 margins err by under 1e-6 (tests/gpu.rs measures them).
-pub const UNCERTAIN_MARGIN: f64 = 2e-6;
-/// See [`UNCERTAIN_MARGIN`].
-pub const UNCERTAIN_ROUNDING: f64 = 2e-7;
+pub use constants::*;
 
 /// What a compiled stage is specialized for: the joint's parametrization, swing shape, twist
 /// kind and certificate, given to the WGSL as constants so that a pipeline holds only the code
@@ -131,38 +67,6 @@ impl Variant {
         )
     }
 }
-
-/// Intervals the f32 sampled search gathers before settling them (a fixed array in WGSL).
-pub const CURVE_CANDIDATES: u32 = 8;
-/// Rounds of gathering and settling at most; a search still unfinished after them is
-/// unsettled.
-pub const CURVE_ROUNDS: u32 = 64;
-
-/// Swing shape codes (`JointLimits.kind[1]`).
-pub const SWING_UNLIMITED: u32 = 0;
-/// An ellipse.
-pub const SWING_ELLIPSE: u32 = 1;
-/// A parameter-plane polygon.
-pub const SWING_POLYGON: u32 = 2;
-/// A spherical polygon.
-pub const SWING_SPHERICAL_POLYGON: u32 = 3;
-
-/// Twist kind codes (`JointLimits.kind[2]`).
-pub const TWIST_UNLIMITED: u32 = 0;
-/// A constant range.
-pub const TWIST_CONSTANT: u32 = 1;
-/// A range interpolated from samples.
-pub const TWIST_VARYING: u32 = 2;
-
-/// `JointLimits.counts[3]` bit: the ellipse's quarter arc has its single-root certificate.
-pub const FLAG_SINGLE_ROOT: u32 = 1;
-
-/// Records per curve piece in `swing_data`.
-pub const PIECE_RECORDS: u32 = 3;
-/// Records per curve sample.
-pub const SAMPLE_RECORDS: u32 = 7;
-/// Records of an ellipse's end frames (b, b′, b″ at t = 0 and at T), before its start table.
-pub const END_RECORDS: u32 = 6;
 
 /// `JointLimits` (uniform): what kind of limits, the constant ones, and where the rest lies
 /// in `swing_data`.

@@ -1,0 +1,255 @@
+//! The command line's arguments: every command, and the argument groups commands share.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "swingtwist", version, about = "Swing-twist range-of-motion limits for ball-and-socket joints")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Validate a joint definition and summarize its limits.
+    Check {
+        /// A joint file (TOML) or preset name.
+        joint: String,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the built-in presets.
+    Presets,
+    /// Classify orientations against a joint's limits; writes an .npz of status, margins and
+    /// singular flags, prints a JSON summary.
+    Classify {
+        #[command(flatten)]
+        batch: BatchArgs,
+        /// The .npz to write.
+        #[arg(long)]
+        output: PathBuf,
+        /// Write only `status` and `singular`, skipping the margins (faster: no nearest-point
+        /// search for ellipse and parameter-plane polygon limits).
+        #[arg(long, conflicts_with = "gradients")]
+        status_only: bool,
+        /// Also write `swing_gradient` and `twist_gradient` (N, 3): each margin's derivative
+        /// with respect to a small rotation in the joint's local frame (q' = q ⊗ exp(δ/2)).
+        #[arg(long)]
+        gradients: bool,
+    },
+    /// Orientations per second for each limit model and operation: the f64 reference on one
+    /// thread, the fast CPU path on one thread and on all, and the GPU (upload, compute and
+    /// readback apart).
+    Bench {
+        /// Fewer rows, for a fast look.
+        #[arg(long)]
+        quick: bool,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Pick the GPU adapter whose name contains this.
+        #[arg(long)]
+        adapter: Option<String>,
+    },
+    /// Sample SO(3) on the chosen device and report the fraction and volume a joint allows
+    /// (JSON).
+    Volume {
+        /// A joint file (TOML) or preset name.
+        #[arg(long, default_value = "shoulder")]
+        joint: String,
+        #[command(flatten)]
+        stream: StreamArgs,
+        /// Run only shard K of N (K from 1 to N): a fixed slice of the stream, for `merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
+    /// Over a grid of limb directions, the twist a joint allows at each (CSV or JSON).
+    TwistMap {
+        /// A joint file (TOML) or preset name.
+        #[arg(long, default_value = "shoulder")]
+        joint: String,
+        /// Directions on the Fibonacci sphere (equal areas).
+        #[arg(long, default_value_t = 2000, value_parser = parse_count::<u32>)]
+        directions: u32,
+        /// csv (one row a direction) or json (rows and a summary) [default: by the output's
+        /// extension, .json or .csv; csv on standard output]
+        #[arg(long, value_enum)]
+        format: Option<MapFormat>,
+        /// Write here instead of standard output.
+        #[arg(long, short)]
+        output: Option<PathBuf>,
+    },
+    /// Volumes of A∩B, A∖B, B∖A and their Jaccard index, from one sample stream (JSON).
+    Compare {
+        /// The first joint (file or preset).
+        first: String,
+        /// The second joint (file or preset).
+        second: String,
+        #[command(flatten)]
+        stream: StreamArgs,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
+    /// Combine the JSON results of `volume` shards of one stream, exactly.
+    Merge {
+        /// The shards' JSON outputs.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Draw a joint's limits on the sphere (SVG or PNG): swing boundary, zero-twist arrows,
+    /// singular points, twist ranges, and optionally a colour layer.
+    Plot {
+        /// A joint file (TOML) or preset name.
+        #[arg(long, default_value = "shoulder", conflicts_with = "compare")]
+        joint: String,
+        /// Draw two joints' boundaries in one picture, in two colours.
+        #[arg(long, num_args = 2, value_names = ["A", "B"])]
+        compare: Option<Vec<String>>,
+        /// The picture to write: .svg or .png.
+        #[arg(long, short)]
+        output: PathBuf,
+        /// Views side by side, comma-separated: front (x/y), side (z/y), rear (−x/y),
+        /// other-side (−z/y, seen from +x).
+        #[arg(long, value_delimiter = ',', default_value = "front,side,rear", value_parser = parse_view)]
+        views: Vec<swingtwist::plot::View>,
+        /// Layers, comma-separated: boundary, zero-twist, singularities, twist-range, and at
+        /// most one colour layer, density (sampled valid fraction) or twist-map [default:
+        /// boundary,zero-twist,singularities,twist-range; with --compare: boundary,singularities]
+        #[arg(long, value_delimiter = ',', value_parser = parse_layer)]
+        layers: Option<Vec<swingtwist::plot::Layer>>,
+        /// Orientations sampled for the density layer.
+        #[arg(long, default_value_t = 4_000_000, value_parser = parse_count::<u64>)]
+        samples: u64,
+        /// Seed of the density layer's samples.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// A TrueType font for the labels (default: the system's DejaVu Sans).
+        #[arg(long)]
+        font: Option<PathBuf>,
+    },
+    /// Adversarial orientation families, run on the device and compared with the f64
+    /// reference, family by family; exits 1 when anything outside the bands disagrees.
+    Stress {
+        /// A joint file (TOML) or preset name.
+        #[arg(long, default_value = "shoulder")]
+        joint: String,
+        /// Orientations per family.
+        #[arg(long, default_value_t = 50_000, value_parser = parse_count::<usize>)]
+        samples: usize,
+        /// Seed of the families' random parts.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Print the table as JSON.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        device: DeviceArgs,
+        /// Test only (tests/stress.rs): run the f32 twin alone with this fault planted (a
+        /// `swingtwist::cpu::TwinFault` name), to show that stress catches it and exits 1.
+        #[arg(long, hide = true)]
+        planted_fault: Option<String>,
+    },
+    /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
+    Clamp {
+        #[command(flatten)]
+        batch: BatchArgs,
+        /// The .npy or .csv to write.
+        #[arg(long)]
+        output: PathBuf,
+    },
+}
+
+/// What every batch command takes.
+#[derive(clap::Args)]
+pub struct BatchArgs {
+    /// A joint file (TOML) or preset name.
+    #[arg(long)]
+    pub joint: String,
+    /// Quaternions [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
+    #[arg(long)]
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub device: DeviceArgs,
+}
+
+/// Where a batch runs.
+#[derive(clap::Args)]
+pub struct DeviceArgs {
+    /// Where to run: a GPU adapter when one can be created (else the CPU, said on stderr),
+    /// the GPU (an error when there is none), the fast CPU path (f64 lanes where the model
+    /// has them, else the shaders' f32 twin; all threads), or the f64 reference (all threads).
+    #[arg(long, value_enum, default_value_t = DeviceArg::Auto)]
+    pub device: DeviceArg,
+    /// Pick the GPU adapter whose name contains this (case-insensitive), e.g. llvmpipe.
+    #[arg(long)]
+    pub adapter: Option<String>,
+}
+
+/// Which sample stream a sampling command draws.
+#[derive(clap::Args)]
+pub struct StreamArgs {
+    /// Samples in the whole stream (all shards together).
+    #[arg(long, default_value_t = 10_000_000, value_parser = parse_count::<u64>)]
+    pub samples: u64,
+    /// Haar-random samples; randomized quasi-Monte Carlo (Owen-scrambled Sobol, 8
+    /// randomizations); or a deterministic grid (Fibonacci directions × twists).
+    #[arg(long, value_enum, default_value_t = SamplerArg::Random)]
+    pub sampler: SamplerArg,
+    /// The stream's seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MapFormat {
+    Csv,
+    Json,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum SamplerArg {
+    Random,
+    Qmc,
+    Grid,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum DeviceArg {
+    Auto,
+    Gpu,
+    Cpu,
+    Reference,
+}
+
+pub fn parse_view(name: &str) -> Result<swingtwist::plot::View, String> {
+    use swingtwist::plot::View;
+    View::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
+        format!("unknown view `{name}`; the views are {}", names.join(", "))
+    })
+}
+
+pub fn parse_layer(name: &str) -> Result<swingtwist::plot::Layer, String> {
+    use swingtwist::plot::Layer;
+    Layer::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Layer::ALL.iter().map(|l| l.name()).collect();
+        format!("unknown layer `{name}`; the layers are {}", names.join(", "))
+    })
+}
+
+/// A count as people write it: 1000000, 1_000_000, 1e6 or 2.5e6 (a whole number).
+pub fn parse_count<T: TryFrom<u64>>(text: &str) -> Result<T, String> {
+    let plain = text.replace('_', "");
+    let value = match plain.parse::<u64>() {
+        Ok(v) => v,
+        Err(_) => match plain.parse::<f64>() {
+            Ok(x) if x >= 0.0 && x.fract() == 0.0 && x < u64::MAX as f64 => x as u64,
+            _ => return Err(format!("`{text}` is not a count: give a whole number such as 1000000 or 1e6")),
+        },
+    };
+    T::try_from(value).map_err(|_| format!("{text} is too large here"))
+}

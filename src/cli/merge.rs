@@ -1,0 +1,28 @@
+//! `swingtwist merge`: shards of one volume stream summed exactly.
+
+use anyhow::Result;
+use serde_json::{Value, json};
+use std::path::PathBuf;
+use swingtwist::volume::VolumeCounts;
+
+/// Merges volume results (shards of one stream).
+pub fn run(files: &[PathBuf]) -> Result<()> {
+    let mut merged: Option<VolumeCounts> = None;
+    for file in files {
+        let text = std::fs::read_to_string(file).map_err(|e| swingtwist::Error::Io { path: file.clone(), error: e })?;
+        let value: Value = serde_json::from_str(text.trim()).map_err(|e| {
+            anyhow::anyhow!("{}: not JSON ({e}); give the output of `swingtwist volume`", file.display())
+        })?;
+        let counts = VolumeCounts::from_summary(&value, &file.display().to_string())?;
+        merged = Some(match merged {
+            None => counts,
+            Some(m) => m.merge(counts).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?,
+        });
+    }
+    let merged = merged.expect("clap requires at least one file");
+    let mut summary = merged.summary();
+    let covered: u64 = merged.ranges.iter().map(|r| r.end - r.start).sum();
+    summary["complete"] = json!(covered == merged.stream_samples);
+    println!("{summary}");
+    Ok(())
+}
