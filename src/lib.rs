@@ -49,26 +49,44 @@
 //! # Ok::<(), swingtwist::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
+// The library's surface: joints and their limits (`joint`, `limits`, `presets`), the
+// decomposition (`swing_twist`), batch evaluation on every device (`evaluator`, with `io` for
+// files and `gradient` for margin derivatives), sampling and volumes (`sampling`, `volume`),
+// pictures (`plot`), the stress families and their agreement checks (`stress`), and `Error`.
+// The modules marked hidden are the machinery under it, public for the binary, the tests and
+// the benchmarks (each device's kernels, the host's finishing of f32 rows, the shared layout):
+// they may change without notice.
 mod clamp;
+#[doc(hidden)]
 pub mod cpu;
 pub mod error;
 pub mod evaluator;
+#[doc(hidden)]
 pub mod fast;
+#[doc(hidden)]
 pub mod finish;
 #[doc(hidden)]
 pub mod fuzzing;
+#[doc(hidden)]
 pub mod gpu;
 pub mod gradient;
 pub mod io;
 pub mod joint;
 mod joint_file;
+#[doc(hidden)]
 pub mod lane;
+#[doc(hidden)]
 pub mod layout;
 pub mod limits;
+#[doc(hidden)]
 pub mod math;
+#[doc(hidden)]
 pub mod numbers;
 pub mod plot;
 pub mod presets;
+#[doc(hidden)]
 pub mod rng;
 pub mod sampling;
 pub mod stress;

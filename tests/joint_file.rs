@@ -45,7 +45,9 @@ fn missing_and_mistyped_values() {
         2,
         "\"axis-angle\" or \"euler-xy\"",
     );
-    expect_error(&swing("radii_deg = [80.0, 50.0]"), "shape", 3, "missing field");
+    // A missing key of a table is named with its table.
+    expect_error(&swing("radii_deg = [80.0, 50.0]"), "swing.shape", 3, "missing field `shape`");
+    expect_error("name = \" \"\nparametrization = \"axis-angle\"\n", "name", 1, "the name is empty");
     expect_error(&swing("shape = \"cone\""), "swing.shape", 4, "unknown swing shape");
     expect_error(&swing("shape = \"ellipse\"\nradii_deg = [80.0, \"x\"]"), "radii_deg", 5, "invalid type");
     expect_error(&format!("{HEAD}[swing\n"), "swing", 3, "");

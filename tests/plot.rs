@@ -222,9 +222,12 @@ fn compare_shows_both_regions_their_overlap_and_a_legend() {
     let s = spec(&[View::Front], &[Layer::Boundary, Layer::Singularities]);
     let (text, _) = svg(&[&a, &b], &s);
     assert!(!polylines(&text, palette::BOUNDARY).is_empty() && !polylines(&text, palette::BOUNDARY_B).is_empty());
+    // The legend's words in order (a label too long for the figure's width is wrapped).
+    let words: Vec<String> = svg_texts(&text).into_iter().flat_map(|t| t.3.split(' ').map(String::from).collect::<Vec<_>>()).collect();
+    let legend = words.join(" ");
     for label in [format!("{} only", a.name), format!("{} only", b.name), "both".into()] {
         let label = label.replace('&', "&amp;");
-        assert!(text.contains(&label), "legend lacks `{label}`");
+        assert!(legend.contains(&label), "legend lacks `{label}`: {legend}");
     }
     let (image, figure) = png(&[&a, &b], &s);
     let panel = figure.panels[0];
@@ -302,7 +305,7 @@ fn svg_texts(svg: &str) -> Vec<(f64, f64, f64, String)> {
         .skip(1)
         .filter_map(|rest| {
             let (tag, body) = rest.split_once('>')?;
-            let text = body.split("</text>").next()?.to_string();
+            let text = body.split("</text>").next()?.trim().to_string();
             Some((attribute(tag, "x"), attribute(tag, "y"), attribute(tag, "font-size"), text))
         })
         .collect()
@@ -322,10 +325,13 @@ fn labels_fit_a_narrow_figure_and_svg_embeds_the_given_font() {
         let right = x + 0.6 * size * label.chars().count() as f64;
         assert!(*x >= 0.0 && right <= figure.width as f64, "`{label}` at {x} runs to {right} of {}", figure.width);
     }
+    // The legend's labels are the largest text below the panels; the caption's is its own size.
+    let legend_size = below.iter().map(|t| t.2).fold(0.0, f64::max);
     let legend_rows: std::collections::BTreeSet<i64> =
-        below.iter().filter(|t| t.2 == 15.0).map(|t| t.1 as i64).collect();
+        below.iter().filter(|t| t.2 == legend_size).map(|t| t.1 as i64).collect();
     assert!(legend_rows.len() >= 2, "the legend in one row: {below:?}");
-    assert!(below.iter().filter(|t| t.2 == 14.0).count() >= 2, "the caption on one line: {below:?}");
+    let caption_size = below.iter().find(|t| t.3.starts_with("valid fraction")).expect("a caption").2;
+    assert!(below.iter().filter(|t| t.2 == caption_size).count() >= 2, "the caption on one line: {below:?}");
     assert!(figure.height > 500 + 48 + 64, "{} px tall", figure.height);
 
     let font = std::path::PathBuf::from("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf");
@@ -358,7 +364,8 @@ fn density_cells_have_equal_areas_and_stay_compact() {
         for (k, &(count, t0, t1, p0, p1)) in seen.iter().enumerate() {
             assert!((count as f64 - 400.0).abs() < 40.0, "{n} cells: cell {k} holds {count} of about 400");
             let (height, middle) = (t1 - t0, 0.5 * (t0 + t1));
-            let polar = t0 < 1e-3 || t1 > std::f64::consts::PI - 1e-3;
+            // The round polar caps are the first cell and the last.
+            let polar = k == 0 || k == cells.len() - 1;
             if n > 8 && !polar {
                 let width = (p1 - p0) * middle.sin();
                 assert!(

@@ -31,23 +31,34 @@ pub struct SearchWork {
 /// A curve piece's records: its cap, samples, and what curve it is.
 #[derive(Clone, Copy, Debug)]
 pub struct PieceRecord {
+    /// The centre of the cap that holds the piece.
     pub centre: Vec3,
+    /// The cosine of the cap's radius.
     pub cos_radius: f32,
+    /// Its sine.
     pub sin_radius: f32,
+    /// The piece's first sample.
     pub first: u32,
+    /// Its samples.
     pub count: u32,
     /// 0 a segment (a, b in `shape`), 1 an ellipse arc (r₁, r₂, t₀, t₁).
     pub kind: u32,
+    /// The segment's ends or the arc's radii and span, as `kind` says.
     pub shape: Vec4,
 }
 
 /// A curve sample's records.
 #[derive(Clone, Copy, Debug)]
 pub struct SampleRecord {
+    /// The sample's parameter on its piece.
     pub t: f32,
+    /// The curve's point b there.
     pub b: Vec3,
+    /// b′.
     pub b1: Vec3,
+    /// b″.
     pub b2: Vec3,
+    /// How far the f32 records may be from the reference's values.
     pub slack: f32,
 }
 

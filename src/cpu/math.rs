@@ -21,6 +21,7 @@ pub fn atan_unit(z: f32) -> f32 {
     (if large { 0.25 * PI } else { 0.0 }) + u * p
 }
 
+/// atan2(y, x) to about 1e-7 rad, as the shaders' `atan2_accurate` computes it.
 #[inline]
 pub fn atan2_accurate(y: f32, x: f32) -> f32 {
     let (ax, ay) = (x.abs(), y.abs());

@@ -63,15 +63,18 @@ const _: () = assert!(TwinFault::ALL.len() == TwinFault::TwistRangeAtNearest as 
 pub struct TwinFaults(u32);
 
 impl TwinFaults {
+    /// The set of `faults`.
     pub fn of(faults: &[TwinFault]) -> TwinFaults {
         TwinFaults(faults.iter().fold(0, |bits, &f| bits | 1 << f as u32))
     }
 
+    /// Whether `fault` is planted.
     #[inline]
     pub fn has(self, fault: TwinFault) -> bool {
         self.0 & 1 << fault as u32 != 0
     }
 
+    /// Whether none is.
     pub fn is_empty(self) -> bool {
         self.0 == 0
     }

@@ -36,14 +36,19 @@ pub trait Lane:
     }
     /// `a` where `m`, else `b`.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// The square root of each lane.
     fn sqrt(self) -> Self;
+    /// Each lane's magnitude.
     fn abs(self) -> Self;
     /// The smaller; `other` when either is NaN.
     fn min(self, other: Self) -> Self;
     /// The larger; `other` when either is NaN.
     fn max(self, other: Self) -> Self;
+    /// Lanes where self < other.
     fn lt(self, other: Self) -> Self::Mask;
+    /// Lanes where self ≤ other.
     fn le(self, other: Self) -> Self::Mask;
+    /// Lanes where self = other.
     fn eq(self, other: Self) -> Self::Mask;
     /// Whether the sign bit is set (−0 included).
     fn sign_bit(self) -> Self::Mask;
@@ -52,10 +57,12 @@ pub trait Lane:
     /// Each lane rounded to the nearest f32 (ties to even), as f64.
     fn round_to_f32(self) -> Self;
 
+    /// Lanes where self > other.
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
         other.lt(self)
     }
+    /// Lanes where self ≥ other.
     #[inline(always)]
     fn ge(self, other: Self) -> Self::Mask {
         other.le(self)
@@ -277,36 +284,46 @@ impl<L: Lane> Lane for Pair<L> {
 /// A 3-vector of [`Lane`]s.
 #[derive(Clone, Copy, Debug)]
 pub struct V3<L> {
+    /// x.
     pub x: L,
+    /// y.
     pub y: L,
+    /// z.
     pub z: L,
 }
 
 impl<L: Lane> V3<L> {
+    /// The vector (x, y, z).
     #[inline(always)]
     pub fn new(x: L, y: L, z: L) -> Self {
         V3 { x, y, z }
     }
+    /// `v` in every lane.
     #[inline(always)]
     pub fn splat(v: glam::DVec3) -> Self {
         V3::new(L::splat(v.x), L::splat(v.y), L::splat(v.z))
     }
+    /// The dot product.
     #[inline(always)]
     pub fn dot(self, o: V3<L>) -> L {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
+    /// The cross product.
     #[inline(always)]
     pub fn cross(self, o: V3<L>) -> V3<L> {
         V3::new(self.y * o.z - self.z * o.y, self.z * o.x - self.x * o.z, self.x * o.y - self.y * o.x)
     }
+    /// Times `k`.
     #[inline(always)]
     pub fn scale(self, k: L) -> V3<L> {
         V3::new(self.x * k, self.y * k, self.z * k)
     }
+    /// The length.
     #[inline(always)]
     pub fn length(self) -> L {
         self.dot(self).sqrt()
     }
+    /// `a` where `m`, else `b`.
     #[inline(always)]
     pub fn select(m: L::Mask, a: V3<L>, b: V3<L>) -> V3<L> {
         V3::new(L::select(m, a.x, b.x), L::select(m, a.y, b.y), L::select(m, a.z, b.z))
@@ -326,6 +343,7 @@ impl<L: Lane> V3<L> {
     pub fn max(self, o: V3<L>) -> V3<L> {
         V3::new(self.x.max(o.x), self.y.max(o.y), self.z.max(o.z))
     }
+    /// Component by component.
     #[inline(always)]
     pub fn abs(self) -> V3<L> {
         V3::new(self.x.abs(), self.y.abs(), self.z.abs())

@@ -69,11 +69,16 @@ fn text_width(text: &str, size: f64) -> i32 {
 
 /// `text` in lines that fit `width` pixels (with the colour bar's margins) at the caption's size.
 fn wrap(text: &str, width: u32) -> Vec<String> {
-    let room = width as i32 - 32;
+    wrap_to(text, width as i32 - 32, CAPTION_FONT)
+}
+
+/// `text` in lines of at most `room` pixels at font size `size` (a word longer than that on a
+/// line of its own).
+fn wrap_to(text: &str, room: i32, size: f64) -> Vec<String> {
     let mut lines: Vec<String> = Vec::new();
     for word in text.split(' ') {
         match lines.last_mut() {
-            Some(line) if text_width(&format!("{line} {word}"), CAPTION_FONT) <= room => {
+            Some(line) if text_width(&format!("{line} {word}"), size) <= room => {
                 line.push(' ');
                 line.push_str(word);
             }
@@ -296,64 +301,81 @@ fn inside_colour(joints: &[&Joint], d: DVec3) -> RGBColor {
     }
 }
 
-/// A legend entry: its swatch's fill (none for a line), its outline, its label.
-type LegendEntry = (Option<RGBColor>, RGBColor, String);
+/// A legend swatch: its fill (none for a line) and outline.
+type Swatch = (Option<RGBColor>, RGBColor);
+/// A legend entry: its swatch and label.
+type LegendEntry = (Swatch, String);
+/// A placed legend line: its swatch (none on a wrapped label's later lines), text, x and row.
+type LegendLine = (Option<Swatch>, String, i32, u32);
 
 fn legend_entries(joints: &[&Joint], spec: &PlotSpec) -> Vec<LegendEntry> {
     let mut entries: Vec<LegendEntry> = Vec::new();
     if spec.has(Layer::Boundary) {
         match joints {
             [a, b] => {
-                entries.push((Some(palette::INSIDE), palette::BOUNDARY, format!("{} only", a.name)));
-                entries.push((Some(palette::INSIDE_B), palette::BOUNDARY_B, format!("{} only", b.name)));
-                entries.push((Some(palette::INSIDE_BOTH), palette::INSIDE_BOTH, "both".into()));
+                entries.push(((Some(palette::INSIDE), palette::BOUNDARY), format!("{} only", a.name)));
+                entries.push(((Some(palette::INSIDE_B), palette::BOUNDARY_B), format!("{} only", b.name)));
+                entries.push(((Some(palette::INSIDE_BOTH), palette::INSIDE_BOTH), "both".into()));
             }
-            _ => entries.push((Some(palette::INSIDE), palette::BOUNDARY, format!("{}: allowed swing", joints[0].name))),
+            _ => entries.push(((Some(palette::INSIDE), palette::BOUNDARY), format!("{}: allowed swing", joints[0].name))),
         }
     }
     if spec.has(Layer::ZeroTwist) {
-        entries.push((None, palette::ARROW, "zero twist (rotated x axis)".into()));
+        entries.push(((None, palette::ARROW), "zero twist (rotated x axis)".into()));
     }
     // Listed only where arcs are drawn (none without a twist limit).
     if spec.has(Layer::TwistRange) && !marks::twist_arcs(joints[0], TWIST_ARC_RADIUS).is_empty() {
-        entries.push((None, palette::TWIST, "twist range".into()));
+        entries.push(((None, palette::TWIST), "twist range".into()));
     }
     if spec.has(Layer::Singularities) {
         let mut names: Vec<&str> = joints.iter().map(|j| j.parametrization.name()).collect();
         names.dedup();
-        entries.push((Some(palette::SINGULAR), palette::SINGULAR, format!("singular ({})", names.join(", "))));
+        entries.push(((Some(palette::SINGULAR), palette::SINGULAR), format!("singular ({})", names.join(", "))));
     }
     entries
 }
 
-/// Where each legend entry goes, left to right in rows that fit `width`: (entry, x, row).
-fn legend_layout(entries: Vec<LegendEntry>, width: u32) -> Vec<(LegendEntry, i32, u32)> {
+/// Where each legend entry goes, left to right in rows that fit `width`. A label too long for
+/// a row of its own is wrapped over several rows, its swatch on the first.
+fn legend_layout(entries: Vec<LegendEntry>, width: u32) -> Vec<LegendLine> {
+    let right = width as i32 - 16;
     let (mut x, mut row) = (16, 0);
     let mut placed = Vec::new();
-    for entry in entries {
-        let span = 22 + text_width(&entry.2, LEGEND_FONT);
-        if x > 16 && x + span > width as i32 - 16 {
+    for (swatch, label) in entries {
+        let span = 22 + text_width(&label, LEGEND_FONT);
+        if x > 16 && x + span > right {
             (x, row) = (16, row + 1);
         }
-        placed.push((entry, x, row));
-        x += span + 24;
+        if 16 + span <= right {
+            placed.push((Some(swatch), label, x, row));
+            x += span + 24;
+            continue;
+        }
+        let lines = wrap_to(&label, right - 16 - 22, LEGEND_FONT);
+        let last = lines.len() as u32 - 1;
+        for (k, line) in lines.into_iter().enumerate() {
+            placed.push(((k == 0).then_some(swatch), line, 16, row + k as u32));
+        }
+        (x, row) = (16, row + last + 1);
     }
     placed
 }
 
 fn legend_height(joints: &[&Joint], spec: &PlotSpec, width: u32) -> u32 {
-    let rows = legend_layout(legend_entries(joints, spec), width).last().map_or(0, |(_, _, row)| row + 1);
+    let rows = legend_layout(legend_entries(joints, spec), width).last().map_or(0, |line| line.3 + 1);
     2 * LEGEND_PAD + rows.max(1) * LEGEND_ROW
 }
 
 fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, joints: &[&Joint], spec: &PlotSpec) -> Result<()> {
     let (width, _) = area.dim_in_pixel();
-    for ((fill, outline, label), x, row) in legend_layout(legend_entries(joints, spec), width) {
+    for (swatch, label, x, row) in legend_layout(legend_entries(joints, spec), width) {
         let y = (LEGEND_PAD + row * LEGEND_ROW) as i32 + 4;
-        if let Some(fill) = fill {
-            area.draw(&Rectangle::new([(x, y), (x + 16, y + 16)], fill.filled())).map_err(plot_error)?;
+        if let Some((fill, outline)) = swatch {
+            if let Some(fill) = fill {
+                area.draw(&Rectangle::new([(x, y), (x + 16, y + 16)], fill.filled())).map_err(plot_error)?;
+            }
+            area.draw(&Rectangle::new([(x, y), (x + 16, y + 16)], outline.stroke_width(2))).map_err(plot_error)?;
         }
-        area.draw(&Rectangle::new([(x, y), (x + 16, y + 16)], outline.stroke_width(2))).map_err(plot_error)?;
         let font = ("sans-serif", LEGEND_FONT).into_font().color(&BLACK);
         area.draw(&Text::new(label, (x + 22, y + 1), font)).map_err(plot_error)?;
     }

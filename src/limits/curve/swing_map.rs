@@ -91,7 +91,9 @@ pub fn frame(param: Parametrization, p: DVec2, p1: DVec2, p2: DVec2) -> Frame {
 /// A 2-vector of [`Lane`]s.
 #[derive(Clone, Copy, Debug)]
 pub struct V2<L> {
+    /// x.
     pub x: L,
+    /// y.
     pub y: L,
 }
 
