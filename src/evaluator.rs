@@ -1,5 +1,8 @@
 //! Where batches run (the GPU, the fast f32 CPU path, or the f64 reference, both on all CPU
 //! threads) and running them chunk by chunk from a reader to a sink.
+//!
+//! Why one file: each operation's one dispatch over the backends, in one place; a backend
+//! interface that each backend implements in its own module would split it (not yet done).
 
 use crate::Result;
 use crate::cpu::{CpuTwin, TwinFaults};
@@ -320,7 +323,7 @@ impl Evaluator {
         seed: u64,
         range: std::ops::Range<u64>,
         progress: impl Fn(u64) + Sync,
-    ) -> Result<crate::gpu::Tallies> {
+    ) -> Result<crate::tally::Tallies> {
         match &self.backend {
             Backend::Gpu(gpu) => gpu.volume(joint, sampler, seed, range, progress),
             Backend::Twin { faults, .. } => {
@@ -338,7 +341,7 @@ impl Evaluator {
         sampler: crate::sampling::Sampler,
         seed: u64,
         range: std::ops::Range<u64>,
-    ) -> Result<crate::volume::Comparison> {
+    ) -> Result<crate::tally::Comparison> {
         let gpu = match &self.backend {
             Backend::Gpu(gpu) => gpu,
             Backend::Twin { faults, .. } => {
@@ -348,7 +351,7 @@ impl Evaluator {
             Backend::Reference => return Ok(crate::volume::compare_cpu(a, b, sampler, seed, range)),
         };
         // Blocks of 2^28 samples keep the two masks at 32 MiB each.
-        let mut comparison = crate::volume::Comparison::default();
+        let mut comparison = crate::tally::Comparison::default();
         let mut start = range.start;
         while start < range.end {
             let end = range.end.min(start + (1 << 28));

@@ -2,7 +2,6 @@
 
 use crate::limits::{Aim, SwingLimit, TwistLimit};
 use crate::swing_twist::{Parametrization, SwingTwist, limb_direction, normalize_quat};
-use crate::{Error, Result};
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 
@@ -132,25 +131,6 @@ impl Joint {
         // first query.
         joint.swing.prepare(parametrization);
         joint
-    }
-
-    /// Parses a joint definition in the TOML format of the README; `source_name` (a path or
-    /// preset name) labels errors.
-    pub fn from_toml(source: &str, source_name: &str) -> Result<Joint> {
-        crate::joint_file::parse(source, source_name)
-    }
-
-    /// A preset by name, or else a joint file at that path.
-    pub fn load(name_or_path: &str) -> Result<Joint> {
-        if let Some(source) = crate::presets::source(name_or_path) {
-            return Joint::from_toml(source, &format!("preset `{name_or_path}`"));
-        }
-        let path = std::path::Path::new(name_or_path);
-        if !path.exists() {
-            return Err(Error::UnknownJoint { name: name_or_path.into(), presets: crate::presets::names().join(", ") });
-        }
-        let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Joint::from_toml(&source, name_or_path)
     }
 
     /// The evaluation of a raw quaternion, the swing's nearest-point search started at `seed`

@@ -119,6 +119,29 @@ impl Source<'_> {
     }
 }
 
+/// Joints from their definitions: here, beside the format, so that `joint` (the evaluation)
+/// needs nothing of it.
+impl Joint {
+    /// Parses a joint definition in the TOML format of the README; `source_name` (a path or
+    /// preset name) labels errors.
+    pub fn from_toml(source: &str, source_name: &str) -> Result<Joint> {
+        parse(source, source_name)
+    }
+
+    /// A preset by name, or else a joint file at that path.
+    pub fn load(name_or_path: &str) -> Result<Joint> {
+        if let Some(source) = crate::presets::source(name_or_path) {
+            return Joint::from_toml(source, &format!("preset `{name_or_path}`"));
+        }
+        let path = std::path::Path::new(name_or_path);
+        if !path.exists() {
+            return Err(Error::UnknownJoint { name: name_or_path.into(), presets: crate::presets::names().join(", ") });
+        }
+        let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Joint::from_toml(&source, name_or_path)
+    }
+}
+
 /// Parses a joint definition; `source_name` labels errors.
 pub fn parse(text: &str, source_name: &str) -> Result<Joint> {
     let src = Source { text, name: source_name };

@@ -91,6 +91,8 @@ pub mod rng;
 pub mod sampling;
 pub mod stress;
 pub mod swing_twist;
+pub mod tally;
+pub mod twist_map;
 pub mod volume;
 
 pub use error::{Error, Result};

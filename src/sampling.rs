@@ -38,11 +38,11 @@ impl Sampler {
     }
 
     /// The code the shaders use.
-    pub fn code(self) -> u32 {
+    pub const fn code(self) -> u32 {
         match self {
-            Sampler::Random => crate::layout::SAMPLER_RANDOM,
-            Sampler::Qmc => crate::layout::SAMPLER_QMC,
-            Sampler::Grid { .. } => crate::layout::SAMPLER_GRID,
+            Sampler::Random => 0,
+            Sampler::Qmc => 1,
+            Sampler::Grid { .. } => 2,
         }
     }
 

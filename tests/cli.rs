@@ -626,3 +626,85 @@ fn status_only_classify_writes_statuses_and_singular_flags() {
         assert_eq!(array(&full, "singular.npy"), array(&fast, "singular.npy"), "{device}");
     }
 }
+
+/// Runs the binary with `stdin` as its standard input.
+fn run_with_input(args: &[&str], stdin: &[u8]) -> std::process::Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_swingtwist"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(stdin).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// What a new user tried: standard input (read once, CSV and .npy), a spreadsheet's byte-order
+/// mark, counts written as 1e6, a bad argument's exit status, a missing output directory, the
+/// shortest numbers, a closed pipe.
+#[test]
+fn inputs_and_messages_a_new_user_meets() {
+    let dir = tmp();
+    // Standard input, CSV with a byte-order mark: the same statuses as the file itself.
+    let qs = quats(2000, 5);
+    let csv: String = std::iter::once("x,y,z,w\n".to_string())
+        .chain(qs.iter().map(|q| format!("{},{},{},{}\n", q[0], q[1], q[2], q[3])))
+        .collect();
+    let file = p(&dir, "q.csv");
+    std::fs::write(&file, &csv).unwrap();
+    let from_file = run_ok(&["classify", "--joint", "shoulder", "--input", s(&file), "--output", s(&p(&dir, "a.npz"))]);
+    let piped = p(&dir, "b.npz");
+    let bom = [b"\xef\xbb\xbf".as_slice(), csv.as_bytes()].concat();
+    let args = ["classify", "--joint", "shoulder", "--input", "-", "--output", s(&piped), "--device", "reference"];
+    let out = run_with_input(&args, &bom);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["total", "valid", "swing_out", "twist_out", "both_out"] {
+        assert_eq!(summary[key], from_file[key], "{key}");
+    }
+    assert_eq!(read_npz(&piped), read_npz(&p(&dir, "a.npz")));
+    // .npy on standard input too.
+    let npy = p(&dir, "q.npy");
+    write_npy(&npy, &qs, Dtype::F32);
+    let clamped = p(&dir, "c.npy");
+    let args = ["clamp", "--joint", "hip", "--input", "-", "--output", s(&clamped), "--device", "reference"];
+    let out = run_with_input(&args, &std::fs::read(&npy).unwrap());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(parse_npy(&std::fs::read(&clamped).unwrap()).1, vec![2000, 4]);
+    // Counts as people write them; a bad one is a user error, status 1.
+    let volume = run_ok(&["volume", "--samples", "1e5", "--device", "cpu"]);
+    assert_eq!(volume["samples"], 100_000);
+    let err = run_err(&["volume", "--samples", "1.5"]);
+    assert!(err.contains("`1.5` is not a count"), "{err}");
+    let err = run_err(&["volume", "--no-such-flag"]);
+    assert!(err.contains("--no-such-flag"), "{err}");
+    // A missing output directory is named, once, without the temporary file.
+    let err = run_err(&["classify", "--joint", "shoulder", "--input", s(&file), "--output", "nodir/x.npz"]);
+    assert!(err.contains("nodir/x.npz: the directory nodir does not exist"), "{err}");
+    assert!(!err.contains(".partial") && err.lines().count() == 1, "{err}");
+    let err = run_err(&["classify", "--joint", "shoulder", "--input", "missing.csv", "--output", "x.npz"]);
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
+    // The shortest numbers that read back: CSV with exponents where shorter, degrees as written.
+    let tiny = p(&dir, "tiny.csv");
+    std::fs::write(&tiny, "1e-320,0,0,1\n").unwrap();
+    let out_csv = p(&dir, "tiny_out.csv");
+    run_ok(&["clamp", "--joint", "shoulder", "--input", s(&tiny), "--output", s(&out_csv)]);
+    let text = std::fs::read_to_string(&out_csv).unwrap();
+    assert!(text.lines().all(|l| l.len() < 80), "{text}");
+    let check = run(&["check", "shoulder"]);
+    let check = String::from_utf8_lossy(&check.stdout);
+    assert!(check.contains("radii 80° (sx) × 50° (sy)") && check.contains("-50° to 55°"), "{check}");
+    // A closed pipe ends the run quietly.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_swingtwist"))
+        .args(["twist-map", "--directions", "300000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

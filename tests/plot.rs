@@ -223,7 +223,8 @@ fn compare_shows_both_regions_their_overlap_and_a_legend() {
     let (text, _) = svg(&[&a, &b], &s);
     assert!(!polylines(&text, palette::BOUNDARY).is_empty() && !polylines(&text, palette::BOUNDARY_B).is_empty());
     // The legend's words in order (a label too long for the figure's width is wrapped).
-    let words: Vec<String> = svg_texts(&text).into_iter().flat_map(|t| t.3.split(' ').map(String::from).collect::<Vec<_>>()).collect();
+    let words: Vec<String> =
+        svg_texts(&text).into_iter().flat_map(|t| t.3.split(' ').map(String::from).collect::<Vec<_>>()).collect();
     let legend = words.join(" ");
     for label in [format!("{} only", a.name), format!("{} only", b.name), "both".into()] {
         let label = label.replace('&', "&amp;");

@@ -11,7 +11,8 @@ use swingtwist::cpu::CpuTwin;
 use swingtwist::evaluator::{Device, Evaluator};
 use swingtwist::gpu::{Gpu, RunOptions};
 use swingtwist::sampling::{QMC_RANDOMIZATIONS, Sampler, shard_range};
-use swingtwist::volume::{SO3_VOLUME, VolumeCounts, fingerprint, tally_cpu, twist_map};
+use swingtwist::twist_map::twist_map;
+use swingtwist::volume::{SO3_VOLUME, VolumeCounts, fingerprint, tally_cpu};
 use swingtwist::{Joint, Status};
 
 fn gpu() -> &'static Gpu {
@@ -19,7 +20,7 @@ fn gpu() -> &'static Gpu {
     GPU.get_or_init(|| Gpu::new(None).unwrap_or_else(|e| panic!("the GPU tests need an adapter: {e}")))
 }
 
-fn valid_fraction(t: &swingtwist::gpu::Tallies) -> (f64, u64) {
+fn valid_fraction(t: &swingtwist::tally::Tallies) -> (f64, u64) {
     let n: u64 = t.iter().flatten().sum();
     let valid: u64 = t.iter().map(|r| r[Status::Valid as usize]).sum();
     (valid as f64 / n as f64, n)
@@ -224,7 +225,7 @@ fn counts(
     sampler: Sampler,
     range: std::ops::Range<u64>,
     total: u64,
-    tallies: swingtwist::gpu::Tallies,
+    tallies: swingtwist::tally::Tallies,
 ) -> VolumeCounts {
     VolumeCounts {
         joint: j.name.clone(),

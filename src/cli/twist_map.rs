@@ -22,7 +22,7 @@ pub fn run(joint: &str, directions: u32, format: Option<MapFormat>, output: Opti
         }
     };
     let joint = Joint::load(joint)?;
-    let rows = swingtwist::volume::twist_map(&joint, directions);
+    let rows = swingtwist::twist_map::twist_map(&joint, directions);
     let deg = |r: Option<swingtwist::limits::TwistRange>, f: fn(&swingtwist::limits::TwistRange) -> f64| {
         r.map(|r| f(&r).to_degrees())
     };

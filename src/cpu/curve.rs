@@ -2,6 +2,9 @@
 //! polygon boundary, by the f64 reference's algorithm in f32 (src/limits/curve/): an
 //! ellipse's quarter arc by bracketed Newton where its single-root certificate holds, and the
 //! sampled search with its second-order bounds otherwise (polygon edges, uncertified arcs).
+//!
+//! Why one file: it is the twin of one WGSL file (tests/shaders.rs pairs them by name and checks
+//! that both define the same functions), and the search's phases share one state.
 
 use super::joint::{FLAG_SINGLE_ROOT, Kernel, PieceRecord, SWING_ELLIPSE, SearchWork};
 use super::math::sin_cos;

@@ -18,11 +18,11 @@ mod spherical_polygon;
 mod swing_twist;
 mod twist;
 
-use crate::gpu::Tallies;
 use crate::layout::{ClampRow, ClassifyRow, JointData, STATUS_VALID};
 use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
 use crate::sampling::Sampler;
-use crate::volume::Comparison;
+use crate::tally::Comparison;
+use crate::tally::Tallies;
 use glam::Vec4;
 use joint::{Kernel, SearchWork};
 #[doc(hidden)]
@@ -218,7 +218,7 @@ impl CpuTwin {
                 progress(end - start);
                 t
             })
-            .reduce(Tallies::default, crate::volume::add_tallies)
+            .reduce(Tallies::default, crate::tally::add_tallies)
     }
 
     /// Counts the samples of `range` valid in `self`, in `other`, in both.

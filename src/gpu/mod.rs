@@ -51,9 +51,6 @@ impl Stage {
     }
 }
 
-/// Status tallies of a volume run: `[randomization][status]` (random sampling uses row 0).
-pub type Tallies = [[u64; 5]; crate::sampling::QMC_RANDOMIZATIONS as usize];
-
 /// Time spent in each phase of a run, seconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {

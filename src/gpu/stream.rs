@@ -2,10 +2,11 @@
 //! range of a sample stream, dispatch by dispatch.
 
 use super::device::gpu_error;
-use super::{CHUNK_TIMEOUT, Gpu, Stage, Tallies, WORKGROUP_SIZE, entry};
+use super::{CHUNK_TIMEOUT, Gpu, Stage, WORKGROUP_SIZE, entry};
 use crate::Result;
 use crate::joint::Joint;
 use crate::layout::{self, JointData};
+use crate::tally::Tallies;
 use bytemuck::Pod;
 use std::sync::mpsc;
 use wgpu::util::DeviceExt;

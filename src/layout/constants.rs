@@ -101,12 +101,12 @@ shared! {
     /// Its heights.
     TABLE_HEIGHTS: u32 = crate::limits::curve::quarter::TABLE_HEIGHTS as u32;
 
-    /// Sampler codes (`StreamParams.counts[1]`, [`crate::sampling::Sampler::code`]).
-    SAMPLER_RANDOM: u32 = 0;
+    /// Sampler codes (`StreamParams.counts[1]`; the reference's, [`crate::sampling::Sampler::code`]).
+    SAMPLER_RANDOM: u32 = crate::sampling::Sampler::Random.code();
     /// Randomized QMC.
-    SAMPLER_QMC: u32 = 1;
+    SAMPLER_QMC: u32 = crate::sampling::Sampler::Qmc.code();
     /// The grid.
-    SAMPLER_GRID: u32 = 2;
+    SAMPLER_GRID: u32 = crate::sampling::Sampler::Grid { twists: 1, directions: 1 }.code();
     /// The QMC stream's randomizations (the reference's).
     QMC_RANDOMIZATIONS: u32 = crate::sampling::QMC_RANDOMIZATIONS;
     /// 2³²/φ: the golden angle's turn fraction in 32-bit fixed point (the grid's azimuths).

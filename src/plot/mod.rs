@@ -3,6 +3,7 @@
 //! ranges as arcs, and optionally a colour layer (the sampled valid density or the twist map),
 //! in orthographic views side by side, as SVG or PNG.
 
+mod legend;
 pub mod marks;
 mod render;
 pub mod view;

@@ -1,5 +1,7 @@
-//! Drawing a figure with plotters: one panel per view, side by side, a legend strip below.
+//! Drawing a figure with plotters: one panel per view, side by side, the legend and the colour
+//! bar below (`legend`).
 
+use super::legend::{CAPTION_LINE, COLOUR_BAR_HEIGHT, draw_colour_bar, draw_legend, legend_height, wrap};
 use super::marks::{self, DensityMap};
 use super::view::View;
 use super::{Figure, Layer, Panel, PlotSpec, palette};
@@ -13,17 +15,6 @@ use std::f64::consts::TAU;
 
 const PANEL_WIDTH: u32 = 460;
 const PANEL_HEIGHT: u32 = 500;
-/// A legend row's height, and the room above the first and below the last.
-const LEGEND_ROW: u32 = 24;
-const LEGEND_PAD: u32 = 12;
-/// The colour bar with its value labels, and each line of its caption.
-const COLOUR_BAR_HEIGHT: u32 = 44;
-const CAPTION_LINE: u32 = 18;
-/// Text widths are estimated before drawing, so that the figure can be sized to hold every
-/// label: DejaVu Sans averages about 0.55 em a character; this leaves room.
-const CHAR_WIDTH: f64 = 0.62;
-const LEGEND_FONT: f64 = 15.0;
-const CAPTION_FONT: f64 = 14.0;
 const MARGIN: u32 = 8;
 const X_LABEL_AREA: u32 = 36;
 const Y_LABEL_AREA: u32 = 44;
@@ -33,12 +24,12 @@ const EXTENT: f64 = 1.1;
 const COLOUR_STEPS: f64 = 64.0;
 const SINGULAR_RADIUS: i32 = 6;
 /// Twist-range arcs' radius on the sphere (rad).
-const TWIST_ARC_RADIUS: f64 = 0.16;
+pub(super) const TWIST_ARC_RADIUS: f64 = 0.16;
 
 /// A colour layer: its value at a direction, drawn from 0 to `top` across the colour map.
-struct ColourField<'a> {
-    caption: String,
-    top: f64,
+pub(super) struct ColourField<'a> {
+    pub(super) caption: String,
+    pub(super) top: f64,
     value: Box<dyn Fn(DVec3) -> f64 + Sync + 'a>,
 }
 
@@ -61,31 +52,6 @@ pub(super) fn figure_size(joints: &[&Joint], spec: &PlotSpec) -> (u32, u32) {
         None => 0,
     };
     (width, PANEL_HEIGHT + legend_height(joints, spec, width) + colour)
-}
-
-fn text_width(text: &str, size: f64) -> i32 {
-    (text.chars().count() as f64 * size * CHAR_WIDTH).ceil() as i32
-}
-
-/// `text` in lines that fit `width` pixels (with the colour bar's margins) at the caption's size.
-fn wrap(text: &str, width: u32) -> Vec<String> {
-    wrap_to(text, width as i32 - 32, CAPTION_FONT)
-}
-
-/// `text` in lines of at most `room` pixels at font size `size` (a word longer than that on a
-/// line of its own).
-fn wrap_to(text: &str, room: i32, size: f64) -> Vec<String> {
-    let mut lines: Vec<String> = Vec::new();
-    for word in text.split(' ') {
-        match lines.last_mut() {
-            Some(line) if text_width(&format!("{line} {word}"), size) <= room => {
-                line.push(' ');
-                line.push_str(word);
-            }
-            _ => lines.push(word.to_string()),
-        }
-    }
-    lines
 }
 
 /// Draws the figure on `root` (already sized by [`figure_size`]).
@@ -116,9 +82,9 @@ pub(super) fn draw<DB: DrawingBackend>(
 fn colour_field<'a>(joint: &'a Joint, spec: &PlotSpec) -> Option<ColourField<'a>> {
     let (caption, top, value): (String, f64, Box<dyn Fn(DVec3) -> f64 + Sync + 'a>) = match spec.colour_layer()? {
         Layer::TwistMap => {
-            let rows = crate::volume::twist_map(joint, 20_000);
+            let rows = crate::twist_map::twist_map(joint, 20_000);
             let top = rows.iter().map(|r| r.allowed / TAU).fold(0.0, f64::max);
-            let value = move |d| crate::volume::twist_map_row(joint, d).allowed / TAU;
+            let value = move |d| crate::twist_map::twist_map_row(joint, d).allowed / TAU;
             (colour_caption(Layer::TwistMap, spec), top, Box::new(value))
         }
         layer => {
@@ -299,106 +265,4 @@ fn inside_colour(joints: &[&Joint], d: DVec3) -> RGBColor {
         },
         [] => palette::OUTSIDE,
     }
-}
-
-/// A legend swatch: its fill (none for a line) and outline.
-type Swatch = (Option<RGBColor>, RGBColor);
-/// A legend entry: its swatch and label.
-type LegendEntry = (Swatch, String);
-/// A placed legend line: its swatch (none on a wrapped label's later lines), text, x and row.
-type LegendLine = (Option<Swatch>, String, i32, u32);
-
-fn legend_entries(joints: &[&Joint], spec: &PlotSpec) -> Vec<LegendEntry> {
-    let mut entries: Vec<LegendEntry> = Vec::new();
-    if spec.has(Layer::Boundary) {
-        match joints {
-            [a, b] => {
-                entries.push(((Some(palette::INSIDE), palette::BOUNDARY), format!("{} only", a.name)));
-                entries.push(((Some(palette::INSIDE_B), palette::BOUNDARY_B), format!("{} only", b.name)));
-                entries.push(((Some(palette::INSIDE_BOTH), palette::INSIDE_BOTH), "both".into()));
-            }
-            _ => entries.push(((Some(palette::INSIDE), palette::BOUNDARY), format!("{}: allowed swing", joints[0].name))),
-        }
-    }
-    if spec.has(Layer::ZeroTwist) {
-        entries.push(((None, palette::ARROW), "zero twist (rotated x axis)".into()));
-    }
-    // Listed only where arcs are drawn (none without a twist limit).
-    if spec.has(Layer::TwistRange) && !marks::twist_arcs(joints[0], TWIST_ARC_RADIUS).is_empty() {
-        entries.push(((None, palette::TWIST), "twist range".into()));
-    }
-    if spec.has(Layer::Singularities) {
-        let mut names: Vec<&str> = joints.iter().map(|j| j.parametrization.name()).collect();
-        names.dedup();
-        entries.push(((Some(palette::SINGULAR), palette::SINGULAR), format!("singular ({})", names.join(", "))));
-    }
-    entries
-}
-
-/// Where each legend entry goes, left to right in rows that fit `width`. A label too long for
-/// a row of its own is wrapped over several rows, its swatch on the first.
-fn legend_layout(entries: Vec<LegendEntry>, width: u32) -> Vec<LegendLine> {
-    let right = width as i32 - 16;
-    let (mut x, mut row) = (16, 0);
-    let mut placed = Vec::new();
-    for (swatch, label) in entries {
-        let span = 22 + text_width(&label, LEGEND_FONT);
-        if x > 16 && x + span > right {
-            (x, row) = (16, row + 1);
-        }
-        if 16 + span <= right {
-            placed.push((Some(swatch), label, x, row));
-            x += span + 24;
-            continue;
-        }
-        let lines = wrap_to(&label, right - 16 - 22, LEGEND_FONT);
-        let last = lines.len() as u32 - 1;
-        for (k, line) in lines.into_iter().enumerate() {
-            placed.push(((k == 0).then_some(swatch), line, 16, row + k as u32));
-        }
-        (x, row) = (16, row + last + 1);
-    }
-    placed
-}
-
-fn legend_height(joints: &[&Joint], spec: &PlotSpec, width: u32) -> u32 {
-    let rows = legend_layout(legend_entries(joints, spec), width).last().map_or(0, |line| line.3 + 1);
-    2 * LEGEND_PAD + rows.max(1) * LEGEND_ROW
-}
-
-fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, joints: &[&Joint], spec: &PlotSpec) -> Result<()> {
-    let (width, _) = area.dim_in_pixel();
-    for (swatch, label, x, row) in legend_layout(legend_entries(joints, spec), width) {
-        let y = (LEGEND_PAD + row * LEGEND_ROW) as i32 + 4;
-        if let Some((fill, outline)) = swatch {
-            if let Some(fill) = fill {
-                area.draw(&Rectangle::new([(x, y), (x + 16, y + 16)], fill.filled())).map_err(plot_error)?;
-            }
-            area.draw(&Rectangle::new([(x, y), (x + 16, y + 16)], outline.stroke_width(2))).map_err(plot_error)?;
-        }
-        let font = ("sans-serif", LEGEND_FONT).into_font().color(&BLACK);
-        area.draw(&Text::new(label, (x + 22, y + 1), font)).map_err(plot_error)?;
-    }
-    Ok(())
-}
-
-fn draw_colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, field: &ColourField) -> Result<()> {
-    let (w, _) = area.dim_in_pixel();
-    let (x0, x1, y0, y1) = (16, (w as i32 - 16).min(16 + 400), 4, 20);
-    for x in x0..x1 {
-        let value = (x - x0) as f64 / (x1 - x0 - 1) as f64;
-        area.draw(&Rectangle::new([(x, y0), (x + 1, y1)], palette::colour_map(value).filled())).map_err(plot_error)?;
-    }
-    let font = ("sans-serif", 13).into_font().color(&BLACK);
-    for value in [0.0, 0.5, 1.0] {
-        let x = x0 + (value * (x1 - x0 - 1) as f64) as i32;
-        let label = format!("{:.3}", value * field.top);
-        area.draw(&Text::new(label, (x - 10, y1 + 3), font.clone())).map_err(plot_error)?;
-    }
-    for (k, line) in wrap(&field.caption, w).into_iter().enumerate() {
-        let y = y1 + 22 + (k as u32 * CAPTION_LINE) as i32;
-        let caption = Text::new(line, (x0, y), ("sans-serif", CAPTION_FONT).into_font().color(&BLACK));
-        area.draw(&caption).map_err(plot_error)?;
-    }
-    Ok(())
 }

@@ -1,6 +1,14 @@
 //! Nearest points on boundaries drawn in the swing-parameter plane and mapped onto the sphere
 //! of limb directions: ellipses (by their quarter arc, see `quarter`) and polygon edges (see
 //! `sampled`), certified to be the global nearest point in great-circle angle.
+//!
+//! This is the one algorithm of the mapped-curve search; the f32 devices run the same one
+//! (`src/cpu/curve.rs` and `shaders/shared/curve.wgsl`, twins function for function): the
+//! quarter arc's safeguarded Newton from the same start table where the certificate holds,
+//! else the sampled search over the same sample records and interval bounds, written by
+//! `layout::JointData` from this module's curves. They differ only where f32 requires it: a
+//! fixed work limit (a search stopped there says it is unsettled, and the host redoes it here),
+//! candidates gathered a fixed number at a time, and bisection without a stack.
 
 pub mod area;
 pub mod focal;

@@ -23,6 +23,9 @@
 //! near to 1e-9, as at the centre of a near-circle) keeps the floors of the intervals left,
 //! which bound how much nearer an unseen point could be; it is certified when that bound is
 //! below [`CERTIFIED_ERROR`].
+//!
+//! Why one file: the samples, their enclosures and the search that relies on them share one
+//! interval structure and its invariants.
 
 use super::interval::Interval;
 use super::piece::Piece;
