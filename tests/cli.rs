@@ -672,7 +672,7 @@ fn inputs_and_messages_a_new_user_meets() {
     let args = ["clamp", "--joint", "hip", "--input", "-", "--output", s(&clamped), "--device", "reference"];
     let out = run_with_input(&args, &std::fs::read(&npy).unwrap());
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(parse_npy(&std::fs::read(&clamped).unwrap()).1, vec![2000, 4]);
+    assert_eq!(parse_npy(&std::fs::read(&clamped).unwrap()).1, vec![qs.len(), 4]);
     // Counts as people write them; a bad one is a user error, status 1.
     let volume = run_ok(&["volume", "--samples", "1e5", "--device", "cpu"]);
     assert_eq!(volume["samples"], 100_000);
