@@ -174,10 +174,10 @@ impl Kernel<'_> {
         let a = if across > 0.0 { q.x / across } else { 0.5 };
         let fa = a * (TABLE_AZIMUTHS - 1) as f32;
         let fz = (q.z + 1.0) * 0.5 * (TABLE_HEIGHTS - 1) as f32;
-        let i = (fa.max(0.0) as u32).min(TABLE_AZIMUTHS as u32 - 2);
-        let j = (fz.max(0.0) as u32).min(TABLE_HEIGHTS as u32 - 2);
+        let i = (fa.max(0.0) as u32).min(TABLE_AZIMUTHS - 2);
+        let j = (fz.max(0.0) as u32).min(TABLE_HEIGHTS - 2);
         let (u, v) = (fa - i as f32, fz - j as f32);
-        let at = |i: u32, j: u32| self.start_table(j * TABLE_AZIMUTHS as u32 + i);
+        let at = |i: u32, j: u32| self.start_table(j * TABLE_AZIMUTHS + i);
         let low = at(i, j) + u * (at(i + 1, j) - at(i, j));
         let high = at(i, j + 1) + u * (at(i + 1, j + 1) - at(i, j + 1));
         low + v * (high - low)

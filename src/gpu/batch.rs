@@ -2,7 +2,7 @@
 //! compute and readback overlap.
 
 use super::device::gpu_error;
-use super::{CHUNK_TIMEOUT, DEFAULT_CHUNK_ROWS, Gpu, RunOptions, Stage, Timings, WORKGROUP_SIZE, chunk_rows, entry};
+use super::{CHUNK_TIMEOUT, DEFAULT_CHUNK_ROWS, Gpu, RunOptions, Stage, Timings, WORKGROUP_SIZE, chunk_rows};
 use crate::Result;
 use crate::joint::Joint;
 use crate::layout::{self, ClampRow, ClassifyRow, JointData};
@@ -59,7 +59,7 @@ impl Gpu {
         let out_size = std::mem::size_of::<Out>() as u64;
         let largest = chunk_rows(self.max_binding, self.max_workgroups, out_size.max(16));
         let max_rows = options.chunk_rows.unwrap_or(DEFAULT_CHUNK_ROWS).min(largest).max(1);
-        let [limits, vertices, samples] = self.joint_buffers(&data);
+        let joint_buffers = self.joint_buffers(&data);
         let slots: Vec<Slot> = (0..2).map(|_| Slot::new(&self.device, max_rows as u64, out_size)).collect();
         let layout = pipeline.get_bind_group_layout(0);
         let mut timings = Timings::default();
@@ -80,17 +80,13 @@ impl Gpu {
                     timings.upload_s += started.elapsed().as_secs_f64();
                 }
                 let started = Instant::now();
-                let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(stage.name()),
-                    layout: &layout,
-                    entries: &[
-                        entry(0, &limits, None),
-                        entry(1, &vertices, None),
-                        entry(2, &samples, None),
-                        entry(3, &slot.input, Some(rows * 16)),
-                        entry(4, &slot.output, Some(rows * out_size)),
-                    ],
-                });
+                let bind_group = self.joint_bind_group(
+                    stage,
+                    &layout,
+                    &joint_buffers,
+                    (&slot.input, Some(rows * 16)),
+                    (&slot.output, Some(rows * out_size)),
+                );
                 let mut encoder = self.device.create_command_encoder(&Default::default());
                 {
                     let mut pass = encoder.begin_compute_pass(&Default::default());

@@ -1,6 +1,6 @@
 //! The adapter and device of a run, and the stages' pipelines, built once.
 
-use super::{CHUNK_TIMEOUT, Gpu, Stage, chunk_rows, shaders};
+use super::{CHUNK_TIMEOUT, Gpu, Stage, chunk_rows, entry, shaders};
 use crate::layout::{self, JointData};
 use crate::{Error, Result};
 use wgpu::util::DeviceExt;
@@ -119,6 +119,29 @@ impl Gpu {
     }
 
     /// The joint's limits, vertices and twist samples on the device (bindings 0, 1, 2).
+    /// A joint stage's bind group: the joint's three buffers (bindings 0 to 2), then the
+    /// stage's input and output (3 and 4), each bound whole or to `size` bytes.
+    pub(super) fn joint_bind_group(
+        &self,
+        stage: Stage,
+        layout: &wgpu::BindGroupLayout,
+        [limits, vertices, samples]: &[wgpu::Buffer; 3],
+        (input, input_size): (&wgpu::Buffer, Option<u64>),
+        (output, output_size): (&wgpu::Buffer, Option<u64>),
+    ) -> wgpu::BindGroup {
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(stage.name()),
+            layout,
+            entries: &[
+                entry(0, limits, None),
+                entry(1, vertices, None),
+                entry(2, samples, None),
+                entry(3, input, input_size),
+                entry(4, output, output_size),
+            ],
+        })
+    }
+
     pub(super) fn joint_buffers(&self, data: &JointData) -> [wgpu::Buffer; 3] {
         let init = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
             self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })

@@ -85,7 +85,7 @@ impl Gpu {
     ) -> Result<()> {
         let data = JointData::new(joint);
         let pipeline = &self.pipeline(stage, layout::Variant::of(&data.limits))?;
-        let [limits, vertices, samples] = self.joint_buffers(&data);
+        let joint_buffers = self.joint_buffers(&data);
         let params = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("stream"),
             size: std::mem::size_of::<layout::StreamParams>() as u64,
@@ -104,17 +104,7 @@ impl Gpu {
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
-            let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(stage.name()),
-                layout: &layout,
-                entries: &[
-                    entry(0, &limits, None),
-                    entry(1, &vertices, None),
-                    entry(2, &samples, None),
-                    entry(3, &params, None),
-                    entry(4, &output, None),
-                ],
-            });
+            let bind_group = self.joint_bind_group(stage, &layout, &joint_buffers, (&params, None), (&output, None));
             let (twists, directions) = sampler.grid_shape();
             let stream = layout::StreamParams {
                 first: [first as u32, (first >> 32) as u32, seed as u32, (seed >> 32) as u32],
