@@ -58,6 +58,7 @@
 // The modules marked hidden are the machinery under it, public for the binary, the tests and
 // the benchmarks (each device's kernels, the host's finishing of f32 rows, the shared layout):
 // they may change without notice.
+mod backend;
 mod clamp;
 #[doc(hidden)]
 pub mod cpu;

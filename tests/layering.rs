@@ -29,6 +29,7 @@ const LAYERS: &[&str] = &[
     "cpu",
     "fast",
     "gpu",
+    "backend",
     "stress",
     "evaluator",
     "plot",

@@ -63,6 +63,9 @@ const _: () = assert!(TwinFault::ALL.len() == TwinFault::TwistRangeAtNearest as 
 pub struct TwinFaults(u32);
 
 impl TwinFaults {
+    /// No fault (what every run but the planted-fault test's has).
+    pub const NONE: TwinFaults = TwinFaults(0);
+
     /// The set of `faults`.
     pub fn of(faults: &[TwinFault]) -> TwinFaults {
         TwinFaults(faults.iter().fold(0, |bits, &f| bits | 1 << f as u32))

@@ -1,0 +1,67 @@
+//! One interface that every backend implements once: batches (an operation over chunks of
+//! orientations) and streams (a sample stream's tallies, and two joints compared over one).
+//! The f64 reference (`reference.rs`), the fast CPU path with its f32 twin (`twin.rs`) and the
+//! GPU (`gpu.rs`) each implement it in their own file; [`crate::evaluator::Evaluator`] chooses
+//! one and runs every operation through it. A new backend is one more file and one more
+//! variant of the evaluator's choice; a new operation, one more [`ops::Op`].
+
+mod gpu;
+pub(crate) mod ops;
+mod reference;
+mod twin;
+
+pub(crate) use gpu::GpuBackend;
+pub(crate) use reference::Reference;
+pub(crate) use twin::Twin;
+
+use crate::Result;
+use crate::finish::Precision;
+use crate::gpu::Timings;
+use crate::joint::Joint;
+use crate::sampling::Sampler;
+use crate::tally::{Comparison, Tallies};
+use ops::Op;
+use std::ops::{Deref, Range};
+
+/// Rows per chunk on the CPU.
+pub(crate) const CPU_CHUNK_ROWS: usize = 1 << 18;
+
+/// What every backend does.
+pub(crate) trait Backend {
+    /// "gpu", "cpu" (the fast CPU path) or "reference" (f64).
+    fn device_name(&self) -> &'static str;
+
+    /// The GPU adapter's name, on a GPU.
+    fn adapter_name(&self) -> Option<&str> {
+        None
+    }
+
+    /// Rows per chunk that batches are read in.
+    fn chunk_rows(&self) -> usize {
+        CPU_CHUNK_ROWS
+    }
+
+    /// Runs operation `O` over `chunks` of raw quaternions, handing each chunk's results, in
+    /// order, to `sink`.
+    fn run<O: Op, C: Deref<Target = [[f64; 4]]>>(
+        &self,
+        joint: &Joint,
+        chunks: impl Iterator<Item = Result<C>>,
+        precision: Precision,
+        sink: impl FnMut(Vec<O::Host>) -> Result<()>,
+    ) -> Result<Timings>;
+
+    /// Tallies the statuses of `range` of the stream (`sampler`, `seed`) against `joint`;
+    /// `progress` hears of sample counts as they are done.
+    fn tally(
+        &self,
+        joint: &Joint,
+        sampler: Sampler,
+        seed: u64,
+        range: Range<u64>,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Tallies>;
+
+    /// Counts the samples of `range` valid in `a`, in `b`, in both.
+    fn compare(&self, a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Result<Comparison>;
+}

@@ -1,0 +1,68 @@
+//! The fast CPU path as a backend: the f64 lanes where the model has them (the reference's own
+//! arithmetic), else the shaders' f32 twin, its rows finished on the host as the GPU's are.
+
+use super::Backend;
+use super::ops::{Op, finish_rows, to_f32};
+use crate::Result;
+use crate::cpu::{CpuTwin, TwinFaults};
+use crate::fast::FastLanes;
+use crate::finish::Precision;
+use crate::gpu::Timings;
+use crate::joint::Joint;
+use crate::sampling::Sampler;
+use crate::tally::{Comparison, Tallies};
+use std::ops::{Deref, Range};
+
+/// The fast CPU path: the f64 lanes where the model has them unless `twin_alone` (tests and
+/// fuzzing), else the f32 twin, with `faults` planted in it (tests only).
+pub(crate) struct Twin {
+    pub(crate) twin_alone: bool,
+    pub(crate) faults: TwinFaults,
+}
+
+impl Backend for Twin {
+    fn device_name(&self) -> &'static str {
+        if self.twin_alone { "cpu (the twin alone)" } else { "cpu" }
+    }
+
+    fn run<O: Op, C: Deref<Target = [[f64; 4]]>>(
+        &self,
+        joint: &Joint,
+        chunks: impl Iterator<Item = Result<C>>,
+        precision: Precision,
+        mut sink: impl FnMut(Vec<O::Host>) -> Result<()>,
+    ) -> Result<Timings> {
+        let lanes = FastLanes::new(joint);
+        // The f64 lanes where the model has them: the reference's results, faster than the f32
+        // twin and its finishing.
+        if let Some(lanes) = lanes.as_ref().filter(|_| !self.twin_alone) {
+            for chunk in chunks {
+                sink(O::on_lanes(lanes, &chunk?, precision))?;
+            }
+            return Ok(Timings::default());
+        }
+        let twin = CpuTwin::with_planted_faults(joint, self.faults);
+        for chunk in chunks {
+            let chunk = chunk?;
+            let rows = O::on_twin(&twin, &to_f32(&chunk));
+            sink(finish_rows::<O>(joint, lanes.as_ref(), &chunk, &rows, precision))?;
+        }
+        Ok(Timings::default())
+    }
+
+    fn tally(
+        &self,
+        joint: &Joint,
+        sampler: Sampler,
+        seed: u64,
+        range: Range<u64>,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Tallies> {
+        Ok(CpuTwin::with_planted_faults(joint, self.faults).tally(sampler, seed, range, progress))
+    }
+
+    fn compare(&self, a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Result<Comparison> {
+        let (a, b) = (CpuTwin::with_planted_faults(a, self.faults), CpuTwin::with_planted_faults(b, self.faults));
+        Ok(a.compare(&b, sampler, seed, range))
+    }
+}
