@@ -4,7 +4,7 @@
 
 use crate::Result;
 use crate::backend::ops::{ClampOp, ClassifyOp, Op, StatusOp, StatusThenLanesClampOp, status_then_lanes};
-use crate::backend::{Backend, GpuBackend, Reference, Twin};
+use crate::backend::{Backend, GpuBackend, Reference, Stream, Twin};
 use crate::cpu::TwinFaults;
 use crate::finish::{Clamped, Precision};
 use crate::gpu::{Gpu, RunOptions, Stage, Timings};
@@ -251,12 +251,12 @@ impl Evaluator {
         range: Range<u64>,
         progress: impl Fn(u64) + Sync,
     ) -> Result<Tallies> {
-        on_backend!(self, b => b.tally(joint, sampler, seed, range, &progress))
+        on_backend!(self, b => b.tally(joint, &Stream { sampler, seed, range }, &progress))
     }
 
     /// Counts the samples of `range` valid in `a`, in `b`, in both.
     pub fn compare(&self, a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Result<Comparison> {
-        on_backend!(self, backend => backend.compare(a, b, sampler, seed, range))
+        on_backend!(self, backend => backend.compare(a, b, &Stream { sampler, seed, range }))
     }
 }
 

@@ -1,16 +1,15 @@
 //! The GPU as a backend: each operation's stage over chunks with two in flight, the rows
 //! finished on the host; the sampling stages for streams.
 
-use super::Backend;
 use super::ops::{Op, finish_rows, to_f32};
+use super::{Backend, Stream};
 use crate::Result;
 use crate::fast::FastLanes;
 use crate::finish::Precision;
 use crate::gpu::{DEFAULT_CHUNK_ROWS, Gpu, RunOptions, Timings};
 use crate::joint::Joint;
-use crate::sampling::Sampler;
 use crate::tally::{Comparison, Tallies};
-use std::ops::{Deref, Range};
+use std::ops::Deref;
 
 /// A GPU and the options its batches run with.
 pub(crate) struct GpuBackend {
@@ -55,26 +54,19 @@ impl Backend for GpuBackend {
         self.gpu.run(O::STAGE, joint, device_chunks, sink, self.options)
     }
 
-    fn tally(
-        &self,
-        joint: &Joint,
-        sampler: Sampler,
-        seed: u64,
-        range: Range<u64>,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Tallies> {
-        self.gpu.volume(joint, sampler, seed, range, progress)
+    fn tally(&self, joint: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Tallies> {
+        self.gpu.volume(joint, s.sampler, s.seed, s.range.clone(), progress)
     }
 
-    fn compare(&self, a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Result<Comparison> {
+    fn compare(&self, a: &Joint, b: &Joint, s: &Stream) -> Result<Comparison> {
         // Blocks of 2^28 samples keep the two masks at 32 MiB each.
         let mut comparison = Comparison::default();
-        let mut start = range.start;
-        while start < range.end {
-            let end = range.end.min(start + (1 << 28));
+        let mut start = s.range.start;
+        while start < s.range.end {
+            let end = s.range.end.min(start + (1 << 28));
             let mask = |joint: &Joint| -> Result<Vec<u32>> {
                 let mut words = Vec::new();
-                self.gpu.valid_mask(joint, sampler, seed, start..end, |_, w| words.extend_from_slice(w))?;
+                self.gpu.valid_mask(joint, s.sampler, s.seed, start..end, |_, w| words.extend_from_slice(w))?;
                 Ok(words)
             };
             let (first, second) = (mask(a)?, mask(b)?);

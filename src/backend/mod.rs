@@ -26,6 +26,13 @@ use std::ops::{Deref, Range};
 /// Rows per chunk on the CPU.
 pub(crate) const CPU_CHUNK_ROWS: usize = 1 << 18;
 
+/// A range of a sample stream: its sampler, seed and sample indices.
+pub(crate) struct Stream {
+    pub(crate) sampler: Sampler,
+    pub(crate) seed: u64,
+    pub(crate) range: Range<u64>,
+}
+
 /// What every backend does.
 pub(crate) trait Backend {
     /// "gpu", "cpu" (the fast CPU path) or "reference" (f64).
@@ -51,17 +58,10 @@ pub(crate) trait Backend {
         sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings>;
 
-    /// Tallies the statuses of `range` of the stream (`sampler`, `seed`) against `joint`;
-    /// `progress` hears of sample counts as they are done.
-    fn tally(
-        &self,
-        joint: &Joint,
-        sampler: Sampler,
-        seed: u64,
-        range: Range<u64>,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Tallies>;
+    /// Tallies the statuses of `stream`'s samples against `joint`; `progress` hears of sample
+    /// counts as they are done.
+    fn tally(&self, joint: &Joint, stream: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Tallies>;
 
-    /// Counts the samples of `range` valid in `a`, in `b`, in both.
-    fn compare(&self, a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Result<Comparison>;
+    /// Counts `stream`'s samples valid in `a`, in `b`, in both.
+    fn compare(&self, a: &Joint, b: &Joint, stream: &Stream) -> Result<Comparison>;
 }

@@ -1,15 +1,14 @@
 //! The f64 reference as a backend: every row by the reference's own evaluation, on all threads.
 
-use super::Backend;
 use super::ops::Op;
+use super::{Backend, Stream};
 use crate::Result;
 use crate::finish::Precision;
 use crate::gpu::Timings;
 use crate::joint::Joint;
-use crate::sampling::Sampler;
 use crate::tally::{Comparison, Tallies};
 use rayon::prelude::*;
-use std::ops::{Deref, Range};
+use std::ops::Deref;
 
 /// The f64 reference on all threads.
 pub(crate) struct Reference;
@@ -33,18 +32,11 @@ impl Backend for Reference {
         Ok(Timings::default())
     }
 
-    fn tally(
-        &self,
-        joint: &Joint,
-        sampler: Sampler,
-        seed: u64,
-        range: Range<u64>,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Tallies> {
-        Ok(crate::volume::tally_cpu(joint, sampler, seed, range, progress))
+    fn tally(&self, joint: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Tallies> {
+        Ok(crate::volume::tally_cpu(joint, s.sampler, s.seed, s.range.clone(), progress))
     }
 
-    fn compare(&self, a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Result<Comparison> {
-        Ok(crate::volume::compare_cpu(a, b, sampler, seed, range))
+    fn compare(&self, a: &Joint, b: &Joint, s: &Stream) -> Result<Comparison> {
+        Ok(crate::volume::compare_cpu(a, b, s.sampler, s.seed, s.range.clone()))
     }
 }

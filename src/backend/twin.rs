@@ -1,17 +1,16 @@
 //! The fast CPU path as a backend: the f64 lanes where the model has them (the reference's own
 //! arithmetic), else the shaders' f32 twin, its rows finished on the host as the GPU's are.
 
-use super::Backend;
 use super::ops::{Op, finish_rows, to_f32};
+use super::{Backend, Stream};
 use crate::Result;
 use crate::cpu::{CpuTwin, TwinFaults};
 use crate::fast::FastLanes;
 use crate::finish::Precision;
 use crate::gpu::Timings;
 use crate::joint::Joint;
-use crate::sampling::Sampler;
 use crate::tally::{Comparison, Tallies};
-use std::ops::{Deref, Range};
+use std::ops::Deref;
 
 /// The fast CPU path: the f64 lanes where the model has them unless `twin_alone` (tests and
 /// fuzzing), else the f32 twin, with `faults` planted in it (tests only).
@@ -50,19 +49,12 @@ impl Backend for Twin {
         Ok(Timings::default())
     }
 
-    fn tally(
-        &self,
-        joint: &Joint,
-        sampler: Sampler,
-        seed: u64,
-        range: Range<u64>,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Tallies> {
-        Ok(CpuTwin::with_planted_faults(joint, self.faults).tally(sampler, seed, range, progress))
+    fn tally(&self, joint: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Tallies> {
+        Ok(CpuTwin::with_planted_faults(joint, self.faults).tally(s.sampler, s.seed, s.range.clone(), progress))
     }
 
-    fn compare(&self, a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Result<Comparison> {
+    fn compare(&self, a: &Joint, b: &Joint, s: &Stream) -> Result<Comparison> {
         let (a, b) = (CpuTwin::with_planted_faults(a, self.faults), CpuTwin::with_planted_faults(b, self.faults));
-        Ok(a.compare(&b, sampler, seed, range))
+        Ok(a.compare(&b, s.sampler, s.seed, s.range.clone()))
     }
 }
