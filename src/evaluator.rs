@@ -1,6 +1,6 @@
 //! Where batches run (the GPU, the fast CPU path, or the f64 reference, both on all CPU
 //! threads), chosen once: every operation runs through the chosen backend's
-//! [`crate::backend`] interface, chunk by chunk from a reader (or a slice) to a sink.
+//! interface (`src/backend/`), chunk by chunk from a reader (or a slice) to a sink.
 
 use crate::Result;
 use crate::backend::ops::{ClampOp, ClassifyOp, Op, StatusOp, StatusThenLanesClampOp, status_then_lanes};
