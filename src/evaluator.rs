@@ -254,9 +254,18 @@ impl Evaluator {
         on_backend!(self, b => b.tally(joint, &Stream { sampler, seed, range }, &progress))
     }
 
-    /// Counts the samples of `range` valid in `a`, in `b`, in both.
-    pub fn compare(&self, a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Result<Comparison> {
-        on_backend!(self, backend => backend.compare(a, b, &Stream { sampler, seed, range }))
+    /// Counts the samples of `range` valid in `a`, in `b`, in both; `progress` hears of sample
+    /// counts as they are done.
+    pub fn compare(
+        &self,
+        a: &Joint,
+        b: &Joint,
+        sampler: Sampler,
+        seed: u64,
+        range: Range<u64>,
+        progress: impl Fn(u64) + Sync,
+    ) -> Result<Comparison> {
+        on_backend!(self, backend => backend.compare(a, b, &Stream { sampler, seed, range }, &progress))
     }
 }
 

@@ -37,18 +37,28 @@ pub fn tally_cpu(
         .reduce(Tallies::default, add_tallies)
 }
 
-/// Compares two models over `range` of a sample stream on the CPU with the f64 reference.
-pub fn compare_cpu(a: &Joint, b: &Joint, sampler: Sampler, seed: u64, range: Range<u64>) -> Comparison {
+/// Compares two models over `range` of a sample stream on the CPU with the f64 reference;
+/// `progress` hears of each block's sample count.
+pub fn compare_cpu(
+    a: &Joint,
+    b: &Joint,
+    sampler: Sampler,
+    seed: u64,
+    range: Range<u64>,
+    progress: impl Fn(u64) + Sync,
+) -> Comparison {
     let blocks = (range.end - range.start).div_ceil(CPU_BLOCK);
     (0..blocks)
         .into_par_iter()
         .map(|k| {
             let mut c = Comparison::default();
             let start = range.start + k * CPU_BLOCK;
-            for i in start..(start + CPU_BLOCK).min(range.end) {
+            let end = (start + CPU_BLOCK).min(range.end);
+            for i in start..end {
                 let q = sampler.sample(seed, i).to_array();
                 c.add(a.status_only(q) == Status::Valid, b.status_only(q) == Status::Valid);
             }
+            progress(end - start);
             c
         })
         .reduce(Comparison::default, Comparison::merge)

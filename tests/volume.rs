@@ -343,18 +343,20 @@ fn compare_counts_intersection_and_differences() {
     let (wide, narrow) = (cone(40.0, 120.0), cone(30.0, 120.0));
     let range = 0..1_000_000;
     let gpu_eval = Evaluator::with_gpu(Gpu::new(None).unwrap(), RunOptions::default());
-    let g = gpu_eval.compare(&wide, &narrow, Sampler::Random, 4, range.clone()).unwrap();
+    let g = gpu_eval.compare(&wide, &narrow, Sampler::Random, 4, range.clone(), |_| {}).unwrap();
     assert_eq!(g.samples, 1_000_000);
     assert_eq!(g.second_only, 0, "the narrow cone lies inside the wide one");
     let close = |a: u64, b: u64| a.abs_diff(b) <= 20;
     for device in [Device::Cpu, Device::Reference] {
-        let c =
-            Evaluator::new(device, None).unwrap().compare(&wide, &narrow, Sampler::Random, 4, range.clone()).unwrap();
+        let c = Evaluator::new(device, None)
+            .unwrap()
+            .compare(&wide, &narrow, Sampler::Random, 4, range.clone(), |_| {})
+            .unwrap();
         assert!(close(g.both, c.both) && close(g.first_only, c.first_only), "{device:?}: {g:?} vs {c:?}");
     }
     let narrow_alone = gpu().volume(&narrow, Sampler::Random, 4, range, |_| {}).unwrap();
     assert!(close(g.both, narrow_alone[0][Status::Valid as usize]));
-    let same = gpu_eval.compare(&wide, &wide, Sampler::Random, 4, 0..100_000).unwrap();
+    let same = gpu_eval.compare(&wide, &wide, Sampler::Random, 4, 0..100_000, |_| {}).unwrap();
     assert_eq!((same.first_only, same.second_only), (0, 0));
     assert_eq!(same.summary()["jaccard"], 1.0);
 }

@@ -58,7 +58,7 @@ impl Backend for GpuBackend {
         self.gpu.volume(joint, s.sampler, s.seed, s.range.clone(), progress)
     }
 
-    fn compare(&self, a: &Joint, b: &Joint, s: &Stream) -> Result<Comparison> {
+    fn compare(&self, a: &Joint, b: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Comparison> {
         // Blocks of 2^28 samples keep the two masks at 32 MiB each.
         let mut comparison = Comparison::default();
         let mut start = s.range.start;
@@ -74,6 +74,7 @@ impl Backend for GpuBackend {
                 let count = (end - start - 32 * k as u64).min(32) as u32;
                 comparison.add_words(*x, *y, count);
             }
+            progress(end - start);
             start = end;
         }
         Ok(comparison)

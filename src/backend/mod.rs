@@ -62,6 +62,6 @@ pub(crate) trait Backend {
     /// counts as they are done.
     fn tally(&self, joint: &Joint, stream: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Tallies>;
 
-    /// Counts `stream`'s samples valid in `a`, in `b`, in both.
-    fn compare(&self, a: &Joint, b: &Joint, stream: &Stream) -> Result<Comparison>;
+    /// Counts `stream`'s samples valid in `a`, in `b`, in both; `progress` as for `tally`.
+    fn compare(&self, a: &Joint, b: &Joint, stream: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Comparison>;
 }

@@ -36,7 +36,7 @@ impl Backend for Reference {
         Ok(crate::volume::tally_cpu(joint, s.sampler, s.seed, s.range.clone(), progress))
     }
 
-    fn compare(&self, a: &Joint, b: &Joint, s: &Stream) -> Result<Comparison> {
-        Ok(crate::volume::compare_cpu(a, b, s.sampler, s.seed, s.range.clone()))
+    fn compare(&self, a: &Joint, b: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Comparison> {
+        Ok(crate::volume::compare_cpu(a, b, s.sampler, s.seed, s.range.clone(), progress))
     }
 }

@@ -53,8 +53,8 @@ impl Backend for Twin {
         Ok(CpuTwin::with_planted_faults(joint, self.faults).tally(s.sampler, s.seed, s.range.clone(), progress))
     }
 
-    fn compare(&self, a: &Joint, b: &Joint, s: &Stream) -> Result<Comparison> {
+    fn compare(&self, a: &Joint, b: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Comparison> {
         let (a, b) = (CpuTwin::with_planted_faults(a, self.faults), CpuTwin::with_planted_faults(b, self.faults));
-        Ok(a.compare(&b, s.sampler, s.seed, s.range.clone()))
+        Ok(a.compare(&b, s.sampler, s.seed, s.range.clone(), progress))
     }
 }

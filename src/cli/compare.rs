@@ -1,6 +1,7 @@
 //! `swingtwist compare`: the volumes of A∩B, A∖B, B∖A and their Jaccard index.
 
 use super::args::{DeviceArgs, StreamArgs};
+use super::progress::Progress;
 use super::report::print_run;
 use super::{evaluator, stream};
 use anyhow::Result;
@@ -15,7 +16,9 @@ pub fn run(first: &str, second: &str, stream_args: &StreamArgs, device: &DeviceA
     let (sampler, samples) = stream(stream_args)?;
     let seed = stream_args.seed;
     let evaluator = evaluator(device)?;
-    let comparison = evaluator.compare(&a, &b, sampler, seed, 0..samples)?;
+    let progress = Progress::new("compare", samples);
+    let comparison = evaluator.compare(&a, &b, sampler, seed, 0..samples, |n| progress.advance(n))?;
+    drop(progress);
     let mut summary = comparison.summary();
     summary["first"] = json!(a.name);
     summary["second"] = json!(b.name);

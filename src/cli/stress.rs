@@ -2,9 +2,10 @@
 
 use super::args::DeviceArgs;
 use super::evaluator;
+use super::progress::Progress;
+use super::report::print_stress_table;
 use anyhow::{Context, Result, bail};
-use serde_json::{Value, json};
-use std::io::IsTerminal;
+use serde_json::json;
 use std::time::Instant;
 use swingtwist::Joint;
 use swingtwist::evaluator::Evaluator;
@@ -37,16 +38,16 @@ pub fn run(
     };
     let mut rows = Vec::new();
     let mut failures = 0;
-    for family in families(&joint, samples, seed) {
+    let families = families(&joint, samples, seed);
+    let progress = Progress::new("stress", families.iter().map(|f| f.quats.len() as u64).sum());
+    for family in families {
         let started = Instant::now();
         let classified = evaluator.classify_slice(&joint, &family.quats)?;
         let clamped = evaluator.clamp_slice(&joint, &family.quats, Precision::F64)?;
         let device_s = started.elapsed().as_secs_f64();
         let a = swingtwist::stress::compare(&joint, &family.quats, &classified, Some(&clamped));
         failures += a.failures;
-        if !json_out && std::io::stderr().is_terminal() {
-            eprintln!("{}: {} orientations, {:.2} s", family.name, a.samples, started.elapsed().as_secs_f64());
-        }
+        progress.advance(a.samples as u64);
         rows.push(json!({
             "family": family.name, "count": a.samples,
             "outside_band": a.outside_band, "outside_band_agree": a.outside_band_agree,
@@ -57,6 +58,7 @@ pub fn run(
             "device_s": device_s, "total_s": started.elapsed().as_secs_f64(),
         }));
     }
+    drop(progress);
     let report = json!({
         "joint": joint.name, "device": evaluator.device_name(), "adapter": evaluator.adapter_name(),
         "band": BAND, "samples_per_family": samples, "seed": seed, "failures": failures, "families": rows,
@@ -70,37 +72,4 @@ pub fn run(
         bail!("{failures} results disagree with the reference outside the {BAND:e} rad band (examples above)");
     }
     Ok(())
-}
-
-fn print_stress_table(report: &Value) {
-    println!(
-        "joint: {}\ndevice: {} ({})\nband: {:e} rad\n",
-        report["joint"].as_str().unwrap_or(""),
-        report["device"].as_str().unwrap_or(""),
-        report["adapter"].as_str().unwrap_or("f64 reference"),
-        report["band"].as_f64().unwrap_or(0.0)
-    );
-    println!(
-        "{:<44} {:>8} {:>17} {:>8} {:>9} {:>10} {:>10} {:>10} {:>8}",
-        "family", "count", "agree outside", "in band", "disagree", "Δ swing", "Δ twist", "Δ clamp", "time s"
-    );
-    for row in report["families"].as_array().into_iter().flatten() {
-        let n = |k: &str| row[k].as_u64().unwrap_or(0);
-        let f = |k: &str| row[k].as_f64().unwrap_or(0.0);
-        println!(
-            "{:<44} {:>8} {:>17} {:>8} {:>9} {:>10.2e} {:>10.2e} {:>10.2e} {:>8.2}",
-            row["family"].as_str().unwrap_or(""),
-            n("count"),
-            format!("{}/{}", n("outside_band_agree"), n("outside_band")),
-            n("in_band"),
-            n("in_band_disagreements"),
-            f("max_swing_margin_diff"),
-            f("max_twist_margin_diff"),
-            f("max_clamp_diff"),
-            f("total_s")
-        );
-        for example in row["examples"].as_array().into_iter().flatten() {
-            println!("    fails: {}", example.as_str().unwrap_or(""));
-        }
-    }
 }

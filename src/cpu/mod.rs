@@ -222,17 +222,26 @@ impl CpuTwin {
     }
 
     /// Counts the samples of `range` valid in `self`, in `other`, in both.
-    pub fn compare(&self, other: &CpuTwin, sampler: Sampler, seed: u64, range: Range<u64>) -> Comparison {
+    pub fn compare(
+        &self,
+        other: &CpuTwin,
+        sampler: Sampler,
+        seed: u64,
+        range: Range<u64>,
+        progress: impl Fn(u64) + Sync,
+    ) -> Comparison {
         let blocks = (range.end - range.start).div_ceil(BLOCK as u64);
         (0..blocks)
             .into_par_iter()
             .fold(Comparison::default, |mut c, b| {
                 let (ka, kb) = (self.kernel(), other.kernel());
                 let start = range.start + b * BLOCK as u64;
-                for i in start..(start + BLOCK as u64).min(range.end) {
+                let end = (start + BLOCK as u64).min(range.end);
+                for i in start..end {
                     let q = sample_f32(sampler, seed, i);
                     c.add(ka.evaluate_status(q) == STATUS_VALID, kb.evaluate_status(q) == STATUS_VALID);
                 }
+                progress(end - start);
                 c
             })
             .reduce(Comparison::default, Comparison::merge)
