@@ -1,13 +1,11 @@
 //! Batches: a stage run over chunks of orientations, two chunks in flight so that upload,
 //! compute and readback overlap.
 
-use super::device::gpu_error;
-use super::{CHUNK_TIMEOUT, DEFAULT_CHUNK_ROWS, Gpu, RunOptions, Stage, Timings, WORKGROUP_SIZE, chunk_rows};
+use super::{DEFAULT_CHUNK_ROWS, Gpu, RunOptions, Stage, Timings, WORKGROUP_SIZE, chunk_rows};
 use crate::Result;
 use crate::joint::Joint;
 use crate::layout::{self, ClampRow, ClassifyRow, JointData};
 use bytemuck::Pod;
-use std::sync::mpsc;
 use std::time::Instant;
 
 impl Gpu {
@@ -125,22 +123,7 @@ impl Gpu {
     ) -> Result<()> {
         let started = Instant::now();
         let bytes = (rows * std::mem::size_of::<Out>()) as u64;
-        let (sender, receiver) = mpsc::channel();
-        slot.readback.slice(..bytes).map_async(wgpu::MapMode::Read, move |r| drop(sender.send(r)));
-        self.wait(submission)?;
-        let mapped = receiver
-            .recv_timeout(CHUNK_TIMEOUT)
-            .map_err(|_| gpu_error("the readback buffer was never mapped (device lost?)"))?;
-        mapped.map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
-        let result = {
-            let view = slot
-                .readback
-                .slice(..bytes)
-                .get_mapped_range()
-                .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
-            sink(bytemuck::cast_slice(&view))
-        };
-        slot.readback.unmap();
+        let result = self.read_mapped(&slot.readback, bytes, submission, |view| sink(bytemuck::cast_slice(view)))?;
         timings.readback_s += started.elapsed().as_secs_f64();
         result
     }

@@ -5,7 +5,7 @@ use crate::layout::{self, JointData};
 use crate::{Error, Result};
 use wgpu::util::DeviceExt;
 
-pub(super) fn gpu_error(message: impl Into<String>) -> Error {
+fn gpu_error(message: impl Into<String>) -> Error {
     Error::Gpu(message.into())
 }
 
@@ -140,6 +140,33 @@ impl Gpu {
                 entry(4, output, output_size),
             ],
         })
+    }
+
+    /// Maps the first `bytes` of `readback` once `submission` is done, hands them to `read`,
+    /// and unmaps: the one readback of every stage.
+    pub(super) fn read_mapped<R>(
+        &self,
+        readback: &wgpu::Buffer,
+        bytes: u64,
+        submission: wgpu::SubmissionIndex,
+        read: impl FnOnce(&[u8]) -> R,
+    ) -> Result<R> {
+        let (sender, receiver) = std::sync::mpsc::channel();
+        readback.slice(..bytes).map_async(wgpu::MapMode::Read, move |r| drop(sender.send(r)));
+        self.wait(submission)?;
+        receiver
+            .recv_timeout(CHUNK_TIMEOUT)
+            .map_err(|_| gpu_error("the readback buffer was never mapped (device lost?)"))?
+            .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
+        let result = {
+            let view = readback
+                .slice(..bytes)
+                .get_mapped_range()
+                .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
+            read(&view)
+        };
+        readback.unmap();
+        Ok(result)
     }
 
     pub(super) fn joint_buffers(&self, data: &JointData) -> [wgpu::Buffer; 3] {

@@ -1,14 +1,12 @@
 //! Streams: the sampling stages (volume tallies, valid masks, the samples themselves) over a
 //! range of a sample stream, dispatch by dispatch.
 
-use super::device::gpu_error;
-use super::{CHUNK_TIMEOUT, Gpu, Stage, WORKGROUP_SIZE, entry};
+use super::{Gpu, Stage, WORKGROUP_SIZE, entry};
 use crate::Result;
 use crate::joint::Joint;
 use crate::layout::{self, JointData};
 use crate::tally::Tallies;
 use bytemuck::Pod;
-use std::sync::mpsc;
 use wgpu::util::DeviceExt;
 
 impl Gpu {
@@ -175,17 +173,6 @@ impl Gpu {
         }
         encoder.copy_buffer_to_buffer(output, 0, &readback, 0, bytes);
         let submission = self.queue.submit([encoder.finish()]);
-        let (sender, receiver) = mpsc::channel();
-        readback.slice(..).map_async(wgpu::MapMode::Read, move |r| drop(sender.send(r)));
-        self.wait(submission)?;
-        receiver
-            .recv_timeout(CHUNK_TIMEOUT)
-            .map_err(|_| gpu_error("the readback buffer was never mapped (device lost?)"))?
-            .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
-        let view = readback
-            .slice(..)
-            .get_mapped_range()
-            .map_err(|e| gpu_error(format!("reading results back failed: {e}")))?;
-        Ok(bytemuck::cast_slice(&view).to_vec())
+        self.read_mapped(&readback, bytes, submission, |view| bytemuck::cast_slice(view).to_vec())
     }
 }
