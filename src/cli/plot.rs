@@ -1,5 +1,6 @@
 //! `swingtwist plot`: a picture of one joint's limits, or of two compared.
 
+use super::progress::Progress;
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 use swingtwist::Joint;
@@ -22,7 +23,10 @@ pub fn run(
     let layers = layers.unwrap_or_else(|| Layer::defaults(names.len()));
     let spec = PlotSpec { views, layers, samples, seed, font, ..Default::default() };
     let refs: Vec<&Joint> = joints.iter().collect();
-    let figure = swingtwist::plot::plot_to_file(&refs, &spec, output)?;
+    let has_density = spec.layers.contains(&Layer::Density);
+    let progress = Progress::new("plot", if has_density { spec.samples } else { 0 });
+    let figure = swingtwist::plot::plot_to_file(&refs, &spec, output, &|n| progress.advance(n))?;
+    drop(progress);
     eprintln!("wrote {} ({} × {} px)", output.display(), figure.width, figure.height);
     Ok(())
 }

@@ -179,20 +179,23 @@ impl DensityMap {
     }
 
     /// Samples `samples` Haar-random orientations (the `random` sampler of `volume`, seed
-    /// `seed`) and classifies each by status alone.
-    pub fn sample(joint: &Joint, samples: u64, seed: u64, bands: usize) -> DensityMap {
+    /// `seed`) and classifies each by status alone; `progress` hears of sample counts as they
+    /// are done.
+    pub fn sample(joint: &Joint, samples: u64, seed: u64, bands: usize, progress: &(dyn Fn(u64) + Sync)) -> DensityMap {
         let cells = Cells::new(Self::cells(bands));
         let empty = || (vec![0u64; cells.len()], vec![0u64; cells.len()]);
         const CHUNK: u64 = 1 << 16;
         let (valid, total) = (0..samples.div_ceil(CHUNK))
             .into_par_iter()
             .fold(empty, |(mut valid, mut total), chunk| {
-                for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(samples) {
+                let (first, end) = (chunk * CHUNK, ((chunk + 1) * CHUNK).min(samples));
+                for i in first..end {
                     let q: DQuat = Sampler::Random.sample(seed, i);
                     let cell = cells.of(limb_direction(q));
                     total[cell] += 1;
                     valid[cell] += (joint.status_only(q.to_array()) == crate::Status::Valid) as u64;
                 }
+                progress(end - first);
                 (valid, total)
             })
             .reduce(empty, |(mut v1, mut t1), (v2, t2)| {

@@ -226,6 +226,16 @@ pub mod palette {
 
 /// Renders the joints (one, or two to compare) into SVG or PNG bytes.
 pub fn render(joints: &[&Joint], spec: &PlotSpec, format: Format) -> Result<(Vec<u8>, Figure)> {
+    render_with_progress(joints, spec, format, &|_| {})
+}
+
+/// As [`render`], `progress` hearing of the density layer's samples as they are drawn.
+pub fn render_with_progress(
+    joints: &[&Joint],
+    spec: &PlotSpec,
+    format: Format,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(Vec<u8>, Figure)> {
     if !(1..=2).contains(&joints.len()) {
         return Err(Error::Plot(format!("plot draws one joint or compares two, not {}", joints.len())));
     }
@@ -237,7 +247,7 @@ pub fn render(joints: &[&Joint], spec: &PlotSpec, format: Format) -> Result<(Vec
             let mut svg = String::new();
             let figure = {
                 let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                let figure = render::draw(&root, joints, spec)?;
+                let figure = render::draw(&root, joints, spec, progress)?;
                 root.present().map_err(render::plot_error)?;
                 figure
             };
@@ -251,7 +261,7 @@ pub fn render(joints: &[&Joint], spec: &PlotSpec, format: Format) -> Result<(Vec
             let mut pixels = vec![0u8; (w * h * 3) as usize];
             let figure = {
                 let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
-                let figure = render::draw(&root, joints, spec)?;
+                let figure = render::draw(&root, joints, spec, progress)?;
                 root.present().map_err(render::plot_error)?;
                 figure
             };
@@ -294,10 +304,16 @@ fn base64(bytes: &[u8]) -> String {
     out
 }
 
-/// Renders to `path` (format by extension), written whole or not at all.
-pub fn plot_to_file(joints: &[&Joint], spec: &PlotSpec, path: &Path) -> Result<Figure> {
+/// Renders to `path` (format by extension), written whole or not at all; `progress` hears of
+/// the density layer's samples.
+pub fn plot_to_file(
+    joints: &[&Joint],
+    spec: &PlotSpec,
+    path: &Path,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Figure> {
     let format = Format::from_path(path)?;
-    let (bytes, figure) = render(joints, spec, format)?;
+    let (bytes, figure) = render_with_progress(joints, spec, format, progress)?;
     crate::io::write_bytes(path, &bytes)?;
     Ok(figure)
 }

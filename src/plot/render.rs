@@ -59,11 +59,12 @@ pub(super) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     joints: &[&Joint],
     spec: &PlotSpec,
+    progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Figure> {
     root.fill(&WHITE).map_err(plot_error)?;
     let (width, height) = root.dim_in_pixel();
     let (top, bottom) = root.split_vertically(PANEL_HEIGHT);
-    let field = colour_field(joints[0], spec);
+    let field = colour_field(joints[0], spec, progress);
     let legend_height = legend_height(joints, spec, width);
     let mut panels = Vec::new();
     for (area, &view) in top.split_evenly((1, spec.views.len())).iter().zip(&spec.views) {
@@ -79,7 +80,7 @@ pub(super) fn draw<DB: DrawingBackend>(
     Ok(Figure { width, height, panels })
 }
 
-fn colour_field<'a>(joint: &'a Joint, spec: &PlotSpec) -> Option<ColourField<'a>> {
+fn colour_field<'a>(joint: &'a Joint, spec: &PlotSpec, progress: &(dyn Fn(u64) + Sync)) -> Option<ColourField<'a>> {
     let (caption, top, value): (String, f64, Box<dyn Fn(DVec3) -> f64 + Sync + 'a>) = match spec.colour_layer()? {
         Layer::TwistMap => {
             let rows = crate::twist_map::twist_map(joint, 20_000);
@@ -88,7 +89,7 @@ fn colour_field<'a>(joint: &'a Joint, spec: &PlotSpec) -> Option<ColourField<'a>
             (colour_caption(Layer::TwistMap, spec), top, Box::new(value))
         }
         layer => {
-            let map = DensityMap::sample(joint, spec.samples, spec.seed, spec.density_bands);
+            let map = DensityMap::sample(joint, spec.samples, spec.seed, spec.density_bands, progress);
             (colour_caption(layer, spec), map.largest_fraction(), Box::new(move |d| map.fraction_at(d)))
         }
     };
