@@ -202,9 +202,13 @@ impl Evaluator {
     }
 
     fn run_slice<O: Op>(&self, joint: &Joint, qs: &[[f64; 4]], precision: Precision) -> Result<Vec<O::Host>> {
-        // Off the GPU the slice is one chunk, whose results are the output as they come: no
-        // copy of the input, none of the results.
-        if !matches!(self.backend, Backends::Gpu(_)) {
+        // A slice the backend takes whole is one chunk, whose results are the output as they
+        // come: no copy of the input, none of the results.
+        let rows = on_backend!(self, b => b.slice_chunk_rows());
+        if qs.is_empty() {
+            return Ok(Vec::new());
+        }
+        if qs.len() <= rows {
             let mut out = Vec::new();
             self.run_chunks::<O, _>(joint, std::iter::once(Ok(qs)), precision, |rows| {
                 out = rows;
@@ -213,8 +217,8 @@ impl Evaluator {
             return Ok(out);
         }
         let mut out = Vec::with_capacity(qs.len());
-        self.run_chunks::<O, _>(joint, qs.chunks(self.chunk_rows()).map(Ok), precision, |rows| {
-            out.extend(rows);
+        self.run_chunks::<O, _>(joint, qs.chunks(rows).map(Ok), precision, |done| {
+            out.extend(done);
             Ok(())
         })?;
         Ok(out)

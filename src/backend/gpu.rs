@@ -30,6 +30,11 @@ impl Backend for GpuBackend {
         self.options.chunk_rows.unwrap_or(DEFAULT_CHUNK_ROWS).min(self.gpu.max_chunk_rows())
     }
 
+    /// A dispatch's worth, as for a reader.
+    fn slice_chunk_rows(&self) -> usize {
+        self.chunk_rows()
+    }
+
     fn run<O: Op, C: Deref<Target = [[f64; 4]]>>(
         &self,
         joint: &Joint,

@@ -48,6 +48,12 @@ pub(crate) trait Backend {
         CPU_CHUNK_ROWS
     }
 
+    /// Rows per chunk of a batch already in memory: on the CPU the whole slice (its results
+    /// are then the output, uncopied).
+    fn slice_chunk_rows(&self) -> usize {
+        usize::MAX
+    }
+
     /// Runs operation `O` over `chunks` of raw quaternions, handing each chunk's results, in
     /// order, to `sink`.
     fn run<O: Op, C: Deref<Target = [[f64; 4]]>>(
