@@ -3,7 +3,7 @@
 mod common;
 
 use common::cli::*;
-use serde_json::Value;
+use serde_json::{Value, json};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 use swingtwist::io::npy::Dtype;
@@ -576,6 +576,12 @@ fn twist_map_and_compare_write_what_they_say() {
     let json_out = run(&["twist-map", "--joint", "shoulder", "--directions", "1000", "--format", "json"]);
     let map: Value = serde_json::from_slice(&json_out.stdout).unwrap();
     assert_eq!(map["rows"].as_array().unwrap().len(), 1000);
+    // Degrees as the joint file writes them: the shoulder's −50°..55° allows 105°, not 105.00000000000001.
+    let inside = map["rows"].as_array().unwrap().iter().find(|r| r["swing_inside"] == true).unwrap();
+    assert_eq!((&inside["twist_min_deg"], &inside["twist_max_deg"]), (&json!(-50.0), &json!(55.0)), "{inside}");
+    assert_eq!(inside["allowed_twist_deg"], json!(105.0), "{inside}");
+    let csv = String::from_utf8(run(&["twist-map", "--joint", "shoulder", "--directions", "10"]).stdout).unwrap();
+    assert!(csv.lines().any(|l| l.ends_with(",1,-50,55,105")), "{csv}");
     // The format follows the output's extension unless --format says otherwise.
     let json_file = p(&dir, "map.json");
     assert!(run(&["twist-map", "--directions", "100", "-o", s(&json_file)]).status.success());

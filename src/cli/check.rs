@@ -48,7 +48,8 @@ pub fn run(name: &str, as_json: bool) -> Result<()> {
             (json!({"kind": "constant", "min_deg": lo, "max_deg": hi, "range_deg": hi - lo}), text)
         }
         TwistLimit::Varying(v) => {
-            let widths: Vec<f64> = v.samples().iter().map(|s| (s.range.max - s.range.min).to_degrees()).collect();
+            let widths: Vec<f64> =
+                v.samples().iter().map(|s| swingtwist::numbers::degrees(s.range.max - s.range.min)).collect();
             let lo = widths.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = widths.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let samples = match widths.len() {

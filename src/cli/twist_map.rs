@@ -7,6 +7,7 @@ use anyhow::{Result, bail};
 use serde_json::{Value, json};
 use std::path::Path;
 use swingtwist::Joint;
+use swingtwist::numbers::{degrees, shortest};
 
 /// Writes the twist map of `joint` over `directions` directions.
 pub fn run(joint: &str, directions: u32, format: Option<MapFormat>, output: Option<&Path>) -> Result<()> {
@@ -24,21 +25,21 @@ pub fn run(joint: &str, directions: u32, format: Option<MapFormat>, output: Opti
     let joint = Joint::load(joint)?;
     let rows = swingtwist::twist_map::twist_map(&joint, directions);
     let deg = |r: Option<swingtwist::limits::TwistRange>, f: fn(&swingtwist::limits::TwistRange) -> f64| {
-        r.map(|r| f(&r).to_degrees())
+        r.map(|r| degrees(f(&r)))
     };
     let text = if format == MapFormat::Csv {
         let mut text = String::from("x,y,z,swing_inside,twist_min_deg,twist_max_deg,allowed_twist_deg\n");
         for r in &rows {
-            let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+            let opt = |v: Option<f64>| v.map_or(String::new(), shortest);
             text.push_str(&format!(
                 "{},{},{},{},{},{},{}\n",
-                r.direction.x,
-                r.direction.y,
-                r.direction.z,
+                shortest(r.direction.x),
+                shortest(r.direction.y),
+                shortest(r.direction.z),
                 r.swing_inside as u8,
                 opt(deg(r.range, |r| r.min)),
                 opt(deg(r.range, |r| r.max)),
-                r.allowed.to_degrees()
+                shortest(degrees(r.allowed))
             ));
         }
         text
@@ -51,7 +52,7 @@ pub fn run(joint: &str, directions: u32, format: Option<MapFormat>, output: Opti
                 json!({
                     "direction": r.direction.to_array(), "swing_inside": r.swing_inside,
                     "twist_min_deg": deg(r.range, |r| r.min), "twist_max_deg": deg(r.range, |r| r.max),
-                    "allowed_twist_deg": r.allowed.to_degrees(),
+                    "allowed_twist_deg": degrees(r.allowed),
                 })
             })
             .collect();
