@@ -41,6 +41,9 @@ pub enum Error {
     /// Volume results that cannot be read or merged.
     #[error("volume results: {0}")]
     VolumeResults(String),
+    /// A CPU path asked for that does not exist or that this CPU cannot run.
+    #[error("CPU path: {0}")]
+    CpuPath(String),
     /// No usable GPU adapter, or the GPU failed.
     #[error("GPU: {0}")]
     Gpu(String),

@@ -11,6 +11,7 @@ use crate::gpu::{Gpu, RunOptions, Stage, Timings};
 use crate::gradient::Gradients;
 use crate::io::OrientationReader;
 use crate::joint::{Classification, Joint};
+use crate::lane::Level;
 use crate::sampling::Sampler;
 use crate::tally::{Comparison, Tallies};
 use rayon::prelude::*;
@@ -21,7 +22,8 @@ pub use crate::backend::ops::to_f32;
 /// Which device to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Device {
-    /// A GPU adapter when one can be created, else the fast CPU path.
+    /// A hardware GPU adapter when one can be created, else the fast CPU path; a software
+    /// adapter (lavapipe) only when named (`adapter`, or `WGPU_ADAPTER_NAME`).
     Auto,
     /// A GPU adapter, or an error.
     Gpu,
@@ -62,15 +64,22 @@ const FAST_CPU: Twin = Twin { twin_alone: false, faults: TwinFaults::NONE };
 impl Evaluator {
     /// Chooses the device; `adapter` picks a GPU adapter by a substring of its name.
     pub fn new(device: Device, adapter: Option<&str>) -> Result<Evaluator> {
+        Level::from_env()?;
         let gpu = |gpu| Backends::Gpu(Box::new(GpuBackend { gpu, options: RunOptions::default() }));
         let (backend, fallback) = match device {
             Device::Cpu => (Backends::Twin(FAST_CPU), None),
             Device::Reference => (Backends::Reference(Reference), None),
             Device::Gpu => (gpu(Gpu::new(adapter)?), None),
-            Device::Auto => match Gpu::new(adapter) {
-                Ok(g) => (gpu(g), None),
-                Err(e) => (Backends::Twin(FAST_CPU), Some(e.to_string())),
-            },
+            Device::Auto => {
+                // A software adapter (lavapipe) runs on the CPU's own cores, slower than the
+                // fast CPU path: it is taken only when asked for by name.
+                let named = adapter.is_some() || std::env::var_os("WGPU_ADAPTER_NAME").is_some();
+                match if named { Gpu::new(adapter).map(Some) } else { Gpu::hardware() } {
+                    Ok(Some(g)) => (gpu(g), None),
+                    Ok(None) => (Backends::Twin(FAST_CPU), None),
+                    Err(e) => (Backends::Twin(FAST_CPU), Some(e.to_string())),
+                }
+            }
         };
         Ok(Evaluator { backend, fallback })
     }
@@ -96,7 +105,8 @@ impl Evaluator {
         }
     }
 
-    /// Why `Device::Auto` fell back to the CPU, if it did.
+    /// Why `Device::Auto` fell back to the CPU, if it did: the adapter named, or a hardware
+    /// GPU, gave no device (none when there is simply no hardware GPU).
     pub fn fallback_reason(&self) -> Option<&str> {
         self.fallback.as_deref()
     }

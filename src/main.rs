@@ -16,6 +16,8 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    #[cfg(unix)]
+    private_runtime_dir();
     // On a signal, remove the outputs begun (an existing file at an output path is untouched
     // until the rename that completes it) and say so.
     let handler = ctrlc::set_handler(|| {
@@ -46,5 +48,28 @@ fn main() {
     if let Err(e) = cli::run(cli) {
         eprintln!("error: {e:#}");
         std::process::exit(1);
+    }
+}
+
+/// Without `XDG_RUNTIME_DIR` (containers, CI, ssh sessions), the Vulkan drivers' Wayland
+/// support prints "error: XDG_RUNTIME_DIR is invalid or not set in the environment." on every
+/// run, which reads like a failure: point it at a private directory of our own first. Called
+/// before any thread exists, as setting the environment requires.
+#[cfg(unix)]
+fn private_runtime_dir() {
+    use std::os::unix::fs::{DirBuilderExt, MetadataExt, PermissionsExt};
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| std::path::Path::new(&d).is_dir()) {
+        return;
+    }
+    // SAFETY: getuid has no preconditions.
+    let uid = unsafe { libc::getuid() };
+    let dir = std::env::temp_dir().join(format!("swingtwist-runtime-{uid}"));
+    let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+    // Only a directory that is ours and private (not one another user planted).
+    let private = std::fs::symlink_metadata(&dir)
+        .is_ok_and(|m| m.is_dir() && m.uid() == uid && m.permissions().mode() & 0o077 == 0);
+    if private {
+        // SAFETY: no other thread exists yet (see the caller).
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
     }
 }

@@ -714,3 +714,47 @@ fn inputs_and_messages_a_new_user_meets() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// `--device auto` takes a hardware GPU, and otherwise the fast CPU path over a software
+/// adapter, which runs only when named; no run prints driver noise on stderr (without
+/// XDG_RUNTIME_DIR Mesa's Wayland support would), and every run reports its CPU path.
+#[test]
+fn auto_prefers_hardware_then_the_cpu_and_runs_quietly() {
+    let volume = |extra: &[&str], env: &[(&str, &str)]| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_swingtwist"));
+        command.args(["volume", "--joint", "shoulder", "--samples", "20000"]).args(extra);
+        command.env_remove("XDG_RUNTIME_DIR").env_remove("WGPU_ADAPTER_NAME").env_remove("SWINGTWIST_CPU_PATH");
+        command.envs(env.iter().copied()).output().unwrap()
+    };
+    let quiet = |out: &std::process::Output| -> Value {
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success() && stderr.is_empty(), "stderr: {stderr}");
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let hardware = swingtwist::gpu::Gpu::hardware().expect("a hardware adapter that gives no device");
+    let auto = quiet(&volume(&[], &[]));
+    match &hardware {
+        Some(gpu) => assert_eq!((&auto["device"], &auto["adapter"]), (&json!("gpu"), &json!(gpu.adapter_name()))),
+        None => assert_eq!((&auto["device"], &auto["adapter"]), (&json!("cpu"), &Value::Null), "{auto}"),
+    }
+    // Any adapter when asked for: by --device gpu, by --adapter, by WGPU_ADAPTER_NAME.
+    let software = quiet(&volume(&["--device", "gpu"], &[]));
+    assert_eq!(software["device"], "gpu", "{software}");
+    let name = software["adapter"].as_str().unwrap().to_string();
+    let part = name.split_whitespace().next().unwrap();
+    for named in [volume(&["--adapter", part], &[]), volume(&[], &[("WGPU_ADAPTER_NAME", part)])] {
+        assert_eq!(quiet(&named)["adapter"], name.as_str());
+    }
+    // The CPU path: the widest this CPU runs unless SWINGTWIST_CPU_PATH forces one; the same counts.
+    let widest = swingtwist::lane::Level::detect().name();
+    let cpu = quiet(&volume(&["--device", "cpu"], &[]));
+    assert_eq!(cpu["cpu_path"], widest, "{cpu}");
+    for level in swingtwist::lane::Level::supported() {
+        let forced = quiet(&volume(&["--device", "cpu"], &[("SWINGTWIST_CPU_PATH", level.name())]));
+        assert_eq!((&forced["cpu_path"], &forced["tallies"]), (&json!(level.name()), &cpu["tallies"]));
+    }
+    let bogus = volume(&["--device", "cpu"], &[("SWINGTWIST_CPU_PATH", "sse9")]);
+    let stderr = String::from_utf8_lossy(&bogus.stderr);
+    assert_eq!(bogus.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("SWINGTWIST_CPU_PATH=sse9: not a CPU path (choose avx512, avx2, baseline)"), "{stderr}");
+}

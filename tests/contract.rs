@@ -169,12 +169,9 @@ fn every_device_keeps_the_contract() {
 /// reference's statuses, margins (to rounding) and valid clamps.
 #[test]
 fn the_lanes_agree_at_every_level() {
-    use swingtwist::fast::{FastLanes, Level};
-    let levels: Vec<Level> = match Level::detect() {
-        Level::Avx512 => vec![Level::Baseline, Level::Avx2, Level::Avx512],
-        Level::Avx2 => vec![Level::Baseline, Level::Avx2],
-        Level::Baseline => vec![Level::Baseline],
-    };
+    use swingtwist::fast::FastLanes;
+    use swingtwist::lane::Level;
+    let levels = Level::supported();
     let mut covered = 0;
     for (k, (name, j)) in joints().iter().enumerate() {
         let Some(lanes) = FastLanes::new(j) else { continue };

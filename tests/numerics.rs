@@ -91,7 +91,7 @@ mod math {
     #[test]
     fn every_lane_width_gives_the_scalar_bits() {
         let v: Vec<f64> = pseudo_random(8 * 3 * 100).map(|u| (u - 0.5) * 9.0).collect();
-        let level = swingtwist::fast::Level::detect();
+        let level = swingtwist::lane::Level::detect();
         for chunk in v.chunks(24) {
             let (a, b, c) = (&chunk[..8], &chunk[8..16], &chunk[16..]);
             let scalar: [Vec<f64>; 5] = [
@@ -104,7 +104,7 @@ mod math {
             let mut widths: Vec<[Vec<f64>; 5]> = Vec::new();
             #[cfg(target_arch = "x86_64")]
             {
-                use swingtwist::fast::Level;
+                use swingtwist::lane::Level;
                 if level != Level::Baseline {
                     // SAFETY: the CPU runs AVX2 (detected).
                     let [s, co, at, w, r] = unsafe { on_avx2(&a[..4], &b[..4], &c[..4]) };

@@ -360,3 +360,42 @@ fn compare_counts_intersection_and_differences() {
     assert_eq!((same.first_only, same.second_only), (0, 0));
     assert_eq!(same.summary()["jaccard"], 1.0);
 }
+
+/// The fast CPU path's volume and compare, for models with f64 lanes, give each f32 sample
+/// (the GPU's and the twin's) the reference's own status: the counts equal a scalar count over
+/// the same samples exactly, sampler by sampler (every CPU path alike: cli.rs's
+/// `auto_prefers_hardware_then_the_cpu_and_runs_quietly`).
+#[test]
+fn lanes_count_the_references_statuses_of_the_f32_samples() {
+    let star = joint(
+        "name = \"star\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"spherical-polygon\"\n\
+         vertices = [[0.7, 0.0, 0.714], [0.3, 0.3, 0.906], [0.0, 0.7, 0.714], [-0.3, 0.3, 0.906], \
+         [-0.7, 0.0, 0.714], [-0.3, -0.3, 0.906], [0.0, -0.7, 0.714], [0.3, -0.3, 0.906]]\n\
+         [twist]\nmin_deg = -60.0\nmax_deg = 45.0\n",
+    );
+    let joints = [Joint::load("shoulder").unwrap(), Joint::load("hip").unwrap(), star];
+    let range = 1_000_003..1_061_000;
+    let status = |j: &Joint, i: u64, sampler: Sampler| {
+        let q = swingtwist::cpu::sample_f32(sampler, 9, i).to_array().map(f64::from);
+        j.status_only(q)
+    };
+    let cpu = Evaluator::new(Device::Cpu, None).unwrap();
+    for sampler in [Sampler::Random, Sampler::Qmc] {
+        for j in &joints {
+            assert!(swingtwist::fast::FastLanes::new(j).is_some(), "{} has f64 lanes", j.name);
+            let mut expected = swingtwist::tally::Tallies::default();
+            for i in range.clone() {
+                expected[sampler.randomization(i)][status(j, i, sampler) as usize] += 1;
+            }
+            let tallies = cpu.volume(j, sampler, 9, range.clone(), |_| {}).unwrap();
+            assert_eq!(tallies, expected, "{} with {sampler:?}", j.name);
+        }
+        let (a, b) = (&joints[0], &joints[2]);
+        let mut expected = swingtwist::tally::Comparison::default();
+        for i in range.clone() {
+            expected.add(status(a, i, sampler) == Status::Valid, status(b, i, sampler) == Status::Valid);
+        }
+        let compared = cpu.compare(a, b, sampler, 9, range.clone(), |_| {}).unwrap();
+        assert_eq!(compared, expected, "{sampler:?}");
+    }
+}

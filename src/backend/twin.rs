@@ -50,10 +50,18 @@ impl Backend for Twin {
     }
 
     fn tally(&self, joint: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Tallies> {
+        // The f64 lanes where the model has them: the reference's statuses of the same f32
+        // samples, and faster than the twin.
+        if let Some(lanes) = FastLanes::new(joint).filter(|_| !self.twin_alone) {
+            return Ok(lanes.tally(s.sampler, s.seed, s.range.clone(), progress));
+        }
         Ok(CpuTwin::with_planted_faults(joint, self.faults).tally(s.sampler, s.seed, s.range.clone(), progress))
     }
 
     fn compare(&self, a: &Joint, b: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Comparison> {
+        if let (Some(la), Some(lb), false) = (FastLanes::new(a), FastLanes::new(b), self.twin_alone) {
+            return Ok(la.compare(&lb, (s.sampler, s.seed, s.range.clone()), progress));
+        }
         let (a, b) = (CpuTwin::with_planted_faults(a, self.faults), CpuTwin::with_planted_faults(b, self.faults));
         Ok(a.compare(&b, s.sampler, s.seed, s.range.clone(), progress))
     }

@@ -9,9 +9,10 @@ use serde_json::{Value, json};
 use std::time::Instant;
 use swingtwist::Joint;
 use swingtwist::evaluator::{Device, Evaluator};
-use swingtwist::fast::{FastLanes, Level};
+use swingtwist::fast::FastLanes;
 use swingtwist::finish::Precision;
 use swingtwist::gpu::{Gpu, RunOptions, Stage, Timings};
+use swingtwist::lane::Level;
 use swingtwist::sampling::Sampler;
 
 /// A model measured: its label and how to get it.
@@ -199,7 +200,7 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
     let qs32 = swingtwist::evaluator::to_f32(&qs);
     let qs32_values: Vec<[f64; 4]> = qs32.iter().map(|q| q.map(f64::from)).collect();
     let rows = (&qs[..], &qs32_values[..]);
-    let level = Level::detect().name();
+    let level = Level::from_env()?.name();
     let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     if !as_json {
         println!(
@@ -272,14 +273,14 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
         cone_errors(quick, as_json, &|j, s, n| Ok(best.volume(j, s, 1, 0..n, |_| {})?.iter().map(|r| r[0]).sum()))?;
     let adapter_name = gpu.as_ref().map(|g| g.adapter_name().unwrap_or("").to_string()).map_err(|e| e.to_string());
     let summary = json!({
-        "machine": machine(), "lanes": level, "adapter": adapter_name.as_ref().ok(), "gpu_error": adapter_name.as_ref().err(),
+        "machine": machine(), "cpu_path": level, "adapter": adapter_name.as_ref().ok(), "gpu_error": adapter_name.as_ref().err(),
         "peak_rss_mib": peak_rss_mib(), "results": results, "cone_error_vs_n": errors,
     });
     if as_json {
         println!("{summary}");
     } else {
         println!(
-            "machine: {} ({} threads, lanes {level}); adapter: {}; peak RSS {:.0} MiB",
+            "machine: {} ({} threads, CPU path {level}); adapter: {}; peak RSS {:.0} MiB",
             summary["machine"]["cpu"].as_str().unwrap_or(""),
             threads,
             adapter_name.unwrap_or_else(|e| format!("none ({e})")),

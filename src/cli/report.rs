@@ -4,6 +4,7 @@
 use serde_json::{Value, json};
 use std::time::Instant;
 use swingtwist::evaluator::Evaluator;
+use swingtwist::lane::Level;
 use swingtwist::{Joint, Status};
 
 /// Status counts of a stream of classifications.
@@ -32,10 +33,12 @@ impl Counts {
     }
 }
 
-/// Adds what every run reports (`device`, `adapter`, `elapsed_s`) to `summary` and prints it.
+/// Adds what every run reports (`device`, `adapter`, `cpu_path`, `elapsed_s`) to `summary` and
+/// prints it.
 pub fn print_run(mut summary: Value, evaluator: &Evaluator, started: Instant) {
     summary["device"] = json!(evaluator.device_name());
     summary["adapter"] = json!(evaluator.adapter_name());
+    summary["cpu_path"] = json!(Level::active().name());
     summary["elapsed_s"] = json!(started.elapsed().as_secs_f64());
     println!("{summary}");
 }

@@ -61,6 +61,7 @@ pub fn run(
     drop(progress);
     let report = json!({
         "joint": joint.name, "device": evaluator.device_name(), "adapter": evaluator.adapter_name(),
+        "cpu_path": swingtwist::lane::Level::active().name(),
         "band": BAND, "samples_per_family": samples, "seed": seed, "failures": failures, "families": rows,
     });
     if json_out {

@@ -248,6 +248,27 @@ impl CpuTwin {
     }
 }
 
+/// The f32 samples `first..first + out.len()` of a stream, as the GPU and [`CpuTwin::tally`]
+/// draw them (the random sampler's groups through the lanes' generator).
+pub fn samples_f32(sampler: Sampler, seed: u64, first: u64, out: &mut [[f32; 4]]) {
+    let mut groups = out.chunks_exact_mut(lanes::LANES);
+    let mut i = first;
+    for group in &mut groups {
+        let group: &mut [[f32; 4]; lanes::LANES] = group.try_into().expect("a whole group");
+        if sampler == Sampler::Random {
+            sampling::random_group(seed, i, group);
+        } else {
+            for (l, q) in group.iter_mut().enumerate() {
+                *q = sample_f32(sampler, seed, i + l as u64).to_array();
+            }
+        }
+        i += lanes::LANES as u64;
+    }
+    for (l, q) in groups.into_remainder().iter_mut().enumerate() {
+        *q = sample_f32(sampler, seed, i + l as u64).to_array();
+    }
+}
+
 /// Sample `index` of the stream in f32, as the shader draws it (up to rounding): Shoemake's
 /// map in f32 for the random and QMC samplers, the f64 grid rounded.
 pub fn sample_f32(sampler: Sampler, seed: u64, index: u64) -> Vec4 {

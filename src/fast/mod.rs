@@ -14,13 +14,16 @@ mod param_polygon;
 mod spherical_polygon;
 
 use crate::finish::{self, Clamped, Precision};
-use crate::lane::{Lane, MAX_WIDTH, Pair};
+use crate::lane::{AtLevel, Lane, Level, MAX_WIDTH};
+use crate::sampling::Sampler;
+use crate::tally::{Comparison, Tallies};
 use crate::{Classification, Joint, Status};
 use ellipse::EllipseSwing;
 use kernel::{ModelLanes, SwingLanes};
 use param_polygon::ParamPolygonSwing;
 use rayon::prelude::*;
 use spherical_polygon::PolygonSwing;
+use std::ops::Range;
 
 /// Orientations per parallel task.
 const BLOCK: usize = 4096;
@@ -173,87 +176,20 @@ fn group_of<K: Kernel, S: SwingLanes, L: Lane>(
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
-fn block_avx512<K: Kernel, S: SwingLanes>(
-    joint: &Joint,
-    lanes: &ModelLanes<S>,
+/// A block as work for [`Level::run`].
+struct Block<'a, K, S> {
+    joint: &'a Joint,
+    lanes: &'a ModelLanes<S>,
     precision: Precision,
-    qs: &[[f64; 4]],
-    out: &mut [K],
-) {
-    block::<K, S, Pair<crate::lane::avx512::F64x8>>(joint, lanes, precision, qs, out)
+    qs: &'a [[f64; 4]],
+    out: &'a mut [K],
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn block_avx2<K: Kernel, S: SwingLanes>(
-    joint: &Joint,
-    lanes: &ModelLanes<S>,
-    precision: Precision,
-    qs: &[[f64; 4]],
-    out: &mut [K],
-) {
-    block::<K, S, Pair<crate::lane::avx2::F64x4>>(joint, lanes, precision, qs, out)
-}
-
-/// A block at `level`.
-fn block_at<K: Kernel, S: SwingLanes>(
-    joint: &Joint,
-    lanes: &ModelLanes<S>,
-    precision: Precision,
-    qs: &[[f64; 4]],
-    out: &mut [K],
-    level: Level,
-) {
-    match level {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: the level was detected on this CPU (or asked for by a caller that checked
-        // it, see `Level::detect`).
-        Level::Avx512 => unsafe { block_avx512(joint, lanes, precision, qs, out) },
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: as above.
-        Level::Avx2 => unsafe { block_avx2(joint, lanes, precision, qs, out) },
-        _ => block::<K, S, f64>(joint, lanes, precision, qs, out),
-    }
-}
-
-/// The widest instruction set this CPU runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Level {
-    /// AVX-512 (F, DQ, VL).
-    Avx512,
-    /// AVX2.
-    Avx2,
-    /// Baseline x86-64 (SSE2), or another architecture.
-    Baseline,
-}
-
-impl Level {
-    /// Detected at run time.
-    pub fn detect() -> Level {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if is_x86_feature_detected!("avx512f")
-                && is_x86_feature_detected!("avx512dq")
-                && is_x86_feature_detected!("avx512vl")
-            {
-                return Level::Avx512;
-            }
-            if is_x86_feature_detected!("avx2") {
-                return Level::Avx2;
-            }
-        }
-        Level::Baseline
-    }
-
-    /// Its name, for reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Level::Avx512 => "avx512",
-            Level::Avx2 => "avx2",
-            Level::Baseline => "baseline",
-        }
+impl<K: Kernel, S: SwingLanes> AtLevel for Block<'_, K, S> {
+    type Output = ();
+    #[inline(always)]
+    fn run<L: Lane>(self) {
+        block::<K, S, L>(self.joint, self.lanes, self.precision, self.qs, self.out)
     }
 }
 
@@ -272,47 +208,107 @@ impl<'a> FastLanes<'a> {
 
     fn run<K: Kernel>(&self, qs: &[[f64; 4]], precision: Precision, level: Level) -> Vec<K> {
         let mut out = vec![K::EMPTY; qs.len()];
-        out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| match &self.model {
-            Model::Ellipse(lanes) => block_at(self.joint, lanes, precision, qs, out, level),
-            Model::ParamPolygon(lanes) => block_at(self.joint, lanes, precision, qs, out, level),
-            Model::SphericalPolygon(lanes) => block_at(self.joint, lanes, precision, qs, out, level),
-        });
+        out.par_chunks_mut(BLOCK)
+            .zip(qs.par_chunks(BLOCK))
+            .for_each(|(out, qs)| self.run_block(qs, precision, out, level));
         out
+    }
+
+    /// One block's results on this thread.
+    fn run_block<K: Kernel>(&self, qs: &[[f64; 4]], precision: Precision, out: &mut [K], level: Level) {
+        let joint = self.joint;
+        match &self.model {
+            Model::Ellipse(lanes) => level.run(Block { joint, lanes, precision, qs, out }),
+            Model::ParamPolygon(lanes) => level.run(Block { joint, lanes, precision, qs, out }),
+            Model::SphericalPolygon(lanes) => level.run(Block { joint, lanes, precision, qs, out }),
+        }
     }
 
     /// Classifies `qs` on all threads.
     pub fn classify(&self, qs: &[[f64; 4]]) -> Vec<Classification> {
-        self.run(qs, Precision::F64, Level::detect())
+        self.run(qs, Precision::F64, Level::active())
     }
 
     /// Statuses and singular flags of `qs` (margins NaN) on all threads.
     pub fn status(&self, qs: &[[f64; 4]]) -> Vec<Classification> {
-        self.run::<StatusOnly>(qs, Precision::F64, Level::detect()).into_iter().map(|s| s.0).collect()
+        self.run::<StatusOnly>(qs, Precision::F64, Level::active()).into_iter().map(|s| s.0).collect()
     }
 
     /// Clamps `qs` to `precision` on all threads.
     pub fn clamp(&self, qs: &[[f64; 4]], precision: Precision) -> Vec<Clamped> {
-        self.run::<ClampResult>(qs, precision, Level::detect()).into_iter().map(|c| c.0).collect()
+        self.run::<ClampResult>(qs, precision, Level::active()).into_iter().map(|c| c.0).collect()
+    }
+
+    /// Tallies `range` of a sample stream by status alone, on all threads: the f32 samples that
+    /// the GPU and the f32 twin draw, each with the reference's status (the twin's tally gives
+    /// the same counts but for samples within its f32 band of a bound).
+    pub fn tally(&self, sampler: Sampler, seed: u64, range: Range<u64>, progress: impl Fn(u64) + Sync) -> Tallies {
+        let add = |t: &mut Tallies, first: u64, statuses: &[Vec<StatusOnly>]| {
+            for (k, s) in statuses[0].iter().enumerate() {
+                t[sampler.randomization(first + k as u64)][s.0.status as usize] += 1;
+            }
+        };
+        over_stream(&[self], (sampler, seed, range), progress, add, crate::tally::add_tallies)
+    }
+
+    /// Counts the samples of `range` valid in `self`, in `other`, in both, as [`Self::tally`]
+    /// draws and classifies them.
+    pub fn compare(
+        &self,
+        other: &FastLanes,
+        (sampler, seed, range): (Sampler, u64, Range<u64>),
+        progress: impl Fn(u64) + Sync,
+    ) -> Comparison {
+        let add = |c: &mut Comparison, _: u64, statuses: &[Vec<StatusOnly>]| {
+            for (a, b) in statuses[0].iter().zip(&statuses[1]) {
+                c.add(a.0.status == Status::Valid, b.0.status == Status::Valid);
+            }
+        };
+        over_stream(&[self, other], (sampler, seed, range), progress, add, Comparison::merge)
     }
 
     /// [`Self::classify`] compiled for `level` (which the CPU must run): for tests and the
     /// bench.
     pub fn classify_at(&self, qs: &[[f64; 4]], level: Level) -> Vec<Classification> {
-        assert!(level_runs(level), "this CPU does not run {level:?}");
         self.run(qs, Precision::F64, level)
     }
 
     /// [`Self::clamp`] compiled for `level` (which the CPU must run).
     pub fn clamp_at(&self, qs: &[[f64; 4]], precision: Precision, level: Level) -> Vec<Clamped> {
-        assert!(level_runs(level), "this CPU does not run {level:?}");
         self.run::<ClampResult>(qs, precision, level).into_iter().map(|c| c.0).collect()
     }
 }
 
-/// Whether this CPU runs `level`.
-fn level_runs(level: Level) -> bool {
-    matches!(
-        (level, Level::detect()),
-        (Level::Baseline, _) | (Level::Avx2, Level::Avx2 | Level::Avx512) | (Level::Avx512, Level::Avx512)
-    )
+/// Blocks of a sample stream's f32 samples classified by status in each of `models`, on all
+/// threads, folded by `add` (a block's first index and its statuses in each model) and the
+/// threads' folds merged by `merge`.
+fn over_stream<A: Default + Send>(
+    models: &[&FastLanes],
+    (sampler, seed, range): (Sampler, u64, Range<u64>),
+    progress: impl Fn(u64) + Sync,
+    add: impl Fn(&mut A, u64, &[Vec<StatusOnly>]) + Sync,
+    merge: impl Fn(A, A) -> A + Sync + Send,
+) -> A {
+    let level = Level::active();
+    let blocks = (range.end - range.start).div_ceil(BLOCK as u64);
+    let buffers = || (A::default(), vec![[0f32; 4]; BLOCK], vec![[0f64; 4]; BLOCK], vec![Vec::new(); models.len()]);
+    (0..blocks)
+        .into_par_iter()
+        .fold(buffers, |(mut acc, mut samples, mut qs, mut statuses), b| {
+            let start = range.start + b * BLOCK as u64;
+            let n = ((range.end - start) as usize).min(BLOCK);
+            crate::cpu::samples_f32(sampler, seed, start, &mut samples[..n]);
+            for (q, s) in qs.iter_mut().zip(&samples[..n]) {
+                *q = s.map(f64::from);
+            }
+            for (model, out) in models.iter().zip(statuses.iter_mut()) {
+                out.resize(n, StatusOnly::EMPTY);
+                model.run_block(&qs[..n], Precision::F64, out, level);
+            }
+            add(&mut acc, start, &statuses);
+            progress(n as u64);
+            (acc, samples, qs, statuses)
+        })
+        .map(|(acc, ..)| acc)
+        .reduce(A::default, merge)
 }

@@ -17,38 +17,24 @@ impl Gpu {
         Gpu::with_limits(adapter, None)
     }
 
+    /// The best hardware adapter (discrete, integrated or virtual GPU), `None` when there is
+    /// none (a software one such as lavapipe runs on the CPU's own cores, slower than the fast
+    /// CPU path), an error when one is there but gives no device.
+    pub fn hardware() -> Result<Option<Gpu>> {
+        match pick_adapter(None, true) {
+            Ok(adapter) => Gpu::on_adapter(adapter, None).map(Some),
+            Err(_) => Ok(None),
+        }
+    }
+
     /// As [`Self::new`], asking the device for `limits` instead of everything the adapter
     /// offers; limits the adapter cannot give are an error naming the adapter.
     pub fn with_limits(adapter: Option<&str>, limits: Option<wgpu::Limits>) -> Result<Gpu> {
         let env_filter = std::env::var("WGPU_ADAPTER_NAME").ok();
-        let filter = adapter.or(env_filter.as_deref()).map(str::to_lowercase);
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
-        if adapters.is_empty() {
-            return Err(gpu_error(
-                "no GPU adapter found (on Debian or Ubuntu, `apt-get install mesa-vulkan-drivers` provides lavapipe, \
-                 a software Vulkan adapter)",
-            ));
-        }
-        let rank = |a: &wgpu::Adapter| match a.get_info().device_type {
-            wgpu::DeviceType::DiscreteGpu => 0,
-            wgpu::DeviceType::IntegratedGpu => 1,
-            wgpu::DeviceType::VirtualGpu => 2,
-            wgpu::DeviceType::Cpu => 3,
-            wgpu::DeviceType::Other => 4,
-        };
-        let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
-        let adapter = adapters
-            .into_iter()
-            .filter(|a| filter.as_ref().is_none_or(|f| a.get_info().name.to_lowercase().contains(f)))
-            .min_by_key(rank)
-            .ok_or_else(|| {
-                gpu_error(format!(
-                    "no adapter's name contains `{}`; the adapters are: {}",
-                    filter.as_deref().unwrap_or(""),
-                    names.join(", ")
-                ))
-            })?;
+        Gpu::on_adapter(pick_adapter(adapter.or(env_filter.as_deref()), false)?, limits)
+    }
+
+    fn on_adapter(adapter: wgpu::Adapter, limits: Option<wgpu::Limits>) -> Result<Gpu> {
         let info = adapter.get_info();
         let limits = limits.unwrap_or_else(|| adapter.limits());
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
@@ -186,4 +172,36 @@ impl Gpu {
             .map(drop)
             .map_err(|e| gpu_error(format!("the device did not finish a chunk: {e}")))
     }
+}
+
+/// The best adapter whose name contains `filter` (case-insensitive): a discrete GPU before an
+/// integrated, a virtual, then a software one; only hardware ones where `hardware_only`.
+fn pick_adapter(filter: Option<&str>, hardware_only: bool) -> Result<wgpu::Adapter> {
+    let filter = filter.map(str::to_lowercase);
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+    if adapters.is_empty() {
+        return Err(gpu_error(
+            "no GPU adapter found (on Debian or Ubuntu, `apt-get install mesa-vulkan-drivers` provides lavapipe, \
+             a software Vulkan adapter)",
+        ));
+    }
+    let rank = |a: &wgpu::Adapter| match a.get_info().device_type {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 3,
+        wgpu::DeviceType::Other => 4,
+    };
+    let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+    let hardware = |a: &wgpu::Adapter| rank(a) <= 2;
+    adapters
+        .into_iter()
+        .filter(|a| filter.as_ref().is_none_or(|f| a.get_info().name.to_lowercase().contains(f)))
+        .filter(|a| !hardware_only || hardware(a))
+        .min_by_key(rank)
+        .ok_or_else(|| match &filter {
+            Some(f) => gpu_error(format!("no adapter's name contains `{f}`; the adapters are: {}", names.join(", "))),
+            None => gpu_error(format!("no hardware GPU adapter (the adapters are: {})", names.join(", "))),
+        })
 }

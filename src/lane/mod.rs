@@ -8,6 +8,9 @@
 pub mod avx2;
 #[cfg(target_arch = "x86_64")]
 pub mod avx512;
+mod level;
+
+pub use level::{AtLevel, CPU_PATH_VARIABLE, Level};
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 

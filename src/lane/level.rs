@@ -1,0 +1,131 @@
+//! The CPU path: which instruction set the lane kernels run with, chosen once at run time.
+
+use crate::{Error, Result};
+
+/// An instruction set the lanes are compiled for: the CPU path. Chosen at run time, once
+/// (`#[target_feature]` functions behind `is_x86_feature_detected!`, not a crate such as
+/// `multiversion`: the kernels are generic over [`Lane`], so one wrapper per level is all the
+/// dispatch there is, and the lanes' arithmetic is unfused, so every level gives the same bits).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    /// AVX-512 (F, DQ, VL).
+    Avx512,
+    /// AVX2 with FMA.
+    Avx2,
+    /// Baseline x86-64 (SSE2), or another architecture's baseline (NEON on aarch64).
+    Baseline,
+}
+
+/// The environment variable that forces a CPU path (`avx512`, `avx2` or `baseline`), for
+/// tests and comparisons.
+pub const CPU_PATH_VARIABLE: &str = "SWINGTWIST_CPU_PATH";
+
+impl Level {
+    const ALL: [Level; 3] = [Level::Avx512, Level::Avx2, Level::Baseline];
+
+    /// The widest this CPU runs, detected at run time.
+    pub fn detect() -> Level {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if is_x86_feature_detected!("avx512f")
+                && is_x86_feature_detected!("avx512dq")
+                && is_x86_feature_detected!("avx512vl")
+            {
+                return Level::Avx512;
+            }
+            if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+                return Level::Avx2;
+            }
+        }
+        Level::Baseline
+    }
+
+    /// Every level this CPU runs, widest first.
+    pub fn supported() -> Vec<Level> {
+        Level::ALL.into_iter().filter(|&l| l.runs_here()).collect()
+    }
+
+    /// The level [`CPU_PATH_VARIABLE`] asks for, or else the widest this CPU runs; an error
+    /// for a name it does not know or a level this CPU cannot run.
+    pub fn from_env() -> Result<Level> {
+        let Ok(name) = std::env::var(CPU_PATH_VARIABLE) else { return Ok(Level::detect()) };
+        let names = Level::ALL.map(Level::name).join(", ");
+        let level = Level::ALL
+            .into_iter()
+            .find(|l| l.name() == name.trim().to_ascii_lowercase())
+            .ok_or_else(|| Error::CpuPath(format!("{CPU_PATH_VARIABLE}={name}: not a CPU path (choose {names})")))?;
+        if !level.runs_here() {
+            let supported: Vec<&str> = Level::supported().into_iter().map(Level::name).collect();
+            return Err(Error::CpuPath(format!(
+                "{CPU_PATH_VARIABLE}={name}: this CPU does not run it (it runs {})",
+                supported.join(", ")
+            )));
+        }
+        Ok(level)
+    }
+
+    /// The level every lane kernel runs at: [`Self::from_env`], decided once; where the
+    /// variable is unusable, the widest this CPU runs (an `Evaluator` refuses it first).
+    pub fn active() -> Level {
+        static ACTIVE: std::sync::OnceLock<Level> = std::sync::OnceLock::new();
+        *ACTIVE.get_or_init(|| Level::from_env().unwrap_or_else(|_| Level::detect()))
+    }
+
+    /// Whether this CPU runs it.
+    pub fn runs_here(self) -> bool {
+        matches!(
+            (self, Level::detect()),
+            (Level::Baseline, _) | (Level::Avx2, Level::Avx2 | Level::Avx512) | (Level::Avx512, Level::Avx512)
+        )
+    }
+
+    /// Its name, for reports and [`CPU_PATH_VARIABLE`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Level::Avx512 => "avx512",
+            Level::Avx2 => "avx2",
+            Level::Baseline => "baseline",
+        }
+    }
+}
+
+/// Work compiled once per CPU path: [`Level::run`] calls `run` inside a function with that
+/// level's target features, `L` the level's widest [`Lane`] (two registers of it: two
+/// operations in flight per step). `run` must be `#[inline(always)]`, and so must what it calls
+/// in the hot loop, so that it is compiled with the features.
+pub trait AtLevel {
+    /// What the work gives.
+    type Output;
+    /// The work, on lanes `L`.
+    fn run<L: super::Lane>(self) -> Self::Output;
+}
+
+impl Level {
+    /// `work` at this level, which this CPU must run (as [`Self::active`] and
+    /// [`Self::supported`] give).
+    #[inline]
+    pub fn run<W: AtLevel>(self, work: W) -> W::Output {
+        assert!(self.runs_here(), "this CPU does not run {self:?}");
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: this CPU runs the level (asserted above).
+            Level::Avx512 => unsafe { run_avx512(work) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            Level::Avx2 => unsafe { run_avx2(work) },
+            _ => work.run::<f64>(),
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
+fn run_avx512<W: AtLevel>(work: W) -> W::Output {
+    work.run::<super::Pair<super::avx512::F64x8>>()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn run_avx2<W: AtLevel>(work: W) -> W::Output {
+    work.run::<super::Pair<super::avx2::F64x4>>()
+}
