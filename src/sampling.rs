@@ -147,7 +147,7 @@ pub fn nested_scramble(x: u32, seed: u32) -> u32 {
 }
 
 /// A pcg4d-style hash (Jarzynski & Olano 2020): four words in, four well-mixed words out.
-#[inline]
+#[inline(always)]
 pub fn hash4(v: [u32; 4]) -> [u32; 4] {
     let mut v = v.map(|x| x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223));
     let mix = |v: &mut [u32; 4]| {

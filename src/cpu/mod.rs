@@ -18,6 +18,7 @@ mod spherical_polygon;
 mod swing_twist;
 mod twist;
 
+use crate::lane::{AtLevel, Lane, Level};
 use crate::layout::{ClampRow, ClassifyRow, JointData, STATUS_VALID};
 use crate::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
 use crate::sampling::Sampler;
@@ -249,23 +250,41 @@ impl CpuTwin {
 }
 
 /// The f32 samples `first..first + out.len()` of a stream, as the GPU and [`CpuTwin::tally`]
-/// draw them (the random sampler's groups through the lanes' generator).
+/// draw them (the random sampler's groups through the lanes' generator), at the CPU path
+/// [`Level::active`].
 pub fn samples_f32(sampler: Sampler, seed: u64, first: u64, out: &mut [[f32; 4]]) {
-    let mut groups = out.chunks_exact_mut(lanes::LANES);
-    let mut i = first;
-    for group in &mut groups {
-        let group: &mut [[f32; 4]; lanes::LANES] = group.try_into().expect("a whole group");
-        if sampler == Sampler::Random {
-            sampling::random_group(seed, i, group);
-        } else {
-            for (l, q) in group.iter_mut().enumerate() {
-                *q = sample_f32(sampler, seed, i + l as u64).to_array();
+    Level::active().run(Samples { sampler, seed, first, out })
+}
+
+/// [`samples_f32`] as work for [`Level::run`].
+struct Samples<'a> {
+    sampler: Sampler,
+    seed: u64,
+    first: u64,
+    out: &'a mut [[f32; 4]],
+}
+
+impl AtLevel for Samples<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<L: Lane>(self) {
+        let (sampler, seed) = (self.sampler, self.seed);
+        let mut groups = self.out.chunks_exact_mut(lanes::LANES);
+        let mut i = self.first;
+        for group in &mut groups {
+            let group: &mut [[f32; 4]; lanes::LANES] = group.try_into().expect("a whole group");
+            if sampler == Sampler::Random {
+                sampling::random_group(seed, i, group);
+            } else {
+                for (l, q) in group.iter_mut().enumerate() {
+                    *q = sample_f32(sampler, seed, i + l as u64).to_array();
+                }
             }
+            i += lanes::LANES as u64;
         }
-        i += lanes::LANES as u64;
-    }
-    for (l, q) in groups.into_remainder().iter_mut().enumerate() {
-        *q = sample_f32(sampler, seed, i + l as u64).to_array();
+        for (l, q) in groups.into_remainder().iter_mut().enumerate() {
+            *q = sample_f32(sampler, seed, i + l as u64).to_array();
+        }
     }
 }
 

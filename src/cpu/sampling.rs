@@ -44,7 +44,8 @@ pub fn shoemake(w: [u32; 3]) -> Vec4 {
 
 /// Samples `first..first + LANES` of a random stream, as `crate::sampling` and the shader
 /// draw them, in one straight-line loop over the lanes (which the compiler vectorizes).
-#[inline]
+// Always inlined, so that it runs at its caller's CPU path (`samples_f32`).
+#[inline(always)]
 pub fn random_group(seed: u64, first: u64, out: &mut [[f32; 4]; super::lanes::LANES]) {
     let (seed_lo, seed_hi) = (seed as u32, (seed >> 32) as u32);
     for (l, q) in out.iter_mut().enumerate() {
