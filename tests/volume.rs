@@ -26,13 +26,21 @@ fn valid_fraction(t: &swingtwist::tally::Tallies) -> (f64, u64) {
     (valid as f64 / n as f64, n)
 }
 
-/// Checks a random-sampling estimate against `exact` at 4 standard errors, on both devices.
+/// The fast CPU path's tallies (the f64 lanes where the model has them, else the twin).
+fn cpu_tallies(j: &Joint, sampler: Sampler, seed: u64, range: std::ops::Range<u64>) -> swingtwist::tally::Tallies {
+    Evaluator::new(Device::Cpu, None).unwrap().volume(j, sampler, seed, range, |_| {}).unwrap()
+}
+
+/// Checks a random-sampling estimate against `exact` at 4 standard errors, on every device and
+/// on the f32 twin alone.
 fn check_closed_form(name: &str, j: &Joint, exact: f64, samples: u64) {
     let gpu_tallies = gpu().volume(j, Sampler::Random, 11, 0..samples, |_| {}).unwrap();
     let twin_tallies = CpuTwin::new(j).tally(Sampler::Random, 11, 0..samples, |_| {});
+    let cpu = cpu_tallies(j, Sampler::Random, 11, 0..samples);
     let reference_tallies = tally_cpu(j, Sampler::Random, 11, 0..samples, |_| {});
     let se = (exact * (1.0 - exact) / samples as f64).sqrt();
-    for (device, t) in [("gpu", gpu_tallies), ("cpu", twin_tallies), ("reference", reference_tallies)] {
+    let devices = [("gpu", gpu_tallies), ("twin", twin_tallies), ("cpu", cpu), ("reference", reference_tallies)];
+    for (device, t) in devices {
         let (f, n) = valid_fraction(&t);
         assert_eq!(n, samples);
         println!("{name} ({device}): {f} vs {exact}, {:.2} SE", (f - exact) / se);
@@ -129,10 +137,11 @@ fn swing_dependent_twist_fraction_is_the_integral_of_its_range() {
 fn qmc_error_bars_hold_and_shrink_faster_than_random() {
     let j = cone(40.0, 120.0);
     let exact = (1.0 - 40f64.to_radians().cos()) / 2.0 / 3.0;
-    for device in ["gpu", "cpu", "reference"] {
+    for device in ["gpu", "twin", "cpu", "reference"] {
         let t = match device {
             "gpu" => gpu().volume(&j, Sampler::Qmc, 3, 0..SAMPLES, |_| {}).unwrap(),
-            "cpu" => CpuTwin::new(&j).tally(Sampler::Qmc, 3, 0..SAMPLES, |_| {}),
+            "twin" => CpuTwin::new(&j).tally(Sampler::Qmc, 3, 0..SAMPLES, |_| {}),
+            "cpu" => cpu_tallies(&j, Sampler::Qmc, 3, 0..SAMPLES),
             _ => tally_cpu(&j, Sampler::Qmc, 3, 0..SAMPLES, |_| {}),
         };
         let per: Vec<f64> = t.iter().map(|r| r[0] as f64 / r.iter().sum::<u64>() as f64).collect();
