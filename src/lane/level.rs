@@ -4,7 +4,7 @@ use crate::{Error, Result};
 
 /// An instruction set the lanes are compiled for: the CPU path. Chosen at run time, once
 /// (`#[target_feature]` functions behind `is_x86_feature_detected!`, not a crate such as
-/// `multiversion`: the kernels are generic over [`Lane`], so one wrapper per level is all the
+/// `multiversion`: the kernels are generic over [`Lane`](super::Lane), so one wrapper per level is all the
 /// dispatch there is, and the lanes' arithmetic is unfused, so every level gives the same bits).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Level {
@@ -90,7 +90,7 @@ impl Level {
 }
 
 /// Work compiled once per CPU path: [`Level::run`] calls `run` inside a function with that
-/// level's target features, `L` the level's widest [`Lane`] (two registers of it: two
+/// level's target features, `L` the level's widest [`Lane`](super::Lane) (two registers of it: two
 /// operations in flight per step). `run` must be `#[inline(always)]`, and so must what it calls
 /// in the hot loop, so that it is compiled with the features.
 pub trait AtLevel {
