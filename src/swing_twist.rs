@@ -86,18 +86,7 @@ impl Parametrization {
         let two = L::splat(2.0);
         match self {
             Parametrization::AxisAngle => {
-                // With a = w + i·z and b = x + i·y, q_swing ⊗ q_twist gives a = cos(θ/2)·e^{iτ/2}
-                // and b = sin(θ/2)·e^{i(ψ − τ/2)}, ψ the swing axis' angle: so e^{iψ} is b·a over
-                // its modulus, and θ = 2·atan2(|b|, |a|).
-                let cos_half_swing = (z * z + w * w).sqrt();
-                let sin_half_swing = (x * x + y * y).sqrt();
-                let theta = two * math::atan2(sin_half_swing, cos_half_swing);
-                // |c + i·s| = |b·a| = |b|·|a|: no third square root.
-                let (c, s) = (x * w - y * z, y * w + x * z);
-                let norm = sin_half_swing * cos_half_swing;
-                let none = norm.eq(L::splat(0.0));
-                let k = L::select(none, L::splat(0.0), theta / L::select(none, L::splat(1.0), norm));
-                ([k * c, k * s], math::wrap_angle(two * math::atan2(z, w)))
+                (axis_angle_swing_lanes([x, y, z, w]), math::wrap_angle(two * math::atan2(z, w)))
             }
             Parametrization::EulerXy => {
                 // Intrinsic XYZ by the direct method of Bernardes & Viollet (2022): with
@@ -109,6 +98,15 @@ impl Parametrization {
                 let (plus, minus) = (math::atan2(b, a), math::atan2(d, c));
                 ([math::wrap_angle(-(plus + minus)), beta], math::wrap_angle(plus - minus))
             }
+        }
+    }
+
+    /// The swing parameters of [`Self::decompose_lanes`] alone (the twist's atan2 not taken).
+    #[inline(always)]
+    pub fn swing_lanes<L: Lane>(self, q: [L; 4]) -> [L; 2] {
+        match self {
+            Parametrization::AxisAngle => axis_angle_swing_lanes(q),
+            Parametrization::EulerXy => self.decompose_lanes(q).0,
         }
     }
 
@@ -304,4 +302,20 @@ pub fn orientation_angle(a: DQuat, b: DQuat) -> f64 {
 pub fn wrap_angle(a: f64) -> f64 {
     let r = a.rem_euclid(TAU);
     if r > PI { r - TAU } else { r }
+}
+
+/// The axis-angle swing parameters of a unit quaternion. With a = w + i·z and b = x + i·y,
+/// q_swing ⊗ q_twist gives a = cos(θ/2)·e^{iτ/2} and b = sin(θ/2)·e^{i(ψ − τ/2)}, ψ the swing
+/// axis' angle: so e^{iψ} is b·a over its modulus, and θ = 2·atan2(|b|, |a|).
+#[inline(always)]
+fn axis_angle_swing_lanes<L: Lane>([x, y, z, w]: [L; 4]) -> [L; 2] {
+    let cos_half_swing = (z * z + w * w).sqrt();
+    let sin_half_swing = (x * x + y * y).sqrt();
+    let theta = L::splat(2.0) * math::atan2(sin_half_swing, cos_half_swing);
+    // |c + i·s| = |b·a| = |b|·|a|: no third square root.
+    let (c, s) = (x * w - y * z, y * w + x * z);
+    let norm = sin_half_swing * cos_half_swing;
+    let none = norm.eq(L::splat(0.0));
+    let k = L::select(none, L::splat(0.0), theta / L::select(none, L::splat(1.0), norm));
+    [k * c, k * s]
 }

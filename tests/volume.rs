@@ -382,7 +382,15 @@ fn lanes_count_the_references_statuses_of_the_f32_samples() {
          [-0.7, 0.0, 0.714], [-0.3, -0.3, 0.906], [0.0, -0.7, 0.714], [0.3, -0.3, 0.906]]\n\
          [twist]\nmin_deg = -60.0\nmax_deg = 45.0\n",
     );
-    let joints = [Joint::load("shoulder").unwrap(), Joint::load("hip").unwrap(), star];
+    // A twist range wider than a half turn, and a narrow one (the status test's two arc cases).
+    let ellipse = |lo: f64, hi: f64| {
+        joint(&format!(
+            "name = \"e\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [70.0, 40.0]\n\
+             [twist]\nmin_deg = {lo}\nmax_deg = {hi}\n"
+        ))
+    };
+    let (wide, narrow) = (ellipse(-170.0, 160.0), ellipse(10.0, 12.0));
+    let joints = [Joint::load("shoulder").unwrap(), Joint::load("hip").unwrap(), star, wide, narrow];
     let range = 1_000_003..1_061_000;
     let status = |j: &Joint, i: u64, sampler: Sampler| {
         let q = swingtwist::cpu::sample_f32(sampler, 9, i).to_array().map(f64::from);

@@ -23,6 +23,7 @@ use crate::lane::{Lane, V3};
 use crate::limits::{Aim, BOUNDARY_TOLERANCE, TwistLimit, TwistRange};
 use crate::math;
 use crate::swing_twist::{Parametrization, compose_hemisphere, limb_direction_lanes, normalize_lanes};
+use std::f64::consts::PI;
 
 /// sin² of the distance from a singular direction within which lanes are handed back (0.05
 /// rad): there the decomposition's rounding grows as 1/δ and the reference takes special cases.
@@ -111,6 +112,8 @@ pub struct ModelLanes<S> {
     swing: S,
     /// The twist range, when it limits anything.
     twist: Option<[f64; 2]>,
+    /// The status test's twist without atan2, where it applies.
+    twist_arc: Option<TwistArc>,
     /// The float32 clamp's inward steps, radians, with their sines and cosines (libm's
     /// sin_cos, once per joint rather than once per group).
     f32_steps: [[f64; 3]; F32_STEPS],
@@ -164,12 +167,28 @@ impl<S: SwingLanes> ModelLanes<S> {
             let (sine, cosine) = step.sin_cos();
             [step, sine, cosine]
         });
-        Some(ModelLanes { param: joint.parametrization, swing, twist, f32_steps })
+        let twist_arc = twist.and_then(|range| TwistArc::new(joint.parametrization, range));
+        Some(ModelLanes { param: joint.parametrization, swing, twist, twist_arc, f32_steps })
     }
 
     /// The reference's evaluation, the swing's search as `want` asks.
     #[inline(always)]
     fn evaluate<L: Lane>(&self, raw: [L; 4], want: Want) -> Evaluated<L> {
+        let (q, d, ok) = self.prepare(raw);
+        let (swing, twist) = self.param.decompose_lanes(q);
+        let hit = self.swing.query(swing, d, ok, want);
+        let twist_margin = match self.twist {
+            Some([lo, hi]) => TwistRange::margin_lanes(L::splat(lo), L::splat(hi), twist),
+            None => L::splat(f64::INFINITY),
+        };
+        let twist_in = twist_margin.ge(L::splat(-BOUNDARY_TOLERANCE));
+        Evaluated { q, d, swing, twist, hit, twist_margin, twist_in, ok }
+    }
+
+    /// The normalized input, its limb direction, and the lanes the kernel can vouch for (every
+    /// component finite, not all zero, the limb off the singular band).
+    #[inline(always)]
+    fn prepare<L: Lane>(&self, raw: [L; 4]) -> ([L; 4], V3<L>, L::Mask) {
         let zero = L::splat(0.0);
         let scale = raw[0].abs().max(raw[1].abs()).max(raw[2].abs()).max(raw[3].abs());
         // Every component finite (x·0 is NaN for NaN and ±∞, and max may drop a NaN), and
@@ -185,15 +204,7 @@ impl<S: SwingLanes> ModelLanes<S> {
         let q = normalize_lanes(raw, L::select(usable, scale, L::splat(1.0)));
         let [dx, dy, dz] = limb_direction_lanes(q);
         let d = V3::new(dx, dy, dz);
-        let ok = usable & !self.near_singular(d);
-        let (swing, twist) = self.param.decompose_lanes(q);
-        let hit = self.swing.query(swing, d, ok, want);
-        let twist_margin = match self.twist {
-            Some([lo, hi]) => TwistRange::margin_lanes(L::splat(lo), L::splat(hi), twist),
-            None => L::splat(f64::INFINITY),
-        };
-        let twist_in = twist_margin.ge(L::splat(-BOUNDARY_TOLERANCE));
-        Evaluated { q, d, swing, twist, hit, twist_margin, twist_in, ok }
+        (q, d, usable & !self.near_singular(d))
     }
 
     /// Lanes whose unit direction lies within [`NEAR_SINGULAR`] of a singular direction.
@@ -222,6 +233,17 @@ impl<S: SwingLanes> ModelLanes<S> {
     /// Status codes of a group, and the lanes left to the reference.
     #[inline(always)]
     pub fn status<L: Lane>(&self, raw: [L; 4]) -> Verdicts {
+        if let Some(arc) = &self.twist_arc {
+            let (q, d, ok) = self.prepare(raw);
+            let hit = self.swing.query(self.param.swing_lanes(q), d, ok, Want::Side);
+            let (twist_in, unsure) = arc.contains(q[2], q[3]);
+            let handed_back = !ok | hit.failed | unsure;
+            return Verdicts {
+                swing_in: L::bits(hit.inside),
+                twist_in: L::bits(twist_in),
+                handed_back: L::bits(handed_back),
+            };
+        }
         let e = self.evaluate(raw, Want::Side);
         Verdicts::new(&e, !e.ok | e.hit.failed)
     }
@@ -325,4 +347,54 @@ fn rounded_in_hemisphere<L: Lane>(q: [L; 4], input: [L; 4]) -> [L; 4] {
 #[inline(always)]
 fn select4<L: Lane>(m: L::Mask, a: [L; 4], b: [L; 4]) -> [L; 4] {
     [L::select(m, a[0], b[0]), L::select(m, a[1], b[1]), L::select(m, a[2], b[2]), L::select(m, a[3], b[3])]
+}
+
+/// The axis-angle twist test without atan2: τ = 2·atan2(z, w) lies on the arc from
+/// min − tolerance to max + tolerance (the reference's `margin ≥ −BOUNDARY_TOLERANCE`) exactly
+/// when the doubled-angle vector (w² − z², 2wz) = |a|²·(cos τ, sin τ) lies past the arc's
+/// start and before its end: two cross products, whose signs decide, and a lane within
+/// [`TwistArc::BAND`] of either end is left to the reference.
+#[derive(Clone, Copy)]
+struct TwistArc {
+    /// cos and sin of the arc's start and end.
+    start: [f64; 2],
+    end: [f64; 2],
+    /// Wider than a half turn: inside unless beyond both ends' half-planes.
+    wide: bool,
+}
+
+impl TwistArc {
+    /// |sin| of the angle to an end, below which the lanes do not decide (far above the
+    /// rounding of either side's arithmetic, far below any margin the contract speaks of).
+    const BAND: f64 = 1e-9;
+
+    /// The arc of a twist range, for axis-angle joints whose range plus its tolerance stays
+    /// inside (−π, π) (where the reference's linear test and the circle agree).
+    fn new(param: Parametrization, [lo, hi]: [f64; 2]) -> Option<TwistArc> {
+        let (a, b) = (lo - BOUNDARY_TOLERANCE, hi + BOUNDARY_TOLERANCE);
+        let fits = -PI < a && a < b && b < PI;
+        (param == Parametrization::AxisAngle && fits).then(|| TwistArc {
+            start: [a.cos(), a.sin()],
+            end: [b.cos(), b.sin()],
+            wide: b - a > PI,
+        })
+    }
+
+    /// Whether the twist of (z, w) lies on the arc, and the lanes too near an end to tell.
+    #[inline(always)]
+    fn contains<L: Lane>(&self, z: L, w: L) -> (L::Mask, L::Mask) {
+        let (c, s, n) = (w * w - z * z, L::splat(2.0) * w * z, w * w + z * z);
+        // n·sin(τ − start) and n·sin(end − τ).
+        let after_start = s * L::splat(self.start[0]) - c * L::splat(self.start[1]);
+        let before_end = c * L::splat(self.end[1]) - s * L::splat(self.end[0]);
+        let band = L::splat(Self::BAND) * n;
+        let unsure = after_start.abs().le(band) | before_end.abs().le(band);
+        let zero = L::splat(0.0);
+        let inside = if self.wide {
+            !(after_start.lt(zero) & before_end.lt(zero))
+        } else {
+            after_start.ge(zero) & before_end.ge(zero)
+        };
+        (inside, unsure)
+    }
 }
