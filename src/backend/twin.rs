@@ -19,6 +19,14 @@ pub(crate) struct Twin {
     pub(crate) faults: TwinFaults,
 }
 
+impl Twin {
+    /// The f64 lanes for a stream of `joint` (tally, compare), where its model has them and
+    /// the twin is not asked for alone.
+    fn lanes<'a>(&self, joint: &'a Joint) -> Option<FastLanes<'a>> {
+        FastLanes::new(joint).filter(|_| !self.twin_alone)
+    }
+}
+
 impl Backend for Twin {
     fn device_name(&self) -> &'static str {
         if self.twin_alone { "cpu (the twin alone)" } else { "cpu" }
@@ -52,14 +60,14 @@ impl Backend for Twin {
     fn tally(&self, joint: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Tallies> {
         // The f64 lanes where the model has them: the reference's statuses of the same f32
         // samples, and faster than the twin.
-        if let Some(lanes) = FastLanes::new(joint).filter(|_| !self.twin_alone) {
+        if let Some(lanes) = self.lanes(joint) {
             return Ok(lanes.tally(s.sampler, s.seed, s.range.clone(), progress));
         }
         Ok(CpuTwin::with_planted_faults(joint, self.faults).tally(s.sampler, s.seed, s.range.clone(), progress))
     }
 
     fn compare(&self, a: &Joint, b: &Joint, s: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Comparison> {
-        if let (Some(la), Some(lb), false) = (FastLanes::new(a), FastLanes::new(b), self.twin_alone) {
+        if let (Some(la), Some(lb)) = (self.lanes(a), self.lanes(b)) {
             return Ok(la.compare(&lb, (s.sampler, s.seed, s.range.clone()), progress));
         }
         let (a, b) = (CpuTwin::with_planted_faults(a, self.faults), CpuTwin::with_planted_faults(b, self.faults));

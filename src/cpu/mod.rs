@@ -192,13 +192,7 @@ impl CpuTwin {
                 if let Some(limits) = &lanes {
                     let (mut group, mut words) = ([[0f32; 4]; lanes::LANES], [0u32; lanes::LANES]);
                     while i + lanes::LANES as u64 <= end {
-                        if sampler == Sampler::Random {
-                            sampling::random_group(seed, i, &mut group);
-                        } else {
-                            for (l, q) in group.iter_mut().enumerate() {
-                                *q = sample_f32(sampler, seed, i + l as u64).to_array();
-                            }
-                        }
+                        samples_f32(sampler, seed, i, &mut group);
                         if lanes::group_fits(&group) {
                             lanes::status_group(limits, &group, &mut words);
                         } else {
