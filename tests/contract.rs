@@ -136,8 +136,8 @@ fn every_device_keeps_the_contract() {
                 let report =
                     stress::compare_with_reference(j, &qs, &reference, &classified, Some((&clamped, precision)));
                 assert_agrees(&what(&op), &report);
-                // Where the model has f64 lanes, the GPU's clamps are the lanes' (README, GPU).
-                if device == Device::Gpu && swingtwist::fast::FastLanes::new(j).is_some() {
+                // Where the model has f64 lanes that clamp, the GPU's clamps are the lanes' (README, GPU).
+                if device == Device::Gpu && swingtwist::fast::FastLanes::new(j).is_some_and(|l| l.clamps()) {
                     let on_cpu = evaluator(Device::Cpu).clamp_slice(j, &qs, precision).unwrap();
                     let differ =
                         clamped.iter().zip(&on_cpu).filter(|(a, b)| a.map(f64::to_bits) != b.map(f64::to_bits));

@@ -390,7 +390,8 @@ fn lanes_count_the_references_statuses_of_the_f32_samples() {
         ))
     };
     let (wide, narrow) = (ellipse(-170.0, 160.0), ellipse(10.0, 12.0));
-    let joints = [Joint::load("shoulder").unwrap(), Joint::load("hip").unwrap(), star, wide, narrow];
+    let varying = Joint::load("shoulder-varying-twist").unwrap();
+    let joints = [Joint::load("shoulder").unwrap(), Joint::load("hip").unwrap(), star, wide, narrow, varying];
     let range = 1_000_003..1_061_000;
     let status = |j: &Joint, i: u64, sampler: Sampler| {
         let q = swingtwist::cpu::sample_f32(sampler, 9, i).to_array().map(f64::from);

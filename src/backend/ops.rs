@@ -19,6 +19,11 @@ pub(crate) trait Op {
     fn reference(joint: &Joint, q: [f64; 4], precision: Precision) -> Self::Host;
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Device>;
     fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Self::Host>;
+    /// Whether the fast CPU path runs the whole operation on `lanes` (else the f32 twin, its
+    /// rows finished on the host).
+    fn whole_on_lanes(_: &FastLanes) -> bool {
+        true
+    }
     fn finish(joint: &Joint, q: [f64; 4], row: &Self::Device, precision: Precision) -> Self::Host;
     /// [`Self::finish`] where the device's row stands, `None` where the reference's result
     /// must be taken.
@@ -63,6 +68,9 @@ impl Op for ClampOp {
     fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Clamped> {
         lanes.clamp(chunk, precision)
     }
+    fn whole_on_lanes(lanes: &FastLanes) -> bool {
+        lanes.clamps()
+    }
     fn finish(joint: &Joint, q: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
         finish::clamp(joint, q, row, precision)
     }
@@ -78,7 +86,7 @@ impl Op for ClampOp {
 /// valid as rounded, and each must be tested (on lavapipe this way is 1.3× and 3× faster;
 /// BENCHMARKS.md).
 pub(crate) fn status_then_lanes(joint: &Joint) -> bool {
-    FastLanes::new(joint).is_some()
+    FastLanes::new(joint).is_some_and(|lanes| lanes.clamps())
 }
 
 /// A clamp whose device stage is the status test (see [`status_then_lanes`]).
@@ -97,6 +105,9 @@ impl Op for StatusThenLanesClampOp {
     }
     fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Clamped> {
         ClampOp::on_lanes(lanes, chunk, precision)
+    }
+    fn whole_on_lanes(lanes: &FastLanes) -> bool {
+        lanes.clamps()
     }
     fn finish(joint: &Joint, q: [f64; 4], word: &u32, precision: Precision) -> Clamped {
         finish::clamp_from_word_as_is(q, *word, precision).unwrap_or_else(|| Self::reference(joint, q, precision))

@@ -42,7 +42,7 @@ impl Backend for Twin {
         let lanes = FastLanes::new(joint);
         // The f64 lanes where the model has them: the reference's results, faster than the f32
         // twin and its finishing.
-        if let Some(lanes) = lanes.as_ref().filter(|_| !self.twin_alone) {
+        if let Some(lanes) = lanes.as_ref().filter(|l| !self.twin_alone && O::whole_on_lanes(l)) {
             for chunk in chunks {
                 sink(O::on_lanes(lanes, &chunk?, precision))?;
             }

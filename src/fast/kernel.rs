@@ -1,8 +1,8 @@
 //! A group of orientations (the lanes' width) against a joint whose swing limit has a
 //! lane-wise search ([`SwingLanes`]: an ellipse under its single-root certificate, a
-//! parameter-plane polygon, a spherical polygon) and a constant or no twist range: the
-//! reference's evaluation, clamp target, inward steps and validity test in lanes, with the
-//! reference's own arithmetic (`crate::lane`).
+//! parameter-plane polygon, a spherical polygon) and any twist limit: the reference's
+//! evaluation, and with a constant or no twist range its clamp target, inward steps and
+//! validity test, in lanes, with the reference's own arithmetic (`crate::lane`).
 //!
 //! What each lane gives is the reference's to the bit (statuses, and the validity of a clamped
 //! output, which is the reference's test run on it) or to rounding (margins and clamped
@@ -20,7 +20,7 @@
 use crate::Joint;
 use crate::finish::Precision;
 use crate::lane::{Lane, V3};
-use crate::limits::{Aim, BOUNDARY_TOLERANCE, TwistLimit, TwistRange};
+use crate::limits::{Aim, BOUNDARY_TOLERANCE, TwistLimit, TwistRange, VaryingTwist};
 use crate::math;
 use crate::swing_twist::{Parametrization, compose_hemisphere, limb_direction_lanes, normalize_lanes};
 use std::f64::consts::PI;
@@ -110,13 +110,23 @@ pub trait SwingLanes: Sync {
 pub struct ModelLanes<S> {
     param: Parametrization,
     swing: S,
-    /// The twist range, when it limits anything.
-    twist: Option<[f64; 2]>,
+    twist: TwistLanes,
     /// The status test's twist without atan2, where it applies.
     twist_arc: Option<TwistArc>,
     /// The float32 clamp's inward steps, radians, with their sines and cosines (libm's
     /// sin_cos, once per joint rather than once per group).
     f32_steps: [[f64; 3]; F32_STEPS],
+}
+
+/// A joint's twist limit as the lanes take it.
+enum TwistLanes {
+    /// No limit.
+    Free,
+    /// The same range, radians, at every swing.
+    Constant([f64; 2]),
+    /// A range interpolated over the swing: status and margins in lanes; its clamp (a search
+    /// over swing and twist together) is the reference's.
+    Varying(VaryingTwist),
 }
 
 /// One group evaluated: the normalized input, its limb direction, parts and verdicts.
@@ -153,22 +163,37 @@ impl Verdicts {
 }
 
 impl<S: SwingLanes> ModelLanes<S> {
-    /// The lanes for `joint` with its swing limit's lane-wise form, or `None` when its twist
-    /// limit has none (a twist range that varies with the swing).
-    pub fn new(joint: &Joint, swing: S) -> Option<ModelLanes<S>> {
+    /// The lanes for `joint` with its swing limit's lane-wise form.
+    pub fn new(joint: &Joint, swing: S) -> ModelLanes<S> {
         let twist = match &joint.twist {
-            TwistLimit::Unlimited => None,
-            TwistLimit::Constant(r) if r.is_full() => None,
-            TwistLimit::Constant(r) => Some([r.min, r.max]),
-            TwistLimit::Varying(_) => return None,
+            TwistLimit::Unlimited => TwistLanes::Free,
+            TwistLimit::Constant(r) if r.is_full() => TwistLanes::Free,
+            TwistLimit::Constant(r) => TwistLanes::Constant([r.min, r.max]),
+            TwistLimit::Varying(v) => TwistLanes::Varying(v.clone()),
         };
         let f32_steps = std::array::from_fn(|k| {
             let step = crate::clamp::F32_STEP * (1u64 << k) as f64;
             let (sine, cosine) = step.sin_cos();
             [step, sine, cosine]
         });
-        let twist_arc = twist.and_then(|range| TwistArc::new(joint.parametrization, range));
-        Some(ModelLanes { param: joint.parametrization, swing, twist, twist_arc, f32_steps })
+        let twist_arc = match twist {
+            TwistLanes::Constant(range) => TwistArc::new(joint.parametrization, range),
+            _ => None,
+        };
+        ModelLanes { param: joint.parametrization, swing, twist, twist_arc, f32_steps }
+    }
+
+    /// Whether the lanes clamp (not with a twist range that varies with the swing).
+    pub fn clamps(&self) -> bool {
+        !matches!(self.twist, TwistLanes::Varying(_))
+    }
+
+    /// The twist range where it is the same at every swing.
+    fn constant_twist(&self) -> Option<[f64; 2]> {
+        match self.twist {
+            TwistLanes::Constant(range) => Some(range),
+            _ => None,
+        }
     }
 
     /// The reference's evaluation, the swing's search as `want` asks.
@@ -177,9 +202,13 @@ impl<S: SwingLanes> ModelLanes<S> {
         let (q, d, ok) = self.prepare(raw);
         let (swing, twist) = self.param.decompose_lanes(q);
         let hit = self.swing.query(swing, d, ok, want);
-        let twist_margin = match self.twist {
-            Some([lo, hi]) => TwistRange::margin_lanes(L::splat(lo), L::splat(hi), twist),
-            None => L::splat(f64::INFINITY),
+        let twist_margin = match &self.twist {
+            TwistLanes::Constant([lo, hi]) => TwistRange::margin_lanes(L::splat(*lo), L::splat(*hi), twist),
+            TwistLanes::Varying(v) => {
+                let [lo, hi] = v.range_lanes(d);
+                TwistRange::margin_or_full_lanes(lo, hi, twist)
+            }
+            TwistLanes::Free => L::splat(f64::INFINITY),
         };
         let twist_in = twist_margin.ge(L::splat(-BOUNDARY_TOLERANCE));
         Evaluated { q, d, swing, twist, hit, twist_margin, twist_in, ok }
@@ -219,7 +248,7 @@ impl<S: SwingLanes> ModelLanes<S> {
 
     /// The twist range's width, radians.
     fn twist_room(&self) -> f64 {
-        self.twist.map_or(0.0, |[lo, hi]| hi - lo)
+        self.constant_twist().map_or(0.0, |[lo, hi]| hi - lo)
     }
 
     /// Classifications of a group, and the lanes left to the reference.
@@ -249,9 +278,12 @@ impl<S: SwingLanes> ModelLanes<S> {
     }
 
     /// Clamps of a group to `precision` (an f64 output; f32 values for F32), its status codes,
-    /// and the lanes left to the reference.
+    /// and the lanes left to the reference (all of them where the lanes do not clamp).
     #[inline(always)]
     pub fn clamp<L: Lane>(&self, raw: [L; 4], precision: Precision) -> ([L; 4], Verdicts) {
+        if !self.clamps() {
+            return (raw, Verdicts { swing_in: 0, twist_in: 0, handed_back: u32::MAX >> (32 - L::WIDTH) });
+        }
         let e = self.evaluate(raw, Want::Clamp);
         let swing_in = e.hit.inside;
         let valid = swing_in & e.twist_in;
@@ -261,7 +293,7 @@ impl<S: SwingLanes> ModelLanes<S> {
         // if inside, else the nearer bound.
         let from_b = self.param.swing_from_direction_lanes([b.x, b.y, b.z]);
         let swing = [L::select(swing_in, e.swing[0], from_b[0]), L::select(swing_in, e.swing[1], from_b[1])];
-        let twist = match self.twist {
+        let twist = match self.constant_twist() {
             Some([lo, hi]) => TwistRange::clamp_lanes(L::splat(lo), L::splat(hi), e.twist),
             None => e.twist,
         };
@@ -292,7 +324,7 @@ impl<S: SwingLanes> ModelLanes<S> {
                     let d = d.scale(L::splat(1.0) / d.length());
                     let moved = self.param.swing_from_direction_lanes([d.x, d.y, d.z]);
                     let swing = [L::select(swing_in, e.swing[0], moved[0]), L::select(swing_in, e.swing[1], moved[1])];
-                    let twist = match self.twist {
+                    let twist = match self.constant_twist() {
                         Some([lo, hi]) => {
                             let (lo, hi, shift) =
                                 (L::splat(lo), L::splat(hi), L::splat(step.min(0.5 * self.twist_room())));

@@ -1,6 +1,6 @@
 //! The fast CPU path in f64, for the models whose every step has a lane-wise form (see
-//! `kernel`: certified ellipses, parameter-plane and spherical polygons, with a constant twist
-//! range): 16
+//! `kernel`: certified ellipses, parameter-plane and spherical polygons, with any twist limit;
+//! clamps with a constant or no twist range): 16
 //! orientations at a time (two AVX-512 registers; 8 with AVX2) with the reference's own
 //! arithmetic, so that the results are the reference's (statuses and validity to the bit,
 //! margins and clamps to rounding), and the lanes the kernel cannot vouch for are done by the
@@ -197,13 +197,23 @@ impl<'a> FastLanes<'a> {
     /// The lanes for `joint`, when its model has a lane-wise form.
     pub fn new(joint: &'a Joint) -> Option<FastLanes<'a>> {
         let model = if let Some(swing) = EllipseSwing::new(joint) {
-            Model::Ellipse(ModelLanes::new(joint, swing)?)
+            Model::Ellipse(ModelLanes::new(joint, swing))
         } else if let Some(swing) = ParamPolygonSwing::new(joint) {
-            Model::ParamPolygon(ModelLanes::new(joint, swing)?)
+            Model::ParamPolygon(ModelLanes::new(joint, swing))
         } else {
-            Model::SphericalPolygon(ModelLanes::new(joint, PolygonSwing::new(joint)?)?)
+            Model::SphericalPolygon(ModelLanes::new(joint, PolygonSwing::new(joint)?))
         };
         Some(FastLanes { joint, model })
+    }
+
+    /// Whether [`Self::clamp`] runs in lanes (not with a twist range that varies with the
+    /// swing, whose clamp is the reference's).
+    pub fn clamps(&self) -> bool {
+        match &self.model {
+            Model::Ellipse(lanes) => lanes.clamps(),
+            Model::ParamPolygon(lanes) => lanes.clamps(),
+            Model::SphericalPolygon(lanes) => lanes.clamps(),
+        }
     }
 
     fn run<K: Kernel>(&self, qs: &[[f64; 4]], precision: Precision, level: Level) -> Vec<K> {

@@ -1,10 +1,13 @@
 //! Twist limits: a constant range, or a range that varies with the swing (Wang et al. 1998).
 
-use crate::lane::Lane;
+use crate::lane::{Lane, V3};
 use crate::swing_twist::great_circle_angle;
 use crate::{Error, Result};
 use glam::DVec3;
 use std::f64::consts::{PI, TAU};
+
+/// A range at least this wide (radians) covers every twist.
+const FULL: f64 = TAU - 1e-12;
 
 /// A twist range [min, max], radians, −π ≤ min ≤ max ≤ π.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,7 +33,13 @@ impl TwistRange {
 
     /// Whether the range covers every twist, so that it limits nothing.
     pub fn is_full(&self) -> bool {
-        self.max - self.min >= TAU - 1e-12
+        self.max - self.min >= FULL
+    }
+
+    /// [`Self::margin`] over any [`Lane`], of ranges `min`..`max` that may be full.
+    #[inline(always)]
+    pub fn margin_or_full_lanes<L: Lane>(min: L, max: L, tau: L) -> L {
+        L::select((max - min).ge(L::splat(FULL)), L::splat(f64::INFINITY), Self::margin_lanes(min, max, tau))
     }
 
     /// Signed angle from τ ∈ (−π, π] to the nearer bound: positive inside; outside, minus the
@@ -114,18 +123,32 @@ impl VaryingTwist {
 
     /// The interpolated range at the unit limb direction `d`.
     pub fn range_at(&self, d: DVec3) -> TwistRange {
-        let (mut wsum, mut min, mut max) = (0.0, 0.0, 0.0);
+        let [min, max] = self.range_lanes(V3::new(d.x, d.y, d.z));
+        TwistRange { min, max }
+    }
+
+    /// [`Self::range_at`] over any [`Lane`]: the lanes' min and max (the reference's is this,
+    /// on one lane).
+    #[inline(always)]
+    pub fn range_lanes<L: Lane>(&self, d: V3<L>) -> [L; 2] {
+        let zero = L::splat(0.0);
+        let (mut wsum, mut min, mut max) = (zero, zero, zero);
+        // The first sample within the snap distance gives its range as it is.
+        let (mut snapped, mut snap_min, mut snap_max) = (zero.lt(zero), zero, zero);
         for s in &self.samples {
-            let angle = great_circle_angle(d, s.direction);
-            if angle < SAMPLE_SNAP {
-                return s.range;
-            }
-            let w = 1.0 / (angle * angle);
-            wsum += w;
-            min += w * s.range.min;
-            max += w * s.range.max;
+            let to = V3::splat(s.direction);
+            let angle = crate::math::atan2(d.cross(to).length(), d.dot(to));
+            let (lo, hi) = (L::splat(s.range.min), L::splat(s.range.max));
+            let snaps = angle.lt(L::splat(SAMPLE_SNAP)) & !snapped;
+            snap_min = L::select(snaps, lo, snap_min);
+            snap_max = L::select(snaps, hi, snap_max);
+            snapped = snapped | snaps;
+            let w = L::splat(1.0) / (angle * angle);
+            wsum = wsum + w;
+            min = min + w * lo;
+            max = max + w * hi;
         }
-        TwistRange { min: min / wsum, max: max / wsum }
+        [L::select(snapped, snap_min, min / wsum), L::select(snapped, snap_max, max / wsum)]
     }
 }
 
