@@ -76,7 +76,10 @@ fn rust_and_wgsl_layouts_agree() {
     let classify = module("classify");
     let clamp = module("clamp");
     for m in [&classify, &clamp] {
-        assert_eq!(wgsl_layout(m, "JointLimits"), rust_layout!(JointLimits, kind, counts, offsets, swing, twist));
+        assert_eq!(
+            wgsl_layout(m, "JointLimits"),
+            rust_layout!(JointLimits, kind, counts, offsets, swing, twist, twist_arc)
+        );
         assert_eq!(wgsl_layout(m, "TwistSample"), rust_layout!(TwistSample, direction, range));
     }
     assert_eq!(

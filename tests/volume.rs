@@ -417,3 +417,54 @@ fn lanes_count_the_references_statuses_of_the_f32_samples() {
         assert_eq!(compared, expected, "{sampler:?}");
     }
 }
+
+/// The status word of an axis-angle joint with a constant twist (the swing by one atan2, the
+/// twist by its arc, no decomposition), on the GPU and in the twin: for a twist range wider
+/// than a half turn, a narrow one, the shoulder's and a spherical polygon's, a word not marked
+/// uncertain has the reference's status, the GPU's and the twin's agree where both are sure,
+/// and few words are unsure.
+#[test]
+fn axis_angle_status_words_are_the_references_where_sure() {
+    use swingtwist::layout::WORD_UNCERTAIN;
+    let ellipse = |lo: f64, hi: f64| {
+        joint(&format!(
+            "name = \"e\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [70.0, 40.0]\n\
+             [twist]\nmin_deg = {lo}\nmax_deg = {hi}\n"
+        ))
+    };
+    let star = joint(
+        "name = \"star\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"spherical-polygon\"\n\
+         vertices = [[0.7, 0.0, 0.714], [0.3, 0.3, 0.906], [0.0, 0.7, 0.714], [-0.3, 0.3, 0.906], \
+         [-0.7, 0.0, 0.714], [-0.3, -0.3, 0.906], [0.0, -0.7, 0.714], [0.3, -0.3, 0.906]]\n\
+         [twist]\nmin_deg = -60.0\nmax_deg = 45.0\n",
+    );
+    let n = 200_000u32;
+    for j in [ellipse(-170.0, 160.0), ellipse(10.0, 12.0), common::preset("shoulder"), star] {
+        let samples = gpu().samples(Sampler::Random, 3, 7_000, n).unwrap();
+        let mut words = Vec::new();
+        gpu()
+            .status(
+                &j,
+                [Ok(samples.clone())],
+                |w| {
+                    words.extend_from_slice(w);
+                    Ok(())
+                },
+                RunOptions::default(),
+            )
+            .unwrap();
+        let twin = CpuTwin::new(&j).status(&samples);
+        let mut unsure = 0;
+        for ((q, &word), &twin_word) in samples.iter().zip(&words).zip(&twin) {
+            let reference = j.status_only(q.map(f64::from)) as u32;
+            for (what, w) in [("GPU", word), ("twin", twin_word)] {
+                if w & WORD_UNCERTAIN == 0 {
+                    assert_eq!(w & 0xff, reference, "{}: {what} word {w:#x} for {q:?}", j.name);
+                }
+            }
+            unsure += (word & WORD_UNCERTAIN != 0) as u32;
+        }
+        println!("{}: {unsure} of {n} GPU words unsure", j.name);
+        assert!(unsure < n / 1000, "{}: {unsure} of {n} words unsure", j.name);
+    }
+}

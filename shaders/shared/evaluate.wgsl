@@ -113,9 +113,19 @@ fn status_word(raw: vec4<f32>) -> u32 {
     }
     let scaled = quat_prescale(raw);
     let param = parametrization();
-    let parts = decompose(scaled, param);
     let direction = normalize(quat_rotate(normalize(scaled), vec3<f32>(0.0, 0.0, 1.0)));
-    let singularity = singularity_distance(direction, param);
+    // An axis-angle swing and a constant twist take no full decomposition.
+    let alone = param == AXIS_ANGLE && JOINT_TWIST != TWIST_VARYING;
+    var parts: SwingTwist;
+    var singularity: f32;
+    if (alone) {
+        let swing = axis_angle_swing(scaled);
+        parts.swing = swing.swing;
+        singularity = swing.singularity;
+    } else {
+        parts = decompose(scaled, param);
+        singularity = singularity_distance(direction, param);
+    }
     let band = uncertain_band(singularity);
     var swing_ok = true;
     var unsure = singular_edge(singularity);
@@ -132,12 +142,17 @@ fn status_word(raw: vec4<f32>) -> u32 {
         swing_ok = found.inside;
         unsure = unsure || found.distance < band;
     }
-    var margin = infinity();
-    if (JOINT_TWIST != TWIST_UNLIMITED) {
-        margin = twist_margin(parts.twist, twist_range_at(direction), infinity());
+    var twist_ok = true;
+    if (alone && JOINT_TWIST == TWIST_CONSTANT) {
+        let arc = twist_arc_test(scaled.zw, band);
+        twist_ok = arc.inside;
+        unsure = unsure || arc.unsure;
+    } else if (JOINT_TWIST != TWIST_UNLIMITED) {
+        let margin = twist_margin(parts.twist, twist_range_at(direction), infinity());
+        twist_ok = margin >= 0.0;
+        unsure = unsure || abs(margin) < band;
     }
-    unsure = unsure || abs(margin) < band;
-    return status_of(swing_ok, margin >= 0.0) | select(0u, WORD_SINGULAR, singularity < SINGULAR_BAND) | select(0u, WORD_UNCERTAIN, unsure);
+    return status_of(swing_ok, twist_ok) | select(0u, WORD_SINGULAR, singularity < SINGULAR_BAND) | select(0u, WORD_UNCERTAIN, unsure);
 }
 
 // The status alone, for sampling (volumes, masks).

@@ -12,6 +12,8 @@ struct JointLimits {
     swing: vec4<f32>,
     // constant twist min, max (rad), unused ×2
     twist: vec4<f32>,
+    // cos, sin of the constant twist's min, then of its max
+    twist_arc: vec4<f32>,
 }
 
 // direction.xyz = unit limb direction; range.xy = twist min, max (rad).

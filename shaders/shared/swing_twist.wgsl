@@ -75,6 +75,27 @@ fn decompose(q: vec4<f32>, param: u32) -> SwingTwist {
     return SwingTwist(vec2<f32>(wrap_angle(alpha), beta), wrap_angle(twist));
 }
 
+// An axis-angle swing without the twist: its parameters, and the limb's angle from −z.
+struct SwingAlone {
+    swing: vec2<f32>,
+    singularity: f32,
+}
+
+// With a = w + iz and b = x + iy, the swing axis' direction is b·a over |b|·|a|, the angle from −z
+// 2·atan2(|a|, |b|) and θ = π less it (off by at most an ulp of π, far inside the status word's
+// band): one atan2 where decompose takes four and a sine and cosine. At −z itself the swing is
+// (π, 0), as decompose gives it.
+fn axis_angle_swing(q: vec4<f32>) -> SwingAlone {
+    let cos_half = length(q.zw);
+    let sin_half = length(q.xy);
+    let singularity = 2.0 * atan2_accurate(cos_half, sin_half);
+    let theta = PI - singularity;
+    let norm = sin_half * cos_half;
+    let axis = vec2<f32>(q.x * q.w - q.y * q.z, q.y * q.w + q.x * q.z);
+    let swing = select(theta / norm * axis, vec2<f32>(theta, 0.0), norm == 0.0);
+    return SwingAlone(swing, singularity);
+}
+
 fn compose(st: SwingTwist, param: u32) -> vec4<f32> {
     return quat_mul(swing_quat(st.swing, param), quat_rotation_z(st.twist));
 }

@@ -47,6 +47,31 @@ fn twist_margin(tau: f32, r: TwistRange, unlimited: f32) -> f32 {
     return -min(circular_distance(tau, r.min), circular_distance(tau, r.max));
 }
 
+// Whether an axis-angle twist τ = 2·atan2(z, w) lies in the constant range, without the atan2:
+// (w² − z², 2wz) = (z² + w²)·(cos τ, sin τ), and its cross products with the ends' unit
+// vectors are (z² + w²)·sin(τ − min) and (z² + w²)·sin(max − τ); and whether either end lies
+// within `band` rad of τ (or its opposite).
+struct ArcTest {
+    inside: bool,
+    unsure: bool,
+}
+
+fn twist_arc_test(zw: vec2<f32>, band: f32) -> ArcTest {
+    let r = TwistRange(limits.twist.x, limits.twist.y);
+    if (twist_is_full(r)) {
+        return ArcTest(true, false);
+    }
+    let c = zw.y * zw.y - zw.x * zw.x;
+    let s = 2.0 * zw.x * zw.y;
+    let n = zw.x * zw.x + zw.y * zw.y;
+    let after_start = s * limits.twist_arc.x - c * limits.twist_arc.y;
+    let before_end = c * limits.twist_arc.w - s * limits.twist_arc.z;
+    let unsure = abs(after_start) <= band * n || abs(before_end) <= band * n;
+    let wide = r.max - r.min > PI;
+    let inside = select(after_start >= 0.0 && before_end >= 0.0, !(after_start < 0.0 && before_end < 0.0), wide);
+    return ArcTest(inside, unsure);
+}
+
 fn twist_clamp(tau: f32, r: TwistRange) -> f32 {
     if (twist_is_full(r) || (tau >= r.min && tau <= r.max)) {
         return tau;

@@ -7,14 +7,15 @@ use super::joint::{Kernel, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON
 use super::planted::TwinFault;
 use super::quat::{quat_is_usable, quat_prescale, quat_rotate};
 use super::swing_twist::{
-    SwingTwist, compose, decompose, great_circle_angle, singularity_distance, swing_from_direction,
+    SwingTwist, axis_angle_swing, compose, decompose, great_circle_angle, singularity_distance, swing_from_direction,
 };
-use super::twist::{TwistRange, twist_clamp, twist_margin};
+use super::twist::{twist_clamp, twist_margin};
 use crate::layout::{
-    ClampRow, ClassifyRow, SINGULAR_BAND, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT,
-    STATUS_VALID, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+    AXIS_ANGLE, ClampRow, ClassifyRow, SINGULAR_BAND, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT,
+    STATUS_TWIST_OUT, STATUS_VALID, TWIST_VARYING, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR,
+    WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
-use glam::{Vec2, Vec2Swizzles, Vec3, Vec4};
+use glam::{Vec2, Vec2Swizzles, Vec3, Vec4, Vec4Swizzles};
 
 /// Where on the boundary the nearest point lies: the piece and its parameter (curves), or the
 /// feature (spherical polygons: edge i is 2i, vertex i is 2i + 1).
@@ -187,9 +188,15 @@ impl Kernel<'_> {
         }
         let scaled = quat_prescale(raw);
         let param = self.parametrization();
-        let parts = decompose(scaled, param);
         let direction = quat_rotate(scaled.normalize(), Vec3::Z).normalize();
-        let singularity = singularity_distance(direction, param);
+        // An axis-angle swing and a constant twist take no full decomposition.
+        let alone = param == AXIS_ANGLE && self.limits.kind[2] != TWIST_VARYING;
+        let (parts, singularity) = if alone {
+            let swing = axis_angle_swing(scaled);
+            (SwingTwist { swing: swing.swing, twist: f32::NAN }, swing.singularity)
+        } else {
+            (decompose(scaled, param), singularity_distance(direction, param))
+        };
         let band = if self.planted(TwinFault::UncertainBandIgnored) { 0.0 } else { uncertain_band(singularity) };
         let (swing_ok, swing_unsure) = match self.limits.kind[1] {
             SWING_ELLIPSE => {
@@ -206,14 +213,19 @@ impl Kernel<'_> {
             }
             _ => (true, false),
         };
-        let twist = match self.limits.kind[2] {
-            TWIST_UNLIMITED => None,
-            TWIST_CONSTANT => Some(TwistRange { min: self.limits.twist[0], max: self.limits.twist[1] }),
-            _ => Some(self.twist_range_at(direction)),
+        let (twist_ok, twist_unsure) = match self.limits.kind[2] {
+            TWIST_UNLIMITED => (true, false),
+            TWIST_CONSTANT if alone => {
+                let arc = self.twist_arc_test(scaled.zw(), band);
+                (arc.inside, arc.unsure)
+            }
+            _ => {
+                let margin = twist_margin(parts.twist, self.twist_range_at(direction), f32::INFINITY);
+                (margin >= 0.0, margin.abs() < band)
+            }
         };
-        let margin = twist.map_or(f32::INFINITY, |r| twist_margin(parts.twist, r, f32::INFINITY));
-        let unsure = swing_unsure || margin.abs() < band || singular_edge(singularity);
-        let mut status = status_of(swing_ok, margin >= 0.0);
+        let unsure = swing_unsure || twist_unsure || singular_edge(singularity);
+        let mut status = status_of(swing_ok, twist_ok);
         if self.planted(TwinFault::TwistOutAsSwingOut) && status == STATUS_TWIST_OUT {
             status = STATUS_SWING_OUT;
         }

@@ -79,6 +79,24 @@ pub fn decompose(q: Vec4, param: u32) -> SwingTwist {
     SwingTwist { swing: Vec2::new(wrap_angle(alpha), beta), twist: wrap_angle(twist) }
 }
 
+/// An axis-angle swing without the twist: its parameters, and the limb's angle from −z.
+#[derive(Clone, Copy, Debug)]
+pub struct SwingAlone {
+    pub swing: Vec2,
+    pub singularity: f32,
+}
+
+pub fn axis_angle_swing(q: Vec4) -> SwingAlone {
+    let cos_half = q.zw().length();
+    let sin_half = q.xy().length();
+    let singularity = 2.0 * atan2_accurate(cos_half, sin_half);
+    let theta = PI - singularity;
+    let norm = sin_half * cos_half;
+    let axis = Vec2::new(q.x * q.w - q.y * q.z, q.y * q.w + q.x * q.z);
+    let swing = if norm == 0.0 { Vec2::new(theta, 0.0) } else { theta / norm * axis };
+    SwingAlone { swing, singularity }
+}
+
 pub fn compose(st: SwingTwist, param: u32) -> Vec4 {
     quat_mul(swing_quat(st.swing, param), quat_rotation_z(st.twist))
 }

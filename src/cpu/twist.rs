@@ -3,8 +3,8 @@
 use super::joint::{Kernel, TWIST_CONSTANT};
 use super::planted::TwinFault;
 use super::swing_twist::{great_circle_angle, wrap_angle};
-use crate::layout::{SAMPLE_SNAP, TAU};
-use glam::{Vec3, Vec4Swizzles};
+use crate::layout::{PI, SAMPLE_SNAP, TAU};
+use glam::{Vec2, Vec3, Vec4Swizzles};
 
 #[derive(Clone, Copy, Debug)]
 pub struct TwistRange {
@@ -41,7 +41,33 @@ pub fn twist_clamp(tau: f32, r: TwistRange) -> f32 {
     if circular_distance(tau, r.min) < circular_distance(tau, r.max) { r.min } else { r.max }
 }
 
+/// Whether an axis-angle twist lies in the constant range, and whether an end is within the
+/// band (see the shader).
+#[derive(Clone, Copy, Debug)]
+pub struct ArcTest {
+    pub inside: bool,
+    pub unsure: bool,
+}
+
 impl Kernel<'_> {
+    pub fn twist_arc_test(&self, zw: Vec2, band: f32) -> ArcTest {
+        let r = TwistRange { min: self.limits.twist[0], max: self.limits.twist[1] };
+        if twist_is_full(r) {
+            return ArcTest { inside: true, unsure: false };
+        }
+        let [cos_min, sin_min, cos_max, sin_max] = self.limits.twist_arc;
+        let c = zw.y * zw.y - zw.x * zw.x;
+        let s = 2.0 * zw.x * zw.y;
+        let n = zw.x * zw.x + zw.y * zw.y;
+        let after_start = s * cos_min - c * sin_min;
+        let before_end = c * sin_max - s * cos_max;
+        let unsure = after_start.abs() <= band * n || before_end.abs() <= band * n;
+        let wide = r.max - r.min > PI;
+        let inside =
+            if wide { !(after_start < 0.0 && before_end < 0.0) } else { after_start >= 0.0 && before_end >= 0.0 };
+        ArcTest { inside, unsure }
+    }
+
     pub fn twist_range_at(&self, d: Vec3) -> TwistRange {
         if self.limits.kind[2] == TWIST_CONSTANT {
             return TwistRange { min: self.limits.twist[0], max: self.limits.twist[1] };

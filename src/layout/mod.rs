@@ -85,6 +85,9 @@ pub struct JointLimits {
     pub swing: [f32; 4],
     /// Constant twist min, max (rad), unused ×2.
     pub twist: [f32; 4],
+    /// A constant twist range's ends on the circle: cos and sin of min, cos and sin of max
+    /// (the status word's twist test takes no atan2).
+    pub twist_arc: [f32; 4],
 }
 
 /// `TwistSample` (storage): one sample of a varying twist limit.
@@ -246,6 +249,7 @@ impl JointData {
             TwistLimit::Constant(r) => {
                 limits.kind[2] = TWIST_CONSTANT;
                 limits.twist = [r.min as f32, r.max as f32, 0.0, 0.0];
+                limits.twist_arc = [r.min.cos(), r.min.sin(), r.max.cos(), r.max.sin()].map(|c| c as f32);
             }
             TwistLimit::Varying(v) => {
                 limits.kind[2] = TWIST_VARYING;
