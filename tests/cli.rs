@@ -756,5 +756,20 @@ fn auto_prefers_hardware_then_the_cpu_and_runs_quietly() {
     let bogus = volume(&["--device", "cpu"], &[("SWINGTWIST_CPU_PATH", "sse9")]);
     let stderr = String::from_utf8_lossy(&bogus.stderr);
     assert_eq!(bogus.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("SWINGTWIST_CPU_PATH=sse9: not a CPU path (choose avx512, avx2, baseline)"), "{stderr}");
+    assert!(
+        stderr.contains("SWINGTWIST_CPU_PATH=sse9: not a CPU path (choose avx512, avx2, neon, baseline)"),
+        "{stderr}"
+    );
+    // A path of another architecture, or wider than this CPU, is refused by name.
+    let absent = ["avx512", "avx2", "neon"].into_iter().find(|n| !supported_names().contains(n));
+    if let Some(name) = absent {
+        let refused = volume(&["--device", "cpu"], &[("SWINGTWIST_CPU_PATH", name)]);
+        let stderr = String::from_utf8_lossy(&refused.stderr);
+        assert_eq!(refused.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains(&format!("SWINGTWIST_CPU_PATH={name}: this CPU does not run it")), "{stderr}");
+    }
+}
+
+fn supported_names() -> Vec<&'static str> {
+    swingtwist::lane::Level::supported().into_iter().map(|l| l.name()).collect()
 }

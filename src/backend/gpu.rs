@@ -42,7 +42,7 @@ impl Backend for GpuBackend {
         precision: Precision,
         mut sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
-        let lanes = FastLanes::new(joint);
+        let lanes = FastLanes::new(joint).filter(O::whole_on_lanes);
         // The f64 rows of the chunks in flight, in order, for finishing the device's.
         let raw = std::cell::RefCell::new(std::collections::VecDeque::new());
         let device_chunks = chunks.map(|c| {

@@ -19,8 +19,8 @@ pub(crate) trait Op {
     fn reference(joint: &Joint, q: [f64; 4], precision: Precision) -> Self::Host;
     fn on_twin(twin: &CpuTwin, chunk: &[[f32; 4]]) -> Vec<Self::Device>;
     fn on_lanes(lanes: &FastLanes, chunk: &[[f64; 4]], precision: Precision) -> Vec<Self::Host>;
-    /// Whether the fast CPU path runs the whole operation on `lanes` (else the f32 twin, its
-    /// rows finished on the host).
+    /// Whether `lanes` do this operation (else the f32 twin or device, its rows finished on
+    /// the host by the reference alone).
     fn whole_on_lanes(_: &FastLanes) -> bool {
         true
     }

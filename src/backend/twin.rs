@@ -39,10 +39,10 @@ impl Backend for Twin {
         precision: Precision,
         mut sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings> {
-        let lanes = FastLanes::new(joint);
+        let lanes = FastLanes::new(joint).filter(O::whole_on_lanes);
         // The f64 lanes where the model has them: the reference's results, faster than the f32
         // twin and its finishing.
-        if let Some(lanes) = lanes.as_ref().filter(|l| !self.twin_alone && O::whole_on_lanes(l)) {
+        if let Some(lanes) = lanes.as_ref().filter(|_| !self.twin_alone) {
             for chunk in chunks {
                 sink(O::on_lanes(lanes, &chunk?, precision))?;
             }

@@ -268,13 +268,14 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
             }));
         }
     }
+    let memory = memory_figures(quick, as_json, &cpu)?;
     let best = gpu.as_ref().unwrap_or(&cpu);
     let errors =
         cone_errors(quick, as_json, &|j, s, n| Ok(best.volume(j, s, 1, 0..n, |_| {})?.iter().map(|r| r[0]).sum()))?;
     let adapter_name = gpu.as_ref().map(|g| g.adapter_name().unwrap_or("").to_string()).map_err(|e| e.to_string());
     let summary = json!({
         "machine": machine(), "cpu_path": level, "adapter": adapter_name.as_ref().ok(), "gpu_error": adapter_name.as_ref().err(),
-        "peak_rss_mib": peak_rss_mib(), "results": results, "cone_error_vs_n": errors,
+        "peak_rss_mib": peak_rss_mib(), "results": results, "memory": memory, "cone_error_vs_n": errors,
     });
     if as_json {
         println!("{summary}");
@@ -288,6 +289,66 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Bytes a status-only row reads at least: a float32 quaternion (its status byte written adds
+/// a sixteenth).
+const STATUS_ROW_BYTES: f64 = 16.0;
+
+/// The memory bound of status-only work and how near the fast CPU path comes, on all threads:
+/// the bandwidth of reading rows from memory (a sum of their 64-bit words, four accumulators,
+/// so that memory bounds it; best of three) and the shoulder's status-only classify of the same
+/// rows, as `classify --status-only` runs it (widened to float64 a chunk at a time).
+fn memory_figures(quick: bool, as_json: bool, cpu: &Evaluator) -> Result<Value> {
+    use rayon::prelude::*;
+    let rows = if quick { 1 << 23 } else { 1 << 25 };
+    let haar32: Vec<[f32; 4]> = haar(1 << 16).iter().map(|q| q.map(|c| c as f32)).collect();
+    let words: Vec<u64> =
+        bytemuck::cast_slice::<[f32; 4], u64>(&haar32).iter().copied().cycle().take(2 * rows).collect();
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let started = Instant::now();
+        let sum = words
+            .par_chunks(1 << 16)
+            .map(|c| {
+                let mut acc = [0u64; 4];
+                for w in c.chunks_exact(4) {
+                    for k in 0..4 {
+                        acc[k] = acc[k].wrapping_add(w[k]);
+                    }
+                }
+                acc.iter().fold(0u64, |a, b| a.wrapping_add(*b))
+            })
+            .reduce(|| 0, u64::wrapping_add);
+        std::hint::black_box(sum);
+        best = best.min(started.elapsed().as_secs_f64());
+    }
+    let bandwidth = STATUS_ROW_BYTES * rows as f64 / best;
+    let qs: &[[f32; 4]] = bytemuck::cast_slice(&words);
+    let joint = Joint::load("shoulder")?;
+    let started = Instant::now();
+    let mut valid = 0;
+    for chunk in qs.chunks(1 << 20) {
+        let wide: Vec<[f64; 4]> = chunk.iter().map(|q| q.map(f64::from)).collect();
+        valid += cpu.status_slice(&joint, &wide)?.iter().filter(|c| c.status == swingtwist::Status::Valid).count();
+    }
+    std::hint::black_box(valid);
+    let status_per_s = rows as f64 / started.elapsed().as_secs_f64();
+    let share = status_per_s * STATUS_ROW_BYTES / bandwidth;
+    if !as_json {
+        println!(
+            "memory: {:.1} GB/s reading (float32 rows: {} at most); shoulder status-only from memory {} \
+             ({:.1}% of that)",
+            bandwidth / 1e9,
+            per_s(bandwidth / STATUS_ROW_BYTES),
+            per_s(status_per_s),
+            100.0 * share
+        );
+    }
+    Ok(json!({
+        "rows": rows, "read_bytes_per_s": bandwidth, "status_rows_per_s_bound": bandwidth / STATUS_ROW_BYTES,
+        "shoulder_status_only_per_s": status_per_s, "share_of_bound": share,
+    }))
 }
 
 /// Absolute error of the valid fraction of a cone (40°, twist 120°) against its closed form,

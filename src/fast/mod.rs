@@ -4,9 +4,9 @@
 //! orientations at a time (two AVX-512 registers; 8 with AVX2) with the reference's own
 //! arithmetic, so that the results are the reference's (statuses and validity to the bit,
 //! margins and clamps to rounding), and the lanes the kernel cannot vouch for are done by the
-//! scalar reference. The kernels are compiled for AVX-512, for AVX2 and for baseline x86-64,
-//! and the best the CPU runs is chosen at run time (the lanes' arithmetic is unfused, so all
-//! three give the same bits).
+//! scalar reference. The kernels are compiled for AVX-512, for AVX2 and for baseline x86-64
+//! (or NEON and baseline aarch64), and the best the CPU runs is chosen at run time (the lanes'
+//! arithmetic is unfused, so every path gives the same bits).
 
 mod ellipse;
 mod kernel;

@@ -13,30 +13,18 @@ pub struct F64x4(__m256d);
 #[derive(Clone, Copy, Debug)]
 pub struct M4(__m256d);
 
-macro_rules! binary {
-    ($ty:ident, $trait:ident, $f:ident, $op:ident) => {
-        impl $trait for $ty {
-            type Output = $ty;
-            #[inline(always)]
-            fn $f(self, o: $ty) -> $ty {
-                // SAFETY: these types exist only in code compiled for AVX2 (see the module).
-                $ty(unsafe { $op(self.0, o.0) })
-            }
-        }
-    };
-}
-binary!(F64x4, Add, add, _mm256_add_pd);
-binary!(F64x4, Sub, sub, _mm256_sub_pd);
-binary!(F64x4, Mul, mul, _mm256_mul_pd);
-binary!(F64x4, Div, div, _mm256_div_pd);
-binary!(M4, BitAnd, bitand, _mm256_and_pd);
-binary!(M4, BitOr, bitor, _mm256_or_pd);
+intrinsic_op!(F64x4, Add, add, _mm256_add_pd);
+intrinsic_op!(F64x4, Sub, sub, _mm256_sub_pd);
+intrinsic_op!(F64x4, Mul, mul, _mm256_mul_pd);
+intrinsic_op!(F64x4, Div, div, _mm256_div_pd);
+intrinsic_op!(M4, BitAnd, bitand, _mm256_and_pd);
+intrinsic_op!(M4, BitOr, bitor, _mm256_or_pd);
 
 impl Neg for F64x4 {
     type Output = F64x4;
     #[inline(always)]
     fn neg(self) -> F64x4 {
-        // SAFETY: as above.
+        // SAFETY: these types exist only in code compiled for AVX2 (see the module).
         F64x4(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
     }
 }

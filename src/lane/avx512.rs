@@ -13,28 +13,16 @@ pub struct F64x8(__m512d);
 #[derive(Clone, Copy, Debug)]
 pub struct M8(__mmask8);
 
-macro_rules! binary {
-    ($trait:ident, $f:ident, $op:ident) => {
-        impl $trait for F64x8 {
-            type Output = F64x8;
-            #[inline(always)]
-            fn $f(self, o: F64x8) -> F64x8 {
-                // SAFETY: F64x8 exists only in code compiled for AVX-512 (see the module).
-                F64x8(unsafe { $op(self.0, o.0) })
-            }
-        }
-    };
-}
-binary!(Add, add, _mm512_add_pd);
-binary!(Sub, sub, _mm512_sub_pd);
-binary!(Mul, mul, _mm512_mul_pd);
-binary!(Div, div, _mm512_div_pd);
+intrinsic_op!(F64x8, Add, add, _mm512_add_pd);
+intrinsic_op!(F64x8, Sub, sub, _mm512_sub_pd);
+intrinsic_op!(F64x8, Mul, mul, _mm512_mul_pd);
+intrinsic_op!(F64x8, Div, div, _mm512_div_pd);
 
 impl Neg for F64x8 {
     type Output = F64x8;
     #[inline(always)]
     fn neg(self) -> F64x8 {
-        // SAFETY: as above.
+        // SAFETY: F64x8 exists only in code compiled for AVX-512 (see the module).
         F64x8(unsafe {
             _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(self.0), _mm512_set1_epi64(i64::MIN)))
         })

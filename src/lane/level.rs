@@ -12,16 +12,18 @@ pub enum Level {
     Avx512,
     /// AVX2 with FMA.
     Avx2,
-    /// Baseline x86-64 (SSE2), or another architecture's baseline (NEON on aarch64).
+    /// NEON on aarch64.
+    Neon,
+    /// One f64 at a time: baseline x86-64 (SSE2), or any other architecture.
     Baseline,
 }
 
-/// The environment variable that forces a CPU path (`avx512`, `avx2` or `baseline`), for
+/// The environment variable that forces a CPU path (`avx512`, `avx2`, `neon` or `baseline`), for
 /// tests and comparisons.
 pub const CPU_PATH_VARIABLE: &str = "SWINGTWIST_CPU_PATH";
 
 impl Level {
-    const ALL: [Level; 3] = [Level::Avx512, Level::Avx2, Level::Baseline];
+    const ALL: [Level; 4] = [Level::Avx512, Level::Avx2, Level::Neon, Level::Baseline];
 
     /// The widest this CPU runs, detected at run time.
     pub fn detect() -> Level {
@@ -35,6 +37,12 @@ impl Level {
             }
             if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
                 return Level::Avx2;
+            }
+        }
+        #[cfg(target_arch = "aarch64")]
+        {
+            if std::arch::is_aarch64_feature_detected!("neon") {
+                return Level::Neon;
             }
         }
         Level::Baseline
@@ -75,7 +83,10 @@ impl Level {
     pub fn runs_here(self) -> bool {
         matches!(
             (self, Level::detect()),
-            (Level::Baseline, _) | (Level::Avx2, Level::Avx2 | Level::Avx512) | (Level::Avx512, Level::Avx512)
+            (Level::Baseline, _)
+                | (Level::Avx2, Level::Avx2 | Level::Avx512)
+                | (Level::Avx512, Level::Avx512)
+                | (Level::Neon, Level::Neon)
         )
     }
 
@@ -84,6 +95,7 @@ impl Level {
         match self {
             Level::Avx512 => "avx512",
             Level::Avx2 => "avx2",
+            Level::Neon => "neon",
             Level::Baseline => "baseline",
         }
     }
@@ -113,6 +125,9 @@ impl Level {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
             Level::Avx2 => unsafe { run_avx2(work) },
+            // NEON is in every aarch64 target: no features to enable.
+            #[cfg(target_arch = "aarch64")]
+            Level::Neon => work.run::<super::Pair<super::neon::F64x2>>(),
             _ => work.run::<f64>(),
         }
     }

@@ -1,14 +1,32 @@
 //! Numbers that computations can be written over once and run either on one f64 (the
 //! reference) or on a SIMD register of them (the fast CPU path: four with AVX2, eight with
-//! AVX-512), with the same IEEE operations in the same order, so that every width gives the
+//! AVX-512, two with NEON), with the same IEEE operations in the same order, so that every width gives the
 //! same bits. Branches become selects ([`Lane::select`]); no operation is fused (a·b + c
 //! rounds twice on every CPU).
+
+/// `impl $trait for $ty` by the intrinsic `$op` on the wrapped registers, for the SIMD lanes'
+/// modules.
+macro_rules! intrinsic_op {
+    ($ty:ident, $trait:ident, $f:ident, $op:ident) => {
+        impl $trait for $ty {
+            type Output = $ty;
+            #[inline(always)]
+            fn $f(self, o: $ty) -> $ty {
+                // SAFETY: a register type exists only in code that runs its instructions (see
+                // its module).
+                $ty(unsafe { $op(self.0, o.0) })
+            }
+        }
+    };
+}
 
 #[cfg(target_arch = "x86_64")]
 pub mod avx2;
 #[cfg(target_arch = "x86_64")]
 pub mod avx512;
 mod level;
+#[cfg(target_arch = "aarch64")]
+pub mod neon;
 
 pub use level::{AtLevel, CPU_PATH_VARIABLE, Level};
 
