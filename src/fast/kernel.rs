@@ -17,13 +17,13 @@
 //! The kernels use no closures: a closure does not inherit its caller's target features, so
 //! its intrinsics would run out of line.
 
+use super::twist_arc::TwistArc;
 use crate::Joint;
 use crate::finish::Precision;
 use crate::lane::{Lane, V3};
 use crate::limits::{Aim, BOUNDARY_TOLERANCE, TwistLimit, TwistRange, VaryingTwist};
 use crate::math;
 use crate::swing_twist::{Parametrization, compose_hemisphere, limb_direction_lanes, normalize_lanes};
-use std::f64::consts::PI;
 
 /// sin² of the distance from a singular direction within which lanes are handed back (0.05
 /// rad): there the decomposition's rounding grows as 1/δ and the reference takes special cases.
@@ -379,54 +379,4 @@ fn rounded_in_hemisphere<L: Lane>(q: [L; 4], input: [L; 4]) -> [L; 4] {
 #[inline(always)]
 fn select4<L: Lane>(m: L::Mask, a: [L; 4], b: [L; 4]) -> [L; 4] {
     [L::select(m, a[0], b[0]), L::select(m, a[1], b[1]), L::select(m, a[2], b[2]), L::select(m, a[3], b[3])]
-}
-
-/// The axis-angle twist test without atan2: τ = 2·atan2(z, w) lies on the arc from
-/// min − tolerance to max + tolerance (the reference's `margin ≥ −BOUNDARY_TOLERANCE`) exactly
-/// when the doubled-angle vector (w² − z², 2wz) = |a|²·(cos τ, sin τ) lies past the arc's
-/// start and before its end: two cross products, whose signs decide, and a lane within
-/// [`TwistArc::BAND`] of either end is left to the reference.
-#[derive(Clone, Copy)]
-struct TwistArc {
-    /// cos and sin of the arc's start and end.
-    start: [f64; 2],
-    end: [f64; 2],
-    /// Wider than a half turn: inside unless beyond both ends' half-planes.
-    wide: bool,
-}
-
-impl TwistArc {
-    /// |sin| of the angle to an end, below which the lanes do not decide (far above the
-    /// rounding of either side's arithmetic, far below any margin the contract speaks of).
-    const BAND: f64 = 1e-9;
-
-    /// The arc of a twist range, for axis-angle joints whose range plus its tolerance stays
-    /// inside (−π, π) (where the reference's linear test and the circle agree).
-    fn new(param: Parametrization, [lo, hi]: [f64; 2]) -> Option<TwistArc> {
-        let (a, b) = (lo - BOUNDARY_TOLERANCE, hi + BOUNDARY_TOLERANCE);
-        let fits = -PI < a && a < b && b < PI;
-        (param == Parametrization::AxisAngle && fits).then(|| TwistArc {
-            start: [a.cos(), a.sin()],
-            end: [b.cos(), b.sin()],
-            wide: b - a > PI,
-        })
-    }
-
-    /// Whether the twist of (z, w) lies on the arc, and the lanes too near an end to tell.
-    #[inline(always)]
-    fn contains<L: Lane>(&self, z: L, w: L) -> (L::Mask, L::Mask) {
-        let (c, s, n) = (w * w - z * z, L::splat(2.0) * w * z, w * w + z * z);
-        // n·sin(τ − start) and n·sin(end − τ).
-        let after_start = s * L::splat(self.start[0]) - c * L::splat(self.start[1]);
-        let before_end = c * L::splat(self.end[1]) - s * L::splat(self.end[0]);
-        let band = L::splat(Self::BAND) * n;
-        let unsure = after_start.abs().le(band) | before_end.abs().le(band);
-        let zero = L::splat(0.0);
-        let inside = if self.wide {
-            !(after_start.lt(zero) & before_end.lt(zero))
-        } else {
-            after_start.ge(zero) & before_end.ge(zero)
-        };
-        (inside, unsure)
-    }
 }

@@ -12,6 +12,7 @@ mod ellipse;
 mod kernel;
 mod param_polygon;
 mod spherical_polygon;
+mod twist_arc;
 
 use crate::finish::{self, Clamped, Precision};
 use crate::lane::{AtLevel, Lane, Level, MAX_WIDTH};

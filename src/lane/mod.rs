@@ -4,22 +4,8 @@
 //! same bits. Branches become selects ([`Lane::select`]); no operation is fused (a·b + c
 //! rounds twice on every CPU).
 
-/// `impl $trait for $ty` by the intrinsic `$op` on the wrapped registers, for the SIMD lanes'
-/// modules.
-macro_rules! intrinsic_op {
-    ($ty:ident, $trait:ident, $f:ident, $op:ident) => {
-        impl $trait for $ty {
-            type Output = $ty;
-            #[inline(always)]
-            fn $f(self, o: $ty) -> $ty {
-                // SAFETY: a register type exists only in code that runs its instructions (see
-                // its module).
-                $ty(unsafe { $op(self.0, o.0) })
-            }
-        }
-    };
-}
-
+#[macro_use]
+mod intrinsic;
 #[cfg(target_arch = "x86_64")]
 pub mod avx2;
 #[cfg(target_arch = "x86_64")]

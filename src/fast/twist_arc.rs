@@ -1,0 +1,56 @@
+//! The status test of an axis-angle joint's constant twist without atan2, in lanes.
+
+use crate::lane::Lane;
+use crate::limits::BOUNDARY_TOLERANCE;
+use crate::swing_twist::Parametrization;
+use std::f64::consts::PI;
+
+/// The axis-angle twist test without atan2: τ = 2·atan2(z, w) lies on the arc from
+/// min − tolerance to max + tolerance (the reference's `margin ≥ −BOUNDARY_TOLERANCE`) exactly
+/// when the doubled-angle vector (w² − z², 2wz) = |a|²·(cos τ, sin τ) lies past the arc's
+/// start and before its end: two cross products, whose signs decide, and a lane within
+/// [`TwistArc::BAND`] of either end is left to the reference.
+#[derive(Clone, Copy)]
+pub struct TwistArc {
+    /// cos and sin of the arc's start and end.
+    start: [f64; 2],
+    end: [f64; 2],
+    /// Wider than a half turn: inside unless beyond both ends' half-planes.
+    wide: bool,
+}
+
+impl TwistArc {
+    /// |sin| of the angle to an end, below which the lanes do not decide (far above the
+    /// rounding of either side's arithmetic, far below any margin the contract speaks of).
+    const BAND: f64 = 1e-9;
+
+    /// The arc of a twist range, for axis-angle joints whose range plus its tolerance stays
+    /// inside (−π, π) (where the reference's linear test and the circle agree).
+    pub fn new(param: Parametrization, [lo, hi]: [f64; 2]) -> Option<TwistArc> {
+        let (a, b) = (lo - BOUNDARY_TOLERANCE, hi + BOUNDARY_TOLERANCE);
+        let fits = -PI < a && a < b && b < PI;
+        (param == Parametrization::AxisAngle && fits).then(|| TwistArc {
+            start: [a.cos(), a.sin()],
+            end: [b.cos(), b.sin()],
+            wide: b - a > PI,
+        })
+    }
+
+    /// Whether the twist of (z, w) lies on the arc, and the lanes too near an end to tell.
+    #[inline(always)]
+    pub fn contains<L: Lane>(&self, z: L, w: L) -> (L::Mask, L::Mask) {
+        let (c, s, n) = (w * w - z * z, L::splat(2.0) * w * z, w * w + z * z);
+        // n·sin(τ − start) and n·sin(end − τ).
+        let after_start = s * L::splat(self.start[0]) - c * L::splat(self.start[1]);
+        let before_end = c * L::splat(self.end[1]) - s * L::splat(self.end[0]);
+        let band = L::splat(Self::BAND) * n;
+        let unsure = after_start.abs().le(band) | before_end.abs().le(band);
+        let zero = L::splat(0.0);
+        let inside = if self.wide {
+            !(after_start.lt(zero) & before_end.lt(zero))
+        } else {
+            after_start.ge(zero) & before_end.ge(zero)
+        };
+        (inside, unsure)
+    }
+}
