@@ -73,7 +73,8 @@ impl Sampler {
 
     /// The unit-cube point of sample `index` as three 32-bit fixed-point words (random and
     /// QMC samplers).
-    #[inline]
+    // Always inlined, so that it runs at its caller's CPU path (`cpu::samples_f32`).
+    #[inline(always)]
     pub fn point(self, seed: u64, index: u64) -> [u32; 3] {
         let (seed_lo, seed_hi) = (seed as u32, (seed >> 32) as u32);
         match self {
@@ -86,7 +87,12 @@ impl Sampler {
                 let j = (index >> 3) as u32;
                 let keys = hash4([r, 0x9e37_79b9, seed_lo, seed_hi]);
                 let shuffled = nested_scramble(j, keys[3]);
-                [0, 1, 2].map(|dim| nested_scramble(sobol(shuffled, dim), keys[dim as usize]))
+                // No closure: it would not inherit the caller's target features.
+                [
+                    nested_scramble(sobol(shuffled, 0), keys[0]),
+                    nested_scramble(sobol(shuffled, 1), keys[1]),
+                    nested_scramble(sobol(shuffled, 2), keys[2]),
+                ]
             }
         }
     }
@@ -114,30 +120,38 @@ pub const QMC_RANDOMIZATIONS: u32 = 8;
 /// Point j of the Sobol sequence in dimension `dim` (0, 1, 2), 32-bit fixed point. Direction
 /// numbers: dimension 0 is van der Corput; 1 is x + 1 (m = 1); 2 is x² + x + 1 (a = 1,
 /// m = 1, 3), as Joe & Kuo list them.
+// Branch-free over a table, so that a loop of samples vectorizes.
+#[inline(always)]
 pub fn sobol(j: u32, dim: u32) -> u32 {
-    if dim == 0 {
-        return j.reverse_bits();
-    }
-    let (mut x, mut previous, mut before) = (0u32, 0u32, 0u32);
-    for b in 0..32 {
-        if j >> b == 0 {
-            break;
-        }
-        let v = match (dim, b) {
-            (1, 1..) => previous ^ (previous >> 1),
-            (2, 1) => 0xc000_0000,
-            (2, 2..) => before ^ (before >> 2) ^ previous,
-            _ => 0x8000_0000,
-        };
-        if (j >> b) & 1 != 0 {
-            x ^= v;
-        }
-        (before, previous) = (previous, v);
+    let v = &SOBOL_DIRECTIONS[dim as usize];
+    let mut x = 0;
+    for (b, v) in v.iter().enumerate() {
+        x ^= v & 0u32.wrapping_sub((j >> b) & 1);
     }
     x
 }
 
+/// The direction numbers v_b of the three dimensions, bit b of j contributing v_b.
+const SOBOL_DIRECTIONS: [[u32; 32]; 3] = sobol_directions();
+
+const fn sobol_directions() -> [[u32; 32]; 3] {
+    let mut d = [[0u32; 32]; 3];
+    let mut b = 0;
+    while b < 32 {
+        d[0][b] = 0x8000_0000 >> b;
+        d[1][b] = if b == 0 { 0x8000_0000 } else { d[1][b - 1] ^ (d[1][b - 1] >> 1) };
+        d[2][b] = match b {
+            0 => 0x8000_0000,
+            1 => 0xc000_0000,
+            _ => d[2][b - 2] ^ (d[2][b - 2] >> 2) ^ d[2][b - 1],
+        };
+        b += 1;
+    }
+    d
+}
+
 /// Owen scrambling by hashing (Burley 2020, after Laine & Karras).
+#[inline(always)]
 pub fn nested_scramble(x: u32, seed: u32) -> u32 {
     let mut v = x.reverse_bits().wrapping_add(seed);
     for k in [0x6c50_b47c_u32, 0xb82f_1e52, 0xc7af_e638, 0x8d22_f6e6] {

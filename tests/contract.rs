@@ -204,3 +204,55 @@ fn the_lanes_agree_at_every_level() {
     }
     assert!(covered >= 3, "only {covered} joints have lanes");
 }
+
+/// The f32 status screen (axis-angle ellipses with a constant or no twist) decides almost
+/// every row, and each row it decides as the reference does, at every level, for float32 and
+/// float64 rows; the status-only lanes behind it give the reference's statuses and singular
+/// flags.
+#[test]
+fn the_f32_screen_decides_as_the_reference() {
+    use swingtwist::fast::FastLanes;
+    use swingtwist::lane::Level;
+    let free = joint(
+        "name = \"free twist\"\nparametrization = \"axis-angle\"\n[swing]\nshape = \"ellipse\"\nradii_deg = [100.0, 20.0]\n",
+    );
+    let mut screened = 0;
+    let mut cases: Vec<(String, Joint)> = joints();
+    cases.push(("free twist".into(), free));
+    cases.push(ellipse("axis-angle", [170.0, 10.0], [-170.0, 160.0]));
+    cases.push(ellipse("axis-angle", [179.9, 179.9], [-1.0, 1.0]));
+    for (k, (name, j)) in cases.iter().enumerate() {
+        let Some(lanes) = FastLanes::new(j) else { continue };
+        let haar: Vec<[f64; 4]> = (0..20_000).map(|i| common::haar(700 + k as u64, i).to_array()).collect();
+        let hard = inputs(j, 300 + k as u64);
+        let as_f32: Vec<[f32; 4]> = hard.iter().map(|q| q.map(|c| c as f32)).collect();
+        for &level in &Level::supported() {
+            let Some(codes) = lanes.screen_at(&haar, level) else { break };
+            let unsure = codes.iter().filter(|&&c| c == 0xff).count();
+            assert!(unsure * 200 < haar.len(), "{name} at {level:?}: {unsure} of {} Haar rows unsure", haar.len());
+            let hard_f32 = lanes.screen_at(&as_f32, level).unwrap();
+            let hard_f64 = lanes.screen_at(&hard, level).unwrap();
+            let rows = haar.iter().zip(&codes).chain(hard.iter().zip(&hard_f64));
+            let rows =
+                rows.map(|(q, c)| (*q, *c)).chain(as_f32.iter().zip(&hard_f32).map(|(q, c)| (q.map(f64::from), *c)));
+            for (q, code) in rows.filter(|(_, c)| *c != 0xff) {
+                let r = j.status_classification(q);
+                assert!(
+                    r.status as u8 == code && !r.singular,
+                    "{name} at {level:?}: {q:?}: screen {code}, reference {r:?}"
+                );
+            }
+            assert!(hard_f64.contains(&0xff), "{name} at {level:?}: no boundary-hugging row left to the lanes");
+            let statuses = lanes.status_at(&hard, level);
+            for (q, s) in hard.iter().zip(&statuses) {
+                let r = j.status_classification(*q);
+                assert!(
+                    (r.status, r.singular) == (s.status, s.singular),
+                    "{name} at {level:?}: {q:?}: {s:?}, reference {r:?}"
+                );
+            }
+        }
+        screened += 1;
+    }
+    assert!(screened >= 6, "only {screened} joints have the screen");
+}

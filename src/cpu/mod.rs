@@ -244,7 +244,7 @@ impl CpuTwin {
 }
 
 /// The f32 samples `first..first + out.len()` of a stream, as the GPU and [`CpuTwin::tally`]
-/// draw them (the random sampler's groups through the lanes' generator), at the CPU path
+/// draw them (the random sampler's through the vectorized generator), at the CPU path
 /// [`Level::active`].
 pub fn samples_f32(sampler: Sampler, seed: u64, first: u64, out: &mut [[f32; 4]]) {
     Level::active().run(Samples { sampler, seed, first, out })
@@ -263,21 +263,13 @@ impl AtLevel for Samples<'_> {
     #[inline(always)]
     fn run<L: Lane>(self) {
         let (sampler, seed) = (self.sampler, self.seed);
-        let mut groups = self.out.chunks_exact_mut(lanes::LANES);
-        let mut i = self.first;
-        for group in &mut groups {
-            let group: &mut [[f32; 4]; lanes::LANES] = group.try_into().expect("a whole group");
-            if sampler == Sampler::Random {
-                sampling::random_group(seed, i, group);
-            } else {
-                for (l, q) in group.iter_mut().enumerate() {
-                    *q = sample_f32(sampler, seed, i + l as u64).to_array();
-                }
-            }
-            i += lanes::LANES as u64;
+        match sampler {
+            Sampler::Random => return sampling::random_samples(seed, self.first, self.out),
+            Sampler::Qmc => return sampling::qmc_samples(seed, self.first, self.out),
+            Sampler::Grid { .. } => {}
         }
-        for (l, q) in groups.into_remainder().iter_mut().enumerate() {
-            *q = sample_f32(sampler, seed, i + l as u64).to_array();
+        for (l, q) in self.out.iter_mut().enumerate() {
+            *q = sample_f32(sampler, seed, self.first + l as u64).to_array();
         }
     }
 }
@@ -290,6 +282,6 @@ pub fn sample_f32(sampler: Sampler, seed: u64, index: u64) -> Vec4 {
             let q = sampler.sample(seed, index);
             Vec4::new(q.x as f32, q.y as f32, q.z as f32, q.w as f32)
         }
-        _ => sampling::shoemake(sampler.point(seed, index)),
+        _ => Vec4::from_array(sampling::shoemake(sampler.point(seed, index))),
     }
 }

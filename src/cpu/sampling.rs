@@ -3,8 +3,6 @@
 //! point comes from the same 32-bit integer streams (`crate::sampling`), and sin and cos of
 //! 2πt from polynomials on an eighth of a turn.
 
-use glam::Vec4;
-
 /// Cell k of 2²⁴ as a number in (0, 1), at the cell's centre.
 #[inline(always)]
 fn cell_centre(k: u32) -> f32 {
@@ -32,25 +30,36 @@ pub fn sin_cos_turn(t: f32) -> (f32, f32) {
 }
 
 /// Shoemake: a point of the unit cube, as 24-bit cells (the top bits of three words), to a
-/// Haar-uniform quaternion; 1 − u1 from the complementary cell, exact where small.
+/// Haar-uniform quaternion; 1 − u1 from the complementary cell, exact where small. (An
+/// array, not a `glam::Vec4`: glam's SSE vector type keeps the compiler from vectorizing the
+/// loop across samples, a fourth of the speed.)
 #[inline(always)]
-pub fn shoemake(w: [u32; 3]) -> Vec4 {
+pub fn shoemake(w: [u32; 3]) -> [f32; 4] {
     let k = w.map(|x| x >> 8);
     let (a, b) = (cell_centre(0xff_ffff - k[0]).sqrt(), cell_centre(k[0]).sqrt());
     let (s2, c2) = sin_cos_turn(cell_centre(k[1]));
     let (s3, c3) = sin_cos_turn(cell_centre(k[2]));
-    Vec4::new(a * s2, a * c2, b * s3, b * c3)
+    [a * s2, a * c2, b * s3, b * c3]
 }
 
-/// Samples `first..first + LANES` of a random stream, as `crate::sampling` and the shader
-/// draw them, in one straight-line loop over the lanes (which the compiler vectorizes).
+/// Samples `first..first + out.len()` of a random stream, as `crate::sampling` and the shader
+/// draw them, in one straight-line loop (which the compiler vectorizes at the width its
+/// caller's CPU path has).
 // Always inlined, so that it runs at its caller's CPU path (`samples_f32`).
 #[inline(always)]
-pub fn random_group(seed: u64, first: u64, out: &mut [[f32; 4]; super::lanes::LANES]) {
+pub fn random_samples(seed: u64, first: u64, out: &mut [[f32; 4]]) {
     let (seed_lo, seed_hi) = (seed as u32, (seed >> 32) as u32);
     for (l, q) in out.iter_mut().enumerate() {
         let index = first + l as u64;
         let w = crate::sampling::hash4([index as u32, (index >> 32) as u32, seed_lo, seed_hi]);
-        *q = shoemake([w[0], w[1], w[2]]).to_array();
+        *q = shoemake([w[0], w[1], w[2]]);
+    }
+}
+
+/// [`random_samples`] for the QMC stream.
+#[inline(always)]
+pub fn qmc_samples(seed: u64, first: u64, out: &mut [[f32; 4]]) {
+    for (l, q) in out.iter_mut().enumerate() {
+        *q = shoemake(crate::sampling::Sampler::Qmc.point(seed, first + l as u64));
     }
 }

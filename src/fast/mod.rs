@@ -9,6 +9,7 @@
 //! arithmetic is unfused, so every path gives the same bits).
 
 mod ellipse;
+mod ellipse_cosine;
 mod kernel;
 mod param_polygon;
 mod spherical_polygon;
@@ -20,6 +21,8 @@ use crate::sampling::Sampler;
 use crate::tally::{Comparison, Tallies};
 use crate::{Classification, Joint, Status};
 use ellipse::EllipseSwing;
+pub use ellipse_cosine::Row;
+use ellipse_cosine::{EllipseCosine, UNSURE};
 use kernel::{ModelLanes, SwingLanes};
 use param_polygon::ParamPolygonSwing;
 use rayon::prelude::*;
@@ -33,6 +36,8 @@ const BLOCK: usize = 4096;
 pub struct FastLanes<'a> {
     joint: &'a Joint,
     model: Model<'a>,
+    /// The f32 status screen, where the model has one.
+    cosine: Option<EllipseCosine>,
 }
 
 /// The lanes of each model.
@@ -204,7 +209,7 @@ impl<'a> FastLanes<'a> {
         } else {
             Model::SphericalPolygon(ModelLanes::new(joint, PolygonSwing::new(joint)?))
         };
-        Some(FastLanes { joint, model })
+        Some(FastLanes { joint, model, cosine: EllipseCosine::new(joint) })
     }
 
     /// Whether [`Self::clamp`] runs in lanes (not with a twist range that varies with the
@@ -242,7 +247,42 @@ impl<'a> FastLanes<'a> {
 
     /// Statuses and singular flags of `qs` (margins NaN) on all threads.
     pub fn status(&self, qs: &[[f64; 4]]) -> Vec<Classification> {
-        self.run::<StatusOnly>(qs, Precision::F64, Level::active()).into_iter().map(|s| s.0).collect()
+        self.status_at(qs, Level::active())
+    }
+
+    /// [`Self::status`] compiled for `level` (which the CPU must run).
+    pub fn status_at(&self, qs: &[[f64; 4]], level: Level) -> Vec<Classification> {
+        let mut out = vec![Classification::INVALID; qs.len()];
+        out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| {
+            let mut codes = [0; BLOCK];
+            self.status_codes(qs, &mut codes[..qs.len()], level);
+            for (o, &code) in out.iter_mut().zip(&codes) {
+                *o = status_of_code(code);
+            }
+        });
+        out
+    }
+
+    /// The status codes of a block of rows on this thread (the status, and the singular flag
+    /// as [`SINGULAR_BIT`]): through the f32 screen where the model has one, the rows it
+    /// leaves and every row of the other models through the f64 lanes.
+    pub fn status_codes<R: Row>(&self, rows: &[R], codes: &mut [u8], level: Level) {
+        let left: Vec<usize> = match &self.cosine {
+            Some(test) => {
+                level.run(Screen { test, rows, codes });
+                codes.iter().enumerate().filter(|(_, c)| **c == UNSURE).map(|(i, _)| i).collect()
+            }
+            None => (0..rows.len()).collect(),
+        };
+        if left.is_empty() {
+            return;
+        }
+        let qs: Vec<[f64; 4]> = left.iter().map(|&i| rows[i].f64s()).collect();
+        let mut statuses = vec![StatusOnly::EMPTY; qs.len()];
+        self.run_block(&qs, Precision::F64, &mut statuses, level);
+        for (&i, s) in left.iter().zip(&statuses) {
+            codes[i] = s.0.status as u8 | if s.0.singular { SINGULAR_BIT } else { 0 };
+        }
     }
 
     /// Clamps `qs` to `precision` on all threads.
@@ -254,9 +294,9 @@ impl<'a> FastLanes<'a> {
     /// the GPU and the f32 twin draw, each with the reference's status (the twin's tally gives
     /// the same counts but for samples within its f32 band of a bound).
     pub fn tally(&self, sampler: Sampler, seed: u64, range: Range<u64>, progress: impl Fn(u64) + Sync) -> Tallies {
-        let add = |t: &mut Tallies, first: u64, statuses: &[Vec<StatusOnly>]| {
-            for (k, s) in statuses[0].iter().enumerate() {
-                t[sampler.randomization(first + k as u64)][s.0.status as usize] += 1;
+        let add = |t: &mut Tallies, first: u64, codes: &[Vec<u8>]| {
+            for (k, code) in codes[0].iter().enumerate() {
+                t[sampler.randomization(first + k as u64)][(code & !SINGULAR_BIT) as usize] += 1;
             }
         };
         over_stream(&[self], (sampler, seed, range), progress, add, crate::tally::add_tallies)
@@ -270,9 +310,9 @@ impl<'a> FastLanes<'a> {
         (sampler, seed, range): (Sampler, u64, Range<u64>),
         progress: impl Fn(u64) + Sync,
     ) -> Comparison {
-        let add = |c: &mut Comparison, _: u64, statuses: &[Vec<StatusOnly>]| {
-            for (a, b) in statuses[0].iter().zip(&statuses[1]) {
-                c.add(a.0.status == Status::Valid, b.0.status == Status::Valid);
+        let add = |c: &mut Comparison, _: u64, codes: &[Vec<u8>]| {
+            for (a, b) in codes[0].iter().zip(&codes[1]) {
+                c.add(a & !SINGULAR_BIT == Status::Valid as u8, b & !SINGULAR_BIT == Status::Valid as u8);
             }
         };
         over_stream(&[self, other], (sampler, seed, range), progress, add, Comparison::merge)
@@ -284,9 +324,47 @@ impl<'a> FastLanes<'a> {
         self.run(qs, Precision::F64, level)
     }
 
+    /// The f32 screen's codes for `rows` at `level` (which the CPU must run): statuses, and
+    /// 0xff where it leaves a row to the f64 lanes; `None` where the model has no screen. For
+    /// tests and the bench.
+    pub fn screen_at<R: Row>(&self, rows: &[R], level: Level) -> Option<Vec<u8>> {
+        let test = self.cosine.as_ref()?;
+        let mut codes = vec![0; rows.len()];
+        level.run(Screen { test, rows, codes: &mut codes });
+        Some(codes)
+    }
+
     /// [`Self::clamp`] compiled for `level` (which the CPU must run).
     pub fn clamp_at(&self, qs: &[[f64; 4]], precision: Precision, level: Level) -> Vec<Clamped> {
         self.run::<ClampResult>(qs, precision, level).into_iter().map(|c| c.0).collect()
+    }
+}
+
+/// The bit of a status code ([`FastLanes::status_codes`]) that carries the singular flag.
+pub const SINGULAR_BIT: u8 = 8;
+
+/// The status-only classification of a status code.
+fn status_of_code(code: u8) -> Classification {
+    let status = Status::ALL[(code & !SINGULAR_BIT) as usize];
+    if status == Status::InvalidInput {
+        return Classification::INVALID;
+    }
+    Classification { status, singular: code & SINGULAR_BIT != 0, swing_margin: f64::NAN, twist_margin: f64::NAN }
+}
+
+/// The f32 screen of a block as work for [`Level::run`] (its lanes type unused: the screen's
+/// loop is vectorized by the compiler at the level's target features).
+struct Screen<'a, R> {
+    test: &'a EllipseCosine,
+    rows: &'a [R],
+    codes: &'a mut [u8],
+}
+
+impl<R: Row> AtLevel for Screen<'_, R> {
+    type Output = ();
+    #[inline(always)]
+    fn run<L: Lane>(self) {
+        self.test.screen(self.rows, self.codes)
     }
 }
 
@@ -297,28 +375,25 @@ fn over_stream<A: Default + Send>(
     models: &[&FastLanes],
     (sampler, seed, range): (Sampler, u64, Range<u64>),
     progress: impl Fn(u64) + Sync,
-    add: impl Fn(&mut A, u64, &[Vec<StatusOnly>]) + Sync,
+    add: impl Fn(&mut A, u64, &[Vec<u8>]) + Sync,
     merge: impl Fn(A, A) -> A + Sync + Send,
 ) -> A {
     let level = Level::active();
     let blocks = (range.end - range.start).div_ceil(BLOCK as u64);
-    let buffers = || (A::default(), vec![[0f32; 4]; BLOCK], vec![[0f64; 4]; BLOCK], vec![Vec::new(); models.len()]);
+    let buffers = || (A::default(), vec![[0f32; 4]; BLOCK], vec![Vec::new(); models.len()]);
     (0..blocks)
         .into_par_iter()
-        .fold(buffers, |(mut acc, mut samples, mut qs, mut statuses), b| {
+        .fold(buffers, |(mut acc, mut samples, mut codes), b| {
             let start = range.start + b * BLOCK as u64;
             let n = ((range.end - start) as usize).min(BLOCK);
             crate::cpu::samples_f32(sampler, seed, start, &mut samples[..n]);
-            for (q, s) in qs.iter_mut().zip(&samples[..n]) {
-                *q = s.map(f64::from);
+            for (model, out) in models.iter().zip(codes.iter_mut()) {
+                out.resize(n, 0);
+                model.status_codes(&samples[..n], out, level);
             }
-            for (model, out) in models.iter().zip(statuses.iter_mut()) {
-                out.resize(n, StatusOnly::EMPTY);
-                model.run_block(&qs[..n], Precision::F64, out, level);
-            }
-            add(&mut acc, start, &statuses);
+            add(&mut acc, start, &codes);
             progress(n as u64);
-            (acc, samples, qs, statuses)
+            (acc, samples, codes)
         })
         .map(|(acc, ..)| acc)
         .reduce(A::default, merge)

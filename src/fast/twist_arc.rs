@@ -23,6 +23,9 @@ impl TwistArc {
     /// |sin| of the angle to an end, below which the lanes do not decide (far above the
     /// rounding of either side's arithmetic, far below any margin the contract speaks of).
     const BAND: f64 = 1e-9;
+    /// [`Self::BAND`] for f32 arithmetic (the f32 screen's): some 6 ε of rounding on each
+    /// product, and an f64 input's rounding to f32 (about 1e-7 rad), well inside it.
+    const BAND_F32: f32 = 1e-5;
 
     /// The arc of a twist range, for axis-angle joints whose range plus its tolerance stays
     /// inside (−π, π) (where the reference's linear test and the circle agree).
@@ -50,6 +53,23 @@ impl TwistArc {
             !(after_start.lt(zero) & before_end.lt(zero))
         } else {
             after_start.ge(zero) & before_end.ge(zero)
+        };
+        (inside, unsure)
+    }
+
+    /// [`Self::contains`] in f32 for one (z, w), with [`Self::BAND_F32`].
+    #[inline(always)]
+    pub fn contains_f32(&self, z: f32, w: f32) -> (bool, bool) {
+        let (c, s, n) = (w * w - z * z, 2.0 * w * z, w * w + z * z);
+        let (start, end) = (self.start.map(|v| v as f32), self.end.map(|v| v as f32));
+        let after_start = s * start[0] - c * start[1];
+        let before_end = c * end[1] - s * end[0];
+        let band = Self::BAND_F32 * n;
+        let unsure = (after_start.abs() <= band) | (before_end.abs() <= band);
+        let inside = if self.wide {
+            !((after_start < 0.0) & (before_end < 0.0))
+        } else {
+            (after_start >= 0.0) & (before_end >= 0.0)
         };
         (inside, unsure)
     }
