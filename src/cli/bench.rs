@@ -75,7 +75,7 @@ impl Op {
 }
 
 /// Haar-random unit quaternions: the first `n` of the `random` sample stream of seed 0x5eed.
-fn haar(n: usize) -> Vec<[f64; 4]> {
+pub(super) fn haar(n: usize) -> Vec<[f64; 4]> {
     (0..n as u64).map(|i| Sampler::Random.sample(0x5eed, i).to_array()).collect()
 }
 
@@ -186,7 +186,7 @@ fn gpu_figure(gpu: &Gpu, joint: &Joint, op: Op, qs: &[[f32; 4]], budget: &Budget
     }))
 }
 
-fn per_s(v: f64) -> String {
+pub(super) fn per_s(v: f64) -> String {
     if v >= 1e6 { format!("{:.1} M/s", v / 1e6) } else { format!("{:.0} k/s", v / 1e3) }
 }
 
@@ -268,7 +268,7 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
             }));
         }
     }
-    let memory = memory_figures(quick, as_json, &cpu)?;
+    let memory = super::memory_bound::memory_figures(quick, as_json, &cpu)?;
     let best = gpu.as_ref().unwrap_or(&cpu);
     let errors =
         cone_errors(quick, as_json, &|j, s, n| Ok(best.volume(j, s, 1, 0..n, |_| {})?.iter().map(|r| r[0]).sum()))?;
@@ -289,107 +289,6 @@ pub fn run(quick: bool, as_json: bool, adapter: Option<&str>) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// Bytes a status-only row reads at least: a float32 quaternion (its status byte written adds
-/// a sixteenth).
-const STATUS_ROW_BYTES: f64 = 16.0;
-
-/// The memory bound of status-only work and how near the fast CPU path comes, on all threads:
-/// the bandwidth of reading rows from memory (a sum of their 64-bit words, four accumulators,
-/// so that memory bounds it; best of three), the shoulder's status-only classify of the same
-/// rows as `classify --status-only` runs it (widened to float64 a chunk at a time), and the
-/// fast path's status codes of them as float32 rows: from memory on all threads, and from cache
-/// (a 1 MiB block, over and over) on one.
-fn memory_figures(quick: bool, as_json: bool, cpu: &Evaluator) -> Result<Value> {
-    use rayon::prelude::*;
-    let rows = if quick { 1 << 23 } else { 1 << 25 };
-    let haar32: Vec<[f32; 4]> = haar(1 << 16).iter().map(|q| q.map(|c| c as f32)).collect();
-    let words: Vec<u64> =
-        bytemuck::cast_slice::<[f32; 4], u64>(&haar32).iter().copied().cycle().take(2 * rows).collect();
-    let mut best = f64::INFINITY;
-    for _ in 0..3 {
-        let started = Instant::now();
-        let sum = words
-            .par_chunks(1 << 16)
-            .map(|c| {
-                let mut acc = [0u64; 4];
-                for w in c.chunks_exact(4) {
-                    for k in 0..4 {
-                        acc[k] = acc[k].wrapping_add(w[k]);
-                    }
-                }
-                acc.iter().fold(0u64, |a, b| a.wrapping_add(*b))
-            })
-            .reduce(|| 0, u64::wrapping_add);
-        std::hint::black_box(sum);
-        best = best.min(started.elapsed().as_secs_f64());
-    }
-    let bandwidth = STATUS_ROW_BYTES * rows as f64 / best;
-    let qs: &[[f32; 4]] = bytemuck::cast_slice(&words);
-    let joint = Joint::load("shoulder")?;
-    let started = Instant::now();
-    let mut valid = 0;
-    for chunk in qs.chunks(1 << 20) {
-        let wide: Vec<[f64; 4]> = chunk.iter().map(|q| q.map(f64::from)).collect();
-        valid += cpu.status_slice(&joint, &wide)?.iter().filter(|c| c.status == swingtwist::Status::Valid).count();
-    }
-    std::hint::black_box(valid);
-    let status_per_s = rows as f64 / started.elapsed().as_secs_f64();
-    let share = status_per_s * STATUS_ROW_BYTES / bandwidth;
-    let (codes_per_s, cached_per_s) = status_codes_figures(&joint, qs)?;
-    let codes_share = codes_per_s * STATUS_ROW_BYTES / bandwidth;
-    if !as_json {
-        println!(
-            "memory: {:.1} GB/s reading (float32 rows: {} at most); shoulder status-only from memory {} \
-             ({:.1}% of that); its status codes of float32 rows from memory {} ({:.1}%), from cache on \
-             one thread {}",
-            bandwidth / 1e9,
-            per_s(bandwidth / STATUS_ROW_BYTES),
-            per_s(status_per_s),
-            100.0 * share,
-            per_s(codes_per_s),
-            100.0 * codes_share,
-            per_s(cached_per_s)
-        );
-    }
-    Ok(json!({
-        "rows": rows, "read_bytes_per_s": bandwidth, "status_rows_per_s_bound": bandwidth / STATUS_ROW_BYTES,
-        "shoulder_status_only_per_s": status_per_s, "share_of_bound": share,
-        "shoulder_status_codes_f32_per_s": codes_per_s, "status_codes_share_of_bound": codes_share,
-        "shoulder_status_codes_from_cache_one_thread_per_s": cached_per_s,
-    }))
-}
-
-/// The fast path's status codes of `qs` (float32 rows) for `joint`: rows a second from memory
-/// on all threads, and from cache on one thread.
-fn status_codes_figures(joint: &Joint, qs: &[[f32; 4]]) -> Result<(f64, f64)> {
-    use rayon::prelude::*;
-    let lanes = FastLanes::new(joint).ok_or_else(|| anyhow::anyhow!("{}: no fast CPU path", joint.name))?;
-    let level = Level::active();
-    let block = 4096;
-    let started = Instant::now();
-    let valid: usize = qs
-        .par_chunks(block)
-        .map(|rows| {
-            let mut codes = vec![0u8; rows.len()];
-            lanes.status_codes(rows, &mut codes, level);
-            codes.iter().filter(|&&c| c == 0).count()
-        })
-        .sum();
-    std::hint::black_box(valid);
-    let from_memory = qs.len() as f64 / started.elapsed().as_secs_f64();
-    let cached = &qs[..qs.len().min(1 << 16)];
-    let mut codes = vec![0u8; cached.len()];
-    let rounds = 64;
-    let started = Instant::now();
-    for _ in 0..rounds {
-        for (rows, out) in cached.chunks(block).zip(codes.chunks_mut(block)) {
-            lanes.status_codes(rows, out, level);
-        }
-        std::hint::black_box(&codes);
-    }
-    Ok((from_memory, (rounds * cached.len()) as f64 / started.elapsed().as_secs_f64()))
 }
 
 /// Absolute error of the valid fraction of a cone (40°, twist 120°) against its closed form,

@@ -8,6 +8,7 @@ mod check;
 mod clamp;
 mod classify;
 mod compare;
+mod memory_bound;
 mod merge;
 mod plot;
 mod progress;
