@@ -185,8 +185,7 @@ const ONE_SIDED: &[(&str, &str, &str)] = &[
     ("sampling", "sobol", "wgsl"),
     ("sampling", "stream_sample", "wgsl"),
     ("sampling", "turn_angle", "wgsl"),
-    ("sampling", "qmc_samples", "twin"),
-    ("sampling", "random_samples", "twin"),
+    ("sampling", "stream_samples", "twin"),
     ("sampling", "sin_cos_turn", "twin"),
 ];
 

@@ -244,7 +244,7 @@ impl CpuTwin {
 }
 
 /// The f32 samples `first..first + out.len()` of a stream, as the GPU and [`CpuTwin::tally`]
-/// draw them (the random sampler's through the vectorized generator), at the CPU path
+/// draw them (the random and QMC samplers' through the vectorized generator), at the CPU path
 /// [`Level::active`].
 pub fn samples_f32(sampler: Sampler, seed: u64, first: u64, out: &mut [[f32; 4]]) {
     Level::active().run(Samples { sampler, seed, first, out })
@@ -264,8 +264,9 @@ impl AtLevel for Samples<'_> {
     fn run<L: Lane>(self) {
         let (sampler, seed) = (self.sampler, self.seed);
         match sampler {
-            Sampler::Random => return sampling::random_samples(seed, self.first, self.out),
-            Sampler::Qmc => return sampling::qmc_samples(seed, self.first, self.out),
+            // The sampler named, not passed on: a constant that folds out of the loop.
+            Sampler::Random => return sampling::stream_samples(Sampler::Random, seed, self.first, self.out),
+            Sampler::Qmc => return sampling::stream_samples(Sampler::Qmc, seed, self.first, self.out),
             Sampler::Grid { .. } => {}
         }
         for (l, q) in self.out.iter_mut().enumerate() {

@@ -42,24 +42,14 @@ pub fn shoemake(w: [u32; 3]) -> [f32; 4] {
     [a * s2, a * c2, b * s3, b * c3]
 }
 
-/// Samples `first..first + out.len()` of a random stream, as `crate::sampling` and the shader
-/// draw them, in one straight-line loop (which the compiler vectorizes at the width its
-/// caller's CPU path has).
+/// Samples `first..first + out.len()` of a random or QMC stream, as `crate::sampling` and the
+/// shader draw them, in one straight-line loop (which the compiler vectorizes at the width its
+/// caller's CPU path has, once `sampler`, a constant at the call, has folded the stream's
+/// choice out of the loop).
 // Always inlined, so that it runs at its caller's CPU path (`samples_f32`).
 #[inline(always)]
-pub fn random_samples(seed: u64, first: u64, out: &mut [[f32; 4]]) {
-    let (seed_lo, seed_hi) = (seed as u32, (seed >> 32) as u32);
+pub fn stream_samples(sampler: crate::sampling::Sampler, seed: u64, first: u64, out: &mut [[f32; 4]]) {
     for (l, q) in out.iter_mut().enumerate() {
-        let index = first + l as u64;
-        let w = crate::sampling::hash4([index as u32, (index >> 32) as u32, seed_lo, seed_hi]);
-        *q = shoemake([w[0], w[1], w[2]]);
-    }
-}
-
-/// [`random_samples`] for the QMC stream.
-#[inline(always)]
-pub fn qmc_samples(seed: u64, first: u64, out: &mut [[f32; 4]]) {
-    for (l, q) in out.iter_mut().enumerate() {
-        *q = shoemake(crate::sampling::Sampler::Qmc.point(seed, first + l as u64));
+        *q = shoemake(sampler.point(seed, first + l as u64));
     }
 }

@@ -267,21 +267,29 @@ impl<'a> FastLanes<'a> {
     /// as [`SINGULAR_BIT`]): through the f32 screen where the model has one, the rows it
     /// leaves and every row of the other models through the f64 lanes.
     pub fn status_codes<R: Row>(&self, rows: &[R], codes: &mut [u8], level: Level) {
-        let left: Vec<usize> = match &self.cosine {
-            Some(test) => {
-                level.run(Screen { test, rows, codes });
-                codes.iter().enumerate().filter(|(_, c)| **c == UNSURE).map(|(i, _)| i).collect()
-            }
-            None => (0..rows.len()).collect(),
+        let Some(test) = &self.cosine else {
+            let qs: Vec<[f64; 4]> = rows.iter().map(|r| r.f64s()).collect();
+            return self.lanes_codes(&qs, codes, level);
         };
+        level.run(Screen { test, rows, codes });
+        let left: Vec<usize> = (0..rows.len()).filter(|&i| codes[i] == UNSURE).collect();
         if left.is_empty() {
             return;
         }
         let qs: Vec<[f64; 4]> = left.iter().map(|&i| rows[i].f64s()).collect();
+        let mut decided = vec![0; qs.len()];
+        self.lanes_codes(&qs, &mut decided, level);
+        for (&i, code) in left.iter().zip(decided) {
+            codes[i] = code;
+        }
+    }
+
+    /// The status codes of `qs` through the f64 lanes.
+    fn lanes_codes(&self, qs: &[[f64; 4]], codes: &mut [u8], level: Level) {
         let mut statuses = vec![StatusOnly::EMPTY; qs.len()];
-        self.run_block(&qs, Precision::F64, &mut statuses, level);
-        for (&i, s) in left.iter().zip(&statuses) {
-            codes[i] = s.0.status as u8 | if s.0.singular { SINGULAR_BIT } else { 0 };
+        self.run_block(qs, Precision::F64, &mut statuses, level);
+        for (code, s) in codes.iter_mut().zip(&statuses) {
+            *code = s.0.status as u8 | if s.0.singular { SINGULAR_BIT } else { 0 };
         }
     }
 
@@ -346,9 +354,6 @@ pub const SINGULAR_BIT: u8 = 8;
 /// The status-only classification of a status code.
 fn status_of_code(code: u8) -> Classification {
     let status = Status::ALL[(code & !SINGULAR_BIT) as usize];
-    if status == Status::InvalidInput {
-        return Classification::INVALID;
-    }
     Classification { status, singular: code & SINGULAR_BIT != 0, swing_margin: f64::NAN, twist_margin: f64::NAN }
 }
 
