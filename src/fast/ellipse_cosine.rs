@@ -12,6 +12,7 @@
 //! ellipses; cos √ρ has none.
 
 use super::twist_arc::TwistArc;
+use crate::lane::{AtLevel, Lane};
 use crate::limits::{SwingLimit, TwistLimit};
 use crate::{Joint, Parametrization};
 use std::f64::consts::PI;
@@ -173,6 +174,22 @@ impl TwistTest for FreeTwist {
     #[inline(always)]
     fn contains(&self, _: f32, _: f32) -> (bool, bool) {
         (true, false)
+    }
+}
+
+/// The f32 screen of a block as work for [`Level::run`] (its lanes type unused: the screen's
+/// loop is vectorized by the compiler at the level's target features).
+pub struct Screen<'a, R> {
+    pub test: &'a EllipseCosine,
+    pub rows: &'a [R],
+    pub codes: &'a mut [u8],
+}
+
+impl<R: Row> AtLevel for Screen<'_, R> {
+    type Output = ();
+    #[inline(always)]
+    fn run<L: Lane>(self) {
+        self.test.screen(self.rows, self.codes)
     }
 }
 

@@ -22,7 +22,7 @@ use crate::tally::{Comparison, Tallies};
 use crate::{Classification, Joint, Status};
 use ellipse::EllipseSwing;
 pub use ellipse_cosine::Row;
-use ellipse_cosine::{EllipseCosine, UNSURE};
+use ellipse_cosine::{EllipseCosine, Screen, UNSURE};
 use kernel::{ModelLanes, SwingLanes};
 use param_polygon::ParamPolygonSwing;
 use rayon::prelude::*;
@@ -355,22 +355,6 @@ pub const SINGULAR_BIT: u8 = 8;
 fn status_of_code(code: u8) -> Classification {
     let status = Status::ALL[(code & !SINGULAR_BIT) as usize];
     Classification { status, singular: code & SINGULAR_BIT != 0, swing_margin: f64::NAN, twist_margin: f64::NAN }
-}
-
-/// The f32 screen of a block as work for [`Level::run`] (its lanes type unused: the screen's
-/// loop is vectorized by the compiler at the level's target features).
-struct Screen<'a, R> {
-    test: &'a EllipseCosine,
-    rows: &'a [R],
-    codes: &'a mut [u8],
-}
-
-impl<R: Row> AtLevel for Screen<'_, R> {
-    type Output = ();
-    #[inline(always)]
-    fn run<L: Lane>(self) {
-        self.test.screen(self.rows, self.codes)
-    }
 }
 
 /// Blocks of a sample stream's f32 samples classified by status in each of `models`, on all
