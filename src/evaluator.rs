@@ -179,6 +179,18 @@ impl Evaluator {
         self.run::<StatusOp>(joint, reader, Precision::F64, |rows| sink(&rows))
     }
 
+    /// The status codes ([`Classification::code`]) of every quaternion of `reader`, handed to
+    /// `sink` chunk by chunk: [`Self::status`] in a byte a row. On the fast CPU path the rows
+    /// stay in the file's float type, float32 rows screened in f32 as they were read.
+    pub fn status_codes(
+        &self,
+        joint: &Joint,
+        reader: &mut OrientationReader,
+        mut sink: impl FnMut(&[u8]) -> Result<()>,
+    ) -> Result<Timings> {
+        on_backend!(self, b => b.status_codes(joint, reader, &mut sink))
+    }
+
     /// Classifies the quaternions of a slice.
     pub fn classify_slice(&self, joint: &Joint, qs: &[[f64; 4]]) -> Result<Vec<Classification>> {
         self.run_slice::<ClassifyOp>(joint, qs, Precision::F64)

@@ -83,7 +83,22 @@ impl Classification {
         swing_margin: f64::NAN,
         twist_margin: f64::NAN,
     };
+
+    /// Its status code, one byte a row: the status's number, with [`SINGULAR_BIT`] set when
+    /// singular.
+    pub fn code(&self) -> u8 {
+        self.status as u8 | if self.singular { SINGULAR_BIT } else { 0 }
+    }
+
+    /// The status-only classification (margins NaN) of a status code.
+    pub fn of_code(code: u8) -> Classification {
+        let status = Status::ALL[(code & !SINGULAR_BIT) as usize];
+        Classification { status, singular: code & SINGULAR_BIT != 0, swing_margin: f64::NAN, twist_margin: f64::NAN }
+    }
 }
+
+/// The bit of a status code ([`Classification::code`]) that carries the singular flag.
+pub const SINGULAR_BIT: u8 = 8;
 
 /// What an evaluation must find besides the status.
 #[derive(Clone, Copy, PartialEq, Eq)]

@@ -103,5 +103,5 @@ pub use error::{Error, Result};
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
 pub use gradient::Gradients;
-pub use joint::{BOUNDARY_TOLERANCE, Classification, Joint, SINGULAR_BAND, Status};
+pub use joint::{BOUNDARY_TOLERANCE, Classification, Joint, SINGULAR_BAND, SINGULAR_BIT, Status};
 pub use swing_twist::{Parametrization, SwingTwist};

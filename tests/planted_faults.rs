@@ -61,10 +61,24 @@ const FAULTS: &[Fault] = &[
     },
     Fault {
         name: "the ellipse's radii swapped in the status test",
-        joint: "shoulder",
+        joint: EULER_ELLIPSE,
         check: Check::StatusOnly,
         text: "let u = parts.swing / limits.swing.xy;",
         replacement: "let u = parts.swing / limits.swing.yx;",
+    },
+    Fault {
+        name: "the axis-angle ellipse's radii swapped in its cosine test",
+        joint: "shoulder",
+        check: Check::StatusOnly,
+        text: "test = ellipse_cosine(limits.cosine.xy, scaled);",
+        replacement: "test = ellipse_cosine(limits.cosine.yx, scaled);",
+    },
+    Fault {
+        name: "the cosine test's band ignored",
+        joint: "shoulder",
+        check: Check::StatusOnly,
+        text: "abs(test.d) <= limits.cosine.z * test.n",
+        replacement: "abs(test.d) <= 0.0 * test.n",
     },
     Fault {
         name: "a spherical polygon's edge to the vertex after next",

@@ -78,7 +78,7 @@ fn rust_and_wgsl_layouts_agree() {
     for m in [&classify, &clamp] {
         assert_eq!(
             wgsl_layout(m, "JointLimits"),
-            rust_layout!(JointLimits, kind, counts, offsets, swing, twist, twist_arc)
+            rust_layout!(JointLimits, kind, counts, offsets, swing, twist, twist_arc, cosine)
         );
         assert_eq!(wgsl_layout(m, "TwistSample"), rust_layout!(TwistSample, direction, range));
     }

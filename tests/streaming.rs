@@ -101,7 +101,9 @@ fn every_device_keeps_every_row_of_a_several_chunk_input() {
 }
 
 /// Big-endian float64 .npy and CSV inputs of the same size: the rows read in order, whatever
-/// the format, on the f64 reference, the fast CPU path and the GPU.
+/// the format, on the f64 reference, the fast CPU path and the GPU; status-only also from a
+/// big-endian float32 .npy of the same (f32) values: the fast CPU path reads rows in the
+/// file's own type.
 #[test]
 fn big_endian_and_csv_inputs_of_several_chunks_read_in_order() {
     let dir = tmp();
@@ -113,6 +115,13 @@ fn big_endian_and_csv_inputs_of_several_chunks_read_in_order() {
     let csv = p(&dir, "in.csv");
     let text: String = qs.iter().map(|q| format!("{},{},{},{}\n", q[0], q[1], q[2], q[3])).collect();
     std::fs::write(&csv, text).unwrap();
+    let status_only = |input: &std::path::Path, device: &str| {
+        let status = p(&dir, "status.npz");
+        let args = ["classify", "--status-only", "--joint", JOINT, "--device", device, "--input", s(input)];
+        run_ok(&[&args[..], &["--output", s(&status)]].concat());
+        let report = compare_statuses(&joint, &qs, &expected, &classifications(&status));
+        assert_agrees(&format!("status-only classify of {} on {device}", input.display()), &report);
+    };
     for (input, devices) in [(&big, ["reference", "gpu"]), (&csv, ["cpu", "gpu"])] {
         for device in devices {
             let what = format!("{} on {device}", input.display());
@@ -127,5 +136,9 @@ fn big_endian_and_csv_inputs_of_several_chunks_read_in_order() {
             let report = compare_clamps(&joint, &qs, &expected, &out, Precision::F64);
             assert_agrees(&format!("clamp of {what}"), &report);
         }
+        status_only(input, "cpu");
     }
+    let big32 = p(&dir, "in-big32.npy");
+    write_npy_in(&big32, &qs, Dtype::F32, Endian::Big);
+    status_only(&big32, "cpu");
 }

@@ -6,6 +6,7 @@
 #import curve
 #import spherical_polygon
 #import twist
+#import ellipse_cosine
 
 struct Evaluation {
     status: u32,
@@ -113,23 +114,38 @@ fn status_word(raw: vec4<f32>) -> u32 {
     }
     let scaled = quat_prescale(raw);
     let param = parametrization();
-    let direction = normalize(quat_rotate(normalize(scaled), vec3<f32>(0.0, 0.0, 1.0)));
-    // An axis-angle swing and a constant twist take no full decomposition.
+    // An axis-angle swing and a constant twist take no full decomposition; an axis-angle
+    // ellipse with its cosine test, no atan2 either.
     let alone = param == AXIS_ANGLE && JOINT_TWIST != TWIST_VARYING;
+    let cosine = alone && JOINT_SHAPE == SWING_ELLIPSE && (limits.counts.w & FLAG_ELLIPSE_COSINE) != 0u;
+    var direction: vec3<f32>;
     var parts: SwingTwist;
     var singularity: f32;
-    if (alone) {
-        let swing = axis_angle_swing(scaled);
-        parts.swing = swing.swing;
-        singularity = swing.singularity;
+    var test: Cosine;
+    if (cosine) {
+        test = ellipse_cosine(limits.cosine.xy, scaled);
+        // 2·sin(δ/2) ≤ δ: the singularity bounded below, which only widens the bands.
+        singularity = 2.0 * sqrt(test.cos2 / test.n);
     } else {
-        parts = decompose(scaled, param);
-        singularity = singularity_distance(direction, param);
+        direction = normalize(quat_rotate(normalize(scaled), vec3<f32>(0.0, 0.0, 1.0)));
+        if (alone) {
+            let swing = axis_angle_swing(scaled);
+            parts.swing = swing.swing;
+            singularity = swing.singularity;
+        } else {
+            parts = decompose(scaled, param);
+            singularity = singularity_distance(direction, param);
+        }
     }
     let band = uncertain_band(singularity);
     var swing_ok = true;
     var unsure = singular_edge(singularity);
-    if (JOINT_SHAPE == SWING_ELLIPSE) {
+    if (cosine) {
+        swing_ok = test.d >= 0.0;
+        let near_singular = test.cos2 < COSINE_NEAR_SINGULAR * test.n;
+        let clearly_outside = test.along < limits.cosine.w * test.n;
+        unsure = unsure || abs(test.d) <= limits.cosine.z * test.n || (near_singular && !clearly_outside);
+    } else if (JOINT_SHAPE == SWING_ELLIPSE) {
         let u = parts.swing / limits.swing.xy;
         let e = dot(u, u);
         swing_ok = e <= 1.0;

@@ -14,6 +14,9 @@ struct JointLimits {
     twist: vec4<f32>,
     // cos, sin of the constant twist's min, then of its max
     twist_arc: vec4<f32>,
+    // an axis-angle ellipse's cosine test (FLAG_ELLIPSE_COSINE): k1², k2², its band, the cos θ
+    // below which a swing is clearly outside
+    cosine: vec4<f32>,
 }
 
 // direction.xyz = unit limb direction; range.xy = twist min, max (rad).

@@ -17,10 +17,11 @@ pub(crate) use twin::Twin;
 use crate::Result;
 use crate::finish::Precision;
 use crate::gpu::Timings;
+use crate::io::OrientationReader;
 use crate::joint::Joint;
 use crate::sampling::Sampler;
 use crate::tally::{Comparison, Tallies};
-use ops::Op;
+use ops::{Op, StatusOp};
 use std::ops::{Deref, Range};
 
 /// Rows per chunk on the CPU.
@@ -64,10 +65,37 @@ pub(crate) trait Backend {
         sink: impl FnMut(Vec<O::Host>) -> Result<()>,
     ) -> Result<Timings>;
 
+    /// The status codes ([`crate::Classification::code`]) of every row of `reader`, handed to
+    /// `sink` chunk by chunk.
+    fn status_codes(
+        &self,
+        joint: &Joint,
+        reader: &mut OrientationReader,
+        sink: &mut dyn FnMut(&[u8]) -> Result<()>,
+    ) -> Result<Timings>
+    where
+        Self: Sized,
+    {
+        coded_statuses(self, joint, reader, sink)
+    }
+
     /// Tallies the statuses of `stream`'s samples against `joint`; `progress` hears of sample
     /// counts as they are done.
     fn tally(&self, joint: &Joint, stream: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Tallies>;
 
     /// Counts `stream`'s samples valid in `a`, in `b`, in both; `progress` as for `tally`.
     fn compare(&self, a: &Joint, b: &Joint, stream: &Stream, progress: &(dyn Fn(u64) + Sync)) -> Result<Comparison>;
+}
+
+/// The status codes of every row of `reader`: the status operation's results, coded.
+fn coded_statuses(
+    backend: &impl Backend,
+    joint: &Joint,
+    reader: &mut OrientationReader,
+    sink: &mut dyn FnMut(&[u8]) -> Result<()>,
+) -> Result<Timings> {
+    let chunks = std::iter::from_fn(|| reader.next_chunk(backend.chunk_rows()).transpose());
+    backend.run::<StatusOp, _>(joint, chunks, Precision::F64, |rows| {
+        sink(&rows.iter().map(crate::Classification::code).collect::<Vec<u8>>())
+    })
 }

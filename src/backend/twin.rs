@@ -2,12 +2,13 @@
 //! arithmetic), else the shaders' f32 twin, its rows finished on the host as the GPU's are.
 
 use super::ops::{Op, finish_rows, to_f32};
-use super::{Backend, Stream};
+use super::{Backend, CPU_CHUNK_ROWS, Stream, coded_statuses};
 use crate::Result;
 use crate::cpu::{CpuTwin, TwinFaults};
 use crate::fast::FastLanes;
 use crate::finish::Precision;
 use crate::gpu::Timings;
+use crate::io::{NativeRows, OrientationReader};
 use crate::joint::Joint;
 use crate::tally::{Comparison, Tallies};
 use std::ops::Deref;
@@ -53,6 +54,33 @@ impl Backend for Twin {
             let chunk = chunk?;
             let rows = O::on_twin(&twin, &to_f32(&chunk));
             sink(finish_rows::<O>(joint, lanes.as_ref(), &chunk, &rows, precision))?;
+        }
+        Ok(Timings::default())
+    }
+
+    fn status_codes(
+        &self,
+        joint: &Joint,
+        reader: &mut OrientationReader,
+        sink: &mut dyn FnMut(&[u8]) -> Result<()>,
+    ) -> Result<Timings> {
+        let Some(lanes) = self.lanes(joint) else { return coded_statuses(self, joint, reader, sink) };
+        // Rows in the file's own type: float32 rows go to the f32 screen as they were read. The
+        // next chunk is read while this one is screened, on the threads the screen leaves.
+        let (mut rows, mut next, mut codes) = (NativeRows::default(), NativeRows::default(), Vec::new());
+        let mut more = reader.next_native(CPU_CHUNK_ROWS, &mut rows)?;
+        while more {
+            codes.resize(rows.len(), 0);
+            let (read, ()) = rayon::join(
+                || reader.next_native(CPU_CHUNK_ROWS, &mut next),
+                || match &rows {
+                    NativeRows::F32(rows) => lanes.status_codes_on_all_threads(rows, &mut codes),
+                    NativeRows::F64(rows) => lanes.status_codes_on_all_threads(rows, &mut codes),
+                },
+            );
+            sink(&codes)?;
+            std::mem::swap(&mut rows, &mut next);
+            more = read?;
         }
         Ok(Timings::default())
     }

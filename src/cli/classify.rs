@@ -23,17 +23,25 @@ pub fn run(batch: &BatchArgs, output: &Path, contents: ArchiveContents) -> Resul
     let mut writer = ClassificationWriter::create(output, reader.rows(), contents)?;
     let progress = Progress::new("classify", reader.rows() as u64);
     let mut counts = Counts::default();
-    let mut take = |chunk: &[Classification], gradients: Option<&[swingtwist::Gradients]>| {
+    // Each chunk's statuses and singular flags counted as it is written.
+    let mut note = |chunk: &[Classification]| {
         counts.add(chunk.iter().map(|c| (c.status, c.singular)));
         progress.advance(chunk.len() as u64);
-        writer.write(chunk, gradients)
     };
     match contents {
-        ArchiveContents::StatusOnly => evaluator.status(&joint, &mut reader, |chunk| take(chunk, None))?,
-        ArchiveContents::Margins => evaluator.classify(&joint, &mut reader, |chunk| take(chunk, None))?,
+        ArchiveContents::StatusOnly => evaluator.status_codes(&joint, &mut reader, |codes| {
+            counts.add_codes(codes);
+            progress.advance(codes.len() as u64);
+            writer.write_codes(codes)
+        })?,
+        ArchiveContents::Margins => evaluator.classify(&joint, &mut reader, |chunk| {
+            note(chunk);
+            writer.write(chunk, None)
+        })?,
         ArchiveContents::Gradients => evaluator.classify_with_gradients(&joint, &mut reader, |rows| {
             let (classes, gradients): (Vec<Classification>, Vec<swingtwist::Gradients>) = rows.iter().copied().unzip();
-            take(&classes, Some(&gradients))
+            note(&classes);
+            writer.write(&classes, Some(&gradients))
         })?,
     };
     writer.commit()?;

@@ -4,11 +4,14 @@
 use super::bench::{haar, per_s};
 use anyhow::Result;
 use serde_json::{Value, json};
+use std::io::Write;
 use std::time::Instant;
-use swingtwist::Joint;
 use swingtwist::evaluator::Evaluator;
 use swingtwist::fast::FastLanes;
+use swingtwist::io::OrientationReader;
+use swingtwist::io::npy::{self, Dtype};
 use swingtwist::lane::Level;
+use swingtwist::{Joint, Status};
 
 /// Bytes a status-only row reads at least: a float32 quaternion (its status byte written adds
 /// a sixteenth).
@@ -17,7 +20,7 @@ const STATUS_ROW_BYTES: f64 = 16.0;
 /// The memory bound of status-only work and how near the fast CPU path comes, on all threads:
 /// the bandwidth of reading rows from memory (a sum of their 64-bit words, four accumulators,
 /// so that memory bounds it; best of three), the shoulder's status-only classify of the same
-/// rows as `classify --status-only` runs it (widened to float64 a chunk at a time), and the
+/// rows as `classify --status-only` runs it (from a float32 .npy in the page cache), and the
 /// fast path's status codes of them as float32 rows: from memory on all threads, and from cache
 /// (a 1 MiB block, over and over) on one.
 pub(super) fn memory_figures(quick: bool, as_json: bool, cpu: &Evaluator) -> Result<Value> {
@@ -47,21 +50,14 @@ pub(super) fn memory_figures(quick: bool, as_json: bool, cpu: &Evaluator) -> Res
     let bandwidth = STATUS_ROW_BYTES * rows as f64 / best;
     let qs: &[[f32; 4]] = bytemuck::cast_slice(&words);
     let joint = Joint::load("shoulder")?;
-    let started = Instant::now();
-    let mut valid = 0;
-    for chunk in qs.chunks(1 << 20) {
-        let wide: Vec<[f64; 4]> = chunk.iter().map(|q| q.map(f64::from)).collect();
-        valid += cpu.status_slice(&joint, &wide)?.iter().filter(|c| c.status == swingtwist::Status::Valid).count();
-    }
-    std::hint::black_box(valid);
-    let status_per_s = rows as f64 / started.elapsed().as_secs_f64();
+    let status_per_s = status_only_classify_per_s(&joint, qs, cpu)?;
     let share = status_per_s * STATUS_ROW_BYTES / bandwidth;
     let (codes_per_s, cached_per_s) = status_codes_figures(&joint, qs)?;
     let codes_share = codes_per_s * STATUS_ROW_BYTES / bandwidth;
     if !as_json {
         println!(
-            "memory: {:.1} GB/s reading (float32 rows: {} at most); shoulder status-only from memory {} \
-             ({:.1}% of that); its status codes of float32 rows from memory {} ({:.1}%), from cache on \
+            "memory: {:.1} GB/s reading (float32 rows: {} at most); shoulder classify --status-only of a \
+             float32 .npy in the page cache {} ({:.1}% of that); its status codes of float32 rows from memory {} ({:.1}%), from cache on \
              one thread {}",
             bandwidth / 1e9,
             per_s(bandwidth / STATUS_ROW_BYTES),
@@ -78,6 +74,29 @@ pub(super) fn memory_figures(quick: bool, as_json: bool, cpu: &Evaluator) -> Res
         "shoulder_status_codes_f32_per_s": codes_per_s, "status_codes_share_of_bound": codes_share,
         "shoulder_status_codes_from_cache_one_thread_per_s": cached_per_s,
     }))
+}
+
+/// Rows a second of `classify --status-only`'s path for `joint` on `cpu`: `qs` written to a
+/// float32 .npy (read once first, so that it is in the page cache), then read and classified
+/// chunk by chunk.
+fn status_only_classify_per_s(joint: &Joint, qs: &[[f32; 4]], cpu: &Evaluator) -> Result<f64> {
+    let mut file = tempfile::NamedTempFile::new()?;
+    npy::write_header(&mut file, Dtype::F32, &[qs.len(), 4])?;
+    file.write_all(bytemuck::cast_slice(qs))?;
+    file.flush()?;
+    let mut best = f64::INFINITY;
+    for _ in 0..2 {
+        let mut reader = OrientationReader::open(file.path())?;
+        let started = Instant::now();
+        let mut valid = 0;
+        cpu.status_codes(joint, &mut reader, |codes| {
+            valid += codes.iter().filter(|&&c| c == Status::Valid as u8).count();
+            Ok(())
+        })?;
+        std::hint::black_box(valid);
+        best = best.min(started.elapsed().as_secs_f64());
+    }
+    Ok(qs.len() as f64 / best)
 }
 
 /// The fast path's status codes of `qs` (float32 rows) for `joint`: rows a second from memory

@@ -3,6 +3,7 @@
 //! uncertain bit where the f32 arithmetic cannot vouch for the status, and a clamp's boundary
 //! point as a seed for the host's f64 polish.
 
+use super::ellipse_cosine::ellipse_cosine;
 use super::joint::{Kernel, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON, TWIST_CONSTANT, TWIST_UNLIMITED};
 use super::planted::TwinFault;
 use super::quat::{quat_is_usable, quat_prescale, quat_rotate};
@@ -11,9 +12,9 @@ use super::swing_twist::{
 };
 use super::twist::{twist_clamp, twist_margin};
 use crate::layout::{
-    AXIS_ANGLE, ClampRow, ClassifyRow, SINGULAR_BAND, STATUS_BOTH_OUT, STATUS_INVALID, STATUS_SWING_OUT,
-    STATUS_TWIST_OUT, STATUS_VALID, TWIST_VARYING, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR,
-    WORD_SWING_MOVED, WORD_UNCERTAIN,
+    AXIS_ANGLE, COSINE_NEAR_SINGULAR, ClampRow, ClassifyRow, FLAG_ELLIPSE_COSINE, SINGULAR_BAND, STATUS_BOTH_OUT,
+    STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT, STATUS_VALID, TWIST_VARYING, UNCERTAIN_MARGIN,
+    UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
 use glam::{Vec2, Vec2Swizzles, Vec3, Vec4, Vec4Swizzles};
 
@@ -188,17 +189,32 @@ impl Kernel<'_> {
         }
         let scaled = quat_prescale(raw);
         let param = self.parametrization();
-        let direction = quat_rotate(scaled.normalize(), Vec3::Z).normalize();
-        // An axis-angle swing and a constant twist take no full decomposition.
+        // An axis-angle swing and a constant twist take no full decomposition; an axis-angle
+        // ellipse with its cosine test, no atan2 either.
         let alone = param == AXIS_ANGLE && self.limits.kind[2] != TWIST_VARYING;
-        let (parts, singularity) = if alone {
+        let cosine = alone && self.limits.kind[1] == SWING_ELLIPSE && self.limits.counts[3] & FLAG_ELLIPSE_COSINE != 0;
+        let [k1, k2, cosine_band, outside_below] = self.limits.cosine;
+        let k_squared = if self.planted(TwinFault::EllipseRadiiSwapped) { [k2, k1] } else { [k1, k2] };
+        let test = ellipse_cosine(k_squared, scaled.to_array());
+        let direction = quat_rotate(scaled.normalize(), Vec3::Z).normalize();
+        let (parts, singularity) = if cosine {
+            // 2·sin(δ/2) ≤ δ: the singularity bounded below, which only widens the bands.
+            (SwingTwist { swing: Vec2::NAN, twist: f32::NAN }, 2.0 * (test.cos2 / test.n).sqrt())
+        } else if alone {
             let swing = axis_angle_swing(scaled);
             (SwingTwist { swing: swing.swing, twist: f32::NAN }, swing.singularity)
         } else {
             (decompose(scaled, param), singularity_distance(direction, param))
         };
-        let band = if self.planted(TwinFault::UncertainBandIgnored) { 0.0 } else { uncertain_band(singularity) };
+        let ignored = self.planted(TwinFault::UncertainBandIgnored);
+        let band = if ignored { 0.0 } else { uncertain_band(singularity) };
         let (swing_ok, swing_unsure) = match self.limits.kind[1] {
+            SWING_ELLIPSE if cosine => {
+                let within = test.d.abs() <= if ignored { 0.0 } else { cosine_band } * test.n;
+                let near_singular = test.cos2 < COSINE_NEAR_SINGULAR as f32 * test.n;
+                let clearly_outside = test.along < outside_below * test.n;
+                (test.d >= 0.0, within || (near_singular && !clearly_outside))
+            }
             SWING_ELLIPSE => {
                 let radii = Vec2::new(self.limits.swing[0], self.limits.swing[1]);
                 let u = parts.swing / if self.planted(TwinFault::EllipseRadiiSwapped) { radii.yx() } else { radii };

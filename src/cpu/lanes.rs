@@ -1,13 +1,14 @@
 //! Status-only classification, eight orientations at a time, for the commonest models: an
 //! ellipse (or no swing limit) under either parametrization with a constant (or no) twist
-//! range. The same status as `evaluate_status` (within f32 rounding), computed without
+//! range (but an axis-angle ellipse with the cosine test, whose status word is the scalar
+//! `status_word`'s). The same status as `evaluate_status` (within f32 rounding), computed without
 //! branches so that the compiler vectorizes each step across the lanes: the ellipse test and
 //! the twist test need no nearest-point search and, written on the quaternion's components,
 //! only the atan2 of the swing angle and of the twist.
 
 use super::joint::{Kernel, SWING_ELLIPSE, SWING_UNLIMITED, TWIST_CONSTANT, TWIST_UNLIMITED};
 use super::math::atan_unit;
-use crate::layout::{AXIS_ANGLE, HALF_PI, PI, TAU};
+use crate::layout::{AXIS_ANGLE, FLAG_ELLIPSE_COSINE, HALF_PI, PI, TAU};
 use crate::layout::{UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_UNCERTAIN};
 
 /// Orientations per group.
@@ -33,6 +34,8 @@ impl LaneLimits {
     pub fn new(kernel: &Kernel) -> Option<LaneLimits> {
         let l = kernel.limits;
         let swing_limited = match l.kind[1] {
+            // An axis-angle ellipse's status word is the cosine test's, without atan2.
+            SWING_ELLIPSE if l.counts[3] & FLAG_ELLIPSE_COSINE != 0 => return None,
             SWING_ELLIPSE => true,
             SWING_UNLIMITED => false,
             _ => return None,

@@ -7,6 +7,7 @@
 //! allocation per orientation or per block, and the thread pool is rayon's, made once.
 
 mod curve;
+pub mod ellipse_cosine;
 mod evaluate;
 mod joint;
 mod lanes;

@@ -301,12 +301,15 @@ impl<S: SwingLanes> ModelLanes<S> {
         let out = match precision {
             // Valid as it stands, by the reference's own test, or left to the reference.
             Precision::F64 => {
-                handed_back = handed_back | (!valid & !self.valid_as_is(out));
+                handed_back = handed_back | (!valid & !self.valid_as_is(out).0);
                 out
             }
             Precision::F32 => {
                 let mut result = rounded_in_hemisphere(out, e.q);
-                let mut accepted = valid | self.valid_as_is(result);
+                let (as_is, untold) = self.valid_as_is(result);
+                let mut accepted = valid | as_is;
+                // A candidate the lanes cannot judge may be the reference's: such a lane is its.
+                handed_back = handed_back | (!accepted & untold);
                 // The reference's inward steps where rounding landed outside: the limb along
                 // the tangent into the region, the twist off its bound (the tangent only when
                 // some lane needs it).
@@ -335,7 +338,9 @@ impl<S: SwingLanes> ModelLanes<S> {
                         None => e.twist,
                     };
                     let candidate = rounded_in_hemisphere(compose_hemisphere(self.param, swing, twist, e.q), e.q);
-                    let taken = !accepted & self.valid_as_is(candidate);
+                    let (as_is, untold) = self.valid_as_is(candidate);
+                    let taken = !accepted & !handed_back & as_is;
+                    handed_back = handed_back | (!accepted & untold);
                     result = select4(taken, candidate, result);
                     accepted = accepted | taken;
                 }
@@ -354,11 +359,13 @@ impl<S: SwingLanes> ModelLanes<S> {
         (select4(valid, raw, out), Verdicts::new(&e, handed_back))
     }
 
-    /// Whether the reference's test finds each lane of `out` valid, the kernel vouching for it.
+    /// Whether the reference's test finds each lane of `out` valid, the kernel vouching for it,
+    /// and the lanes it cannot vouch for either way.
     #[inline(always)]
-    fn valid_as_is<L: Lane>(&self, out: [L; 4]) -> L::Mask {
+    fn valid_as_is<L: Lane>(&self, out: [L; 4]) -> (L::Mask, L::Mask) {
         let check = self.evaluate(out, Want::Side);
-        check.ok & !check.hit.failed & check.hit.inside & check.twist_in
+        let untold = !check.ok | check.hit.failed;
+        (!untold & check.hit.inside & check.twist_in, untold)
     }
 }
 

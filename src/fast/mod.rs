@@ -19,7 +19,7 @@ use crate::finish::{self, Clamped, Precision};
 use crate::lane::{AtLevel, Lane, Level, MAX_WIDTH};
 use crate::sampling::Sampler;
 use crate::tally::{Comparison, Tallies};
-use crate::{Classification, Joint, Status};
+use crate::{Classification, Joint, SINGULAR_BIT, Status};
 use ellipse::EllipseSwing;
 pub use ellipse_cosine::Row;
 use ellipse_cosine::{EllipseCosine, Screen, UNSURE};
@@ -44,7 +44,8 @@ pub struct FastLanes<'a> {
 enum Model<'a> {
     Ellipse(ModelLanes<EllipseSwing<'a>>),
     ParamPolygon(ModelLanes<ParamPolygonSwing<'a>>),
-    SphericalPolygon(ModelLanes<PolygonSwing<'a>>),
+    /// Boxed: its crossing tables make it the largest by far.
+    SphericalPolygon(Box<ModelLanes<PolygonSwing<'a>>>),
 }
 
 /// One operation's results, as the lanes and the reference give them.
@@ -207,7 +208,7 @@ impl<'a> FastLanes<'a> {
         } else if let Some(swing) = ParamPolygonSwing::new(joint) {
             Model::ParamPolygon(ModelLanes::new(joint, swing))
         } else {
-            Model::SphericalPolygon(ModelLanes::new(joint, PolygonSwing::new(joint)?))
+            Model::SphericalPolygon(Box::new(ModelLanes::new(joint, PolygonSwing::new(joint)?)))
         };
         Some(FastLanes { joint, model, cosine: EllipseCosine::new(joint) })
     }
@@ -252,15 +253,20 @@ impl<'a> FastLanes<'a> {
 
     /// [`Self::status`] compiled for `level` (which the CPU must run).
     pub fn status_at(&self, qs: &[[f64; 4]], level: Level) -> Vec<Classification> {
-        let mut out = vec![Classification::INVALID; qs.len()];
-        out.par_chunks_mut(BLOCK).zip(qs.par_chunks(BLOCK)).for_each(|(out, qs)| {
-            let mut codes = [0; BLOCK];
-            self.status_codes(qs, &mut codes[..qs.len()], level);
-            for (o, &code) in out.iter_mut().zip(&codes) {
-                *o = status_of_code(code);
-            }
+        let mut codes = vec![0; qs.len()];
+        self.status_codes_at(qs, &mut codes, level);
+        codes.into_iter().map(Classification::of_code).collect()
+    }
+
+    /// The status codes ([`Classification::code`]) of `rows` into `codes`, on all threads.
+    pub fn status_codes_on_all_threads<R: Row>(&self, rows: &[R], codes: &mut [u8]) {
+        self.status_codes_at(rows, codes, Level::active())
+    }
+
+    fn status_codes_at<R: Row>(&self, rows: &[R], codes: &mut [u8], level: Level) {
+        codes.par_chunks_mut(BLOCK).zip(rows.par_chunks(BLOCK)).for_each(|(codes, rows)| {
+            self.status_codes(rows, codes, level);
         });
-        out
     }
 
     /// The status codes of a block of rows on this thread (the status, and the singular flag
@@ -289,7 +295,7 @@ impl<'a> FastLanes<'a> {
         let mut statuses = vec![StatusOnly::EMPTY; qs.len()];
         self.run_block(qs, Precision::F64, &mut statuses, level);
         for (code, s) in codes.iter_mut().zip(&statuses) {
-            *code = s.0.status as u8 | if s.0.singular { SINGULAR_BIT } else { 0 };
+            *code = s.0.code();
         }
     }
 
@@ -346,15 +352,6 @@ impl<'a> FastLanes<'a> {
     pub fn clamp_at(&self, qs: &[[f64; 4]], precision: Precision, level: Level) -> Vec<Clamped> {
         self.run::<ClampResult>(qs, precision, level).into_iter().map(|c| c.0).collect()
     }
-}
-
-/// The bit of a status code ([`FastLanes::status_codes`]) that carries the singular flag.
-pub const SINGULAR_BIT: u8 = 8;
-
-/// The status-only classification of a status code.
-fn status_of_code(code: u8) -> Classification {
-    let status = Status::ALL[(code & !SINGULAR_BIT) as usize];
-    Classification { status, singular: code & SINGULAR_BIT != 0, swing_margin: f64::NAN, twist_margin: f64::NAN }
 }
 
 /// Blocks of a sample stream's f32 samples classified by status in each of `models`, on all

@@ -19,6 +19,7 @@ const SHARED: &[(&str, &str)] = &[
     ("curve", include_str!("../../shaders/shared/curve.wgsl")),
     ("spherical_polygon", include_str!("../../shaders/shared/spherical_polygon.wgsl")),
     ("twist", include_str!("../../shaders/shared/twist.wgsl")),
+    ("ellipse_cosine", include_str!("../../shaders/shared/ellipse_cosine.wgsl")),
     ("evaluate", include_str!("../../shaders/shared/evaluate.wgsl")),
     ("sampling", include_str!("../../shaders/shared/sampling.wgsl")),
 ];

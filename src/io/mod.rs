@@ -11,9 +11,10 @@ pub mod npz;
 
 pub use atomic::remove_partial_outputs;
 
-use crate::joint::Classification;
+use crate::joint::{Classification, SINGULAR_BIT};
 use crate::{Error, Result};
 use atomic::AtomicOutput;
+pub use npy::NativeRows;
 use npy::{Dtype, OrientationHeader};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Read, Seek, SeekFrom, Write};
@@ -180,6 +181,24 @@ impl OrientationReader {
         Ok(if chunk.is_empty() { None } else { Some(chunk) })
     }
 
+    /// The next at most `max_rows` quaternions into `into`, in the file's own float type where
+    /// it is an .npy (float32 rows not widened; `into`'s buffer reused), else as float64;
+    /// false at the end.
+    pub fn next_native(&mut self, max_rows: usize, into: &mut NativeRows) -> Result<bool> {
+        if let Source::Npy { file, header } = &mut self.source {
+            let rows = header.rows.min(max_rows);
+            if rows == 0 {
+                return Ok(false);
+            }
+            npy::read_native(file, header, rows, into).map_err(|e| Error::io(&self.path, e))?;
+            header.rows -= rows;
+            return Ok(true);
+        }
+        let Some(chunk) = self.next_chunk(max_rows)? else { return Ok(false) };
+        *into = NativeRows::F64(chunk);
+        Ok(true)
+    }
+
     /// Every remaining quaternion.
     pub fn read_all(mut self) -> Result<Vec<[f64; 4]>> {
         let mut all = Vec::with_capacity(self.rows);
@@ -263,6 +282,18 @@ impl ClassificationWriter {
             self.npz.append(index, bytes).map_err(|e| self.out.error(e))?;
         }
         Ok(())
+    }
+
+    /// Appends the next rows' status codes ([`Classification::code`]) to a status-only archive.
+    pub fn write_codes(&mut self, codes: &[u8]) -> Result<()> {
+        if self.contents != ArchiveContents::StatusOnly {
+            let message = "status codes fill only a status-only archive (it has margins)";
+            return Err(self.out.error(std::io::Error::other(message)));
+        }
+        let status: Vec<u8> = codes.iter().map(|c| c & !SINGULAR_BIT).collect();
+        self.npz.append(0, &status).map_err(|e| self.out.error(e))?;
+        let singular: Vec<u8> = codes.iter().map(|c| c >> SINGULAR_BIT.trailing_zeros() & 1).collect();
+        self.npz.append(1, &singular).map_err(|e| self.out.error(e))
     }
 
     /// Completes the archive and puts it in place; fails if fewer rows were written than

@@ -204,27 +204,88 @@ pub fn write_header(w: &mut impl Write, dtype: Dtype, shape: &[usize]) -> std::i
     w.write_all(b"\n")
 }
 
-/// Reads exactly `rows` rows of 4 floats following a parsed header.
-pub fn read_rows(r: &mut impl Read, header: &OrientationHeader, rows: usize) -> std::io::Result<Vec<[f64; 4]>> {
-    let size = header.dtype.size();
-    let mut bytes = vec![0u8; rows * 4 * size];
-    r.read_exact(&mut bytes)?;
-    let value = |b: &[u8]| -> f64 {
-        match (header.dtype, header.big_endian) {
-            (Dtype::F32, false) => f32::from_le_bytes(b.try_into().unwrap()) as f64,
-            (Dtype::F32, true) => f32::from_be_bytes(b.try_into().unwrap()) as f64,
-            (_, false) => f64::from_le_bytes(b.try_into().unwrap()),
-            (_, true) => f64::from_be_bytes(b.try_into().unwrap()),
+/// Rows of orientations in the file's own float type: float32 rows are not widened, so that
+/// status-only work reads them at memory speed.
+#[derive(Debug)]
+pub enum NativeRows {
+    /// float32 rows.
+    F32(Vec<[f32; 4]>),
+    /// float64 rows.
+    F64(Vec<[f64; 4]>),
+}
+
+impl Default for NativeRows {
+    fn default() -> Self {
+        NativeRows::F64(Vec::new())
+    }
+}
+
+impl NativeRows {
+    /// The number of rows.
+    pub fn len(&self) -> usize {
+        match self {
+            NativeRows::F32(rows) => rows.len(),
+            NativeRows::F64(rows) => rows.len(),
         }
-    };
-    Ok(bytes
-        .chunks_exact(4 * size)
-        .map(|row| {
-            let mut q = [0.0; 4];
-            for (c, b) in q.iter_mut().zip(row.chunks_exact(size)) {
-                *c = value(b);
-            }
-            q
-        })
-        .collect())
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The rows as float64 (float32 widened exactly).
+    pub fn into_f64(self) -> Vec<[f64; 4]> {
+        match self {
+            NativeRows::F32(rows) => rows.iter().map(|q| q.map(f64::from)).collect(),
+            NativeRows::F64(rows) => rows,
+        }
+    }
+}
+
+/// Reads exactly `rows` rows of 4 floats following a parsed header into `into`, reusing its
+/// buffer when it holds the file's type.
+pub fn read_native(
+    r: &mut impl Read,
+    header: &OrientationHeader,
+    rows: usize,
+    into: &mut NativeRows,
+) -> std::io::Result<()> {
+    // The bytes land in the rows' own memory; only a file of the other byte order is swapped.
+    let swap = header.big_endian != cfg!(target_endian = "big");
+    if header.dtype == Dtype::F32 {
+        if !matches!(into, NativeRows::F32(_)) {
+            *into = NativeRows::F32(Vec::new());
+        }
+        let NativeRows::F32(out) = into else { unreachable!("made float32 above") };
+        fill(r, out, rows, swap.then_some((|c: f32| f32::from_bits(c.to_bits().swap_bytes())) as fn(f32) -> f32))
+    } else {
+        if !matches!(into, NativeRows::F64(_)) {
+            *into = NativeRows::F64(Vec::new());
+        }
+        let NativeRows::F64(out) = into else { unreachable!("made float64 above") };
+        fill(r, out, rows, swap.then_some((|c: f64| f64::from_bits(c.to_bits().swap_bytes())) as fn(f64) -> f64))
+    }
+}
+
+/// `out` resized to `rows` rows and filled from `r`, each value through `swap` if given.
+fn fill<T: bytemuck::Pod + Default>(
+    r: &mut impl Read,
+    out: &mut Vec<[T; 4]>,
+    rows: usize,
+    swap: Option<fn(T) -> T>,
+) -> std::io::Result<()> {
+    out.resize(rows, [T::default(); 4]);
+    r.read_exact(bytemuck::cast_slice_mut(out))?;
+    if let Some(swap) = swap {
+        out.as_flattened_mut().iter_mut().for_each(|c| *c = swap(*c));
+    }
+    Ok(())
+}
+
+/// Reads exactly `rows` rows of 4 floats following a parsed header, as float64.
+pub fn read_rows(r: &mut impl Read, header: &OrientationHeader, rows: usize) -> std::io::Result<Vec<[f64; 4]>> {
+    let mut native = NativeRows::default();
+    read_native(r, header, rows, &mut native)?;
+    Ok(native.into_f64())
 }

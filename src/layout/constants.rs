@@ -29,6 +29,13 @@ impl Wgsl for f64 {
     }
 }
 
+impl<const N: usize> Wgsl for [f32; N] {
+    fn declaration(&self, name: &str) -> String {
+        let values: Vec<String> = self.iter().map(|v| format!("{v:e}")).collect();
+        format!("const {name} = array<f32, {N}>({});\n", values.join(", "))
+    }
+}
+
 /// Declares each constant and lists it, once, in [`wgsl_constants`].
 macro_rules! shared {
     ($($(#[$doc:meta])* $name:ident: $ty:ty = $value:expr;)*) => {
@@ -88,6 +95,18 @@ shared! {
 
     /// `JointLimits.counts[3]` bit: the ellipse's quarter arc has its single-root certificate.
     FLAG_SINGLE_ROOT: u32 = 1;
+    /// `JointLimits.counts[3]` bit: `JointLimits.cosine` holds an axis-angle ellipse's cosine
+    /// status test (see `src/cpu/ellipse_cosine.rs`).
+    FLAG_ELLIPSE_COSINE: u32 = 2;
+    /// The cosine test's near-singular cut (the reference's).
+    COSINE_NEAR_SINGULAR: f64 = crate::limits::ellipse::COSINE_NEAR_SINGULAR;
+    /// Terms after the first of the cosine test's series of cos √ρ (0 ≤ ρ ≤ π²): to ρ⁹, the
+    /// next term under 4e-9.
+    COS_SQRT_TERMS: u32 = 9;
+    /// Its factors, nested as 1 − ρ·c₁·(1 − ρ·c₂·(1 − …)): c_k = 1/((2k − 1)·2k).
+    COS_SQRT_FACTORS: [f32; COS_SQRT_TERMS as usize] = cos_sqrt_factors();
+    /// The smallest normal f32.
+    SMALLEST_NORMAL: f32 = f32::MIN_POSITIVE;
 
     /// Records per curve piece in `swing_data`.
     PIECE_RECORDS: u32 = 3;
@@ -166,4 +185,15 @@ shared! {
     FOOT_PREFERENCE: f32 = 4e-7;
     /// A limb direction within this of a twist sample's takes that sample's range.
     SAMPLE_SNAP: f32 = 1e-7;
+}
+
+/// 1/((2k − 1)·2k) for k = 1…N, in f32.
+const fn cos_sqrt_factors<const N: usize>() -> [f32; N] {
+    let mut out = [0.0; N];
+    let mut k = 1;
+    while k <= N {
+        out[k - 1] = 1.0 / ((2 * k - 1) * 2 * k) as f32;
+        k += 1;
+    }
+    out
 }

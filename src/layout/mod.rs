@@ -8,6 +8,7 @@ use crate::limits::curve::quarter::QuarterArc;
 use crate::limits::curve::sampled::{Box3, SampledCurve};
 use crate::limits::curve::swing_map::Frame;
 use crate::limits::{SwingLimit, TwistLimit};
+use crate::swing_twist::Parametrization;
 use bytemuck::{Pod, Zeroable};
 
 mod constants;
@@ -88,6 +89,9 @@ pub struct JointLimits {
     /// A constant twist range's ends on the circle: cos and sin of min, cos and sin of max
     /// (the status word's twist test takes no atan2).
     pub twist_arc: [f32; 4],
+    /// An axis-angle ellipse's cosine status test (with [`FLAG_ELLIPSE_COSINE`]): k1², k2²,
+    /// its band, the cos θ below which a swing is clearly outside.
+    pub cosine: [f32; 4],
 }
 
 /// `TwistSample` (storage): one sample of a varying twist limit.
@@ -225,6 +229,11 @@ impl JointData {
                 }
                 push_curve(&mut limits, &mut data, arc.sampled());
                 push_ellipse_tables(&mut limits, &mut data, arc);
+                if let Some(test) = e.cosine_test().filter(|_| param == Parametrization::AxisAngle) {
+                    limits.counts[3] |= FLAG_ELLIPSE_COSINE;
+                    let [k1, k2] = test.k_squared;
+                    limits.cosine = [k1, k2, test.band, test.outside_below].map(|c| c as f32);
+                }
             }
             SwingLimit::Polygon(p) => {
                 limits.kind[1] = SWING_POLYGON;

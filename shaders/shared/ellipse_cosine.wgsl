@@ -1,0 +1,39 @@
+// An axis-angle ellipse's swing status in f32 without atan2 (the derivation and its error band:
+// src/cpu/ellipse_cosine.rs, the twin).
+
+struct Cosine {
+    // D = (cos2 − sin2) − n·cos √ρ: the swing is inside where D ≥ 0
+    d: f32,
+    n: f32,
+    cos2: f32,
+    // cos2 − sin2, n·cos θ
+    along: f32,
+}
+
+fn ellipse_cosine(k_squared: vec2<f32>, q: vec4<f32>) -> Cosine {
+    let sin2 = q.x * q.x + q.y * q.y;
+    let cos2 = q.z * q.z + q.w * q.w;
+    let n = sin2 + cos2;
+    let c = q.x * q.w - q.y * q.z;
+    let u = min(c * c / max(sin2 * cos2, SMALLEST_NORMAL), 1.0);
+    let rho = min(1.0 / (k_squared.y + u * (k_squared.x - k_squared.y)), PI * PI);
+    let along = cos2 - sin2;
+    return Cosine(along - n * cos_sqrt(rho), n, cos2, along);
+}
+
+// The series' nine terms, unrolled below.
+const_assert COS_SQRT_TERMS == 9u;
+
+// cos √ρ for 0 ≤ ρ ≤ π² by its series, nested: 1 − ρ/(1·2)·(1 − ρ/(3·4)·(1 − …)). Unrolled: a
+// loop stays a loop on some drivers (lavapipe), twice as slow as the atan2 it replaces.
+fn cos_sqrt(rho: f32) -> f32 {
+    var g = 1.0 - rho * COS_SQRT_FACTORS[8];
+    g = 1.0 - rho * COS_SQRT_FACTORS[7] * g;
+    g = 1.0 - rho * COS_SQRT_FACTORS[6] * g;
+    g = 1.0 - rho * COS_SQRT_FACTORS[5] * g;
+    g = 1.0 - rho * COS_SQRT_FACTORS[4] * g;
+    g = 1.0 - rho * COS_SQRT_FACTORS[3] * g;
+    g = 1.0 - rho * COS_SQRT_FACTORS[2] * g;
+    g = 1.0 - rho * COS_SQRT_FACTORS[1] * g;
+    return 1.0 - rho * COS_SQRT_FACTORS[0] * g;
+}
