@@ -129,7 +129,7 @@ pub const COSINE_CLEARLY_OUTSIDE: f64 = 0.01;
 pub const COSINE_NEAR_SINGULAR: f64 = 1e-3;
 
 /// The smallest tolerant radius the cosine test takes (rad): below it the inner cone θ < r/2
-/// is too thin for its band's argument (see [`cosine_band`]).
+/// is too thin for its band's argument (see [`CosineTest::band`]).
 pub const COSINE_SMALLEST_RADIUS: f64 = 0.01;
 
 /// The band, as a share of n, that holds every error of the cosine test's D: the f32 arithmetic
