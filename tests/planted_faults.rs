@@ -77,8 +77,8 @@ const FAULTS: &[Fault] = &[
         name: "the cosine test's band ignored",
         joint: "shoulder",
         check: Check::StatusOnly,
-        text: "abs(test.d) <= limits.cosine.z * test.n",
-        replacement: "abs(test.d) <= 0.0 * test.n",
+        text: "cosine_unsure(test, limits.cosine.z, limits.cosine.w)",
+        replacement: "cosine_unsure(test, 0.0, limits.cosine.w)",
     },
     Fault {
         name: "a spherical polygon's edge to the vertex after next",

@@ -21,6 +21,14 @@ fn ellipse_cosine(k_squared: vec2<f32>, q: vec4<f32>) -> Cosine {
     return Cosine(along - n * cos_sqrt(rho), n, cos2, along);
 }
 
+// Whether the test cannot vouch for its verdict: D within band·n of zero, or the limb near the
+// singular −z unless cos θ lies below outside_below (outside whatever u).
+fn cosine_unsure(test: Cosine, band: f32, outside_below: f32) -> bool {
+    let near_singular = test.cos2 < COSINE_NEAR_SINGULAR * test.n;
+    let clearly_outside = test.along < outside_below * test.n;
+    return abs(test.d) <= band * test.n || (near_singular && !clearly_outside);
+}
+
 // The series' nine terms, unrolled below.
 const_assert COS_SQRT_TERMS == 9u;
 

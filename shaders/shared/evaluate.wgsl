@@ -142,9 +142,7 @@ fn status_word(raw: vec4<f32>) -> u32 {
     var unsure = singular_edge(singularity);
     if (cosine) {
         swing_ok = test.d >= 0.0;
-        let near_singular = test.cos2 < COSINE_NEAR_SINGULAR * test.n;
-        let clearly_outside = test.along < limits.cosine.w * test.n;
-        unsure = unsure || abs(test.d) <= limits.cosine.z * test.n || (near_singular && !clearly_outside);
+        unsure = unsure || cosine_unsure(test, limits.cosine.z, limits.cosine.w);
     } else if (JOINT_SHAPE == SWING_ELLIPSE) {
         let u = parts.swing / limits.swing.xy;
         let e = dot(u, u);

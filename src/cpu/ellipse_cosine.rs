@@ -9,7 +9,7 @@
 //! homogeneous). The design note's tan²(R(u)/2) in u has a pole near [0, 1] for elongated
 //! ellipses; cos √ρ has none. Its error band is [`crate::limits::ellipse::CosineTest::band`].
 
-use crate::layout::{COS_SQRT_FACTORS, PI, SMALLEST_NORMAL};
+use crate::layout::{COS_SQRT_FACTORS, COSINE_NEAR_SINGULAR, PI, SMALLEST_NORMAL};
 
 /// The cosine test of one orientation: the swing is inside where `d` ≥ 0.
 #[derive(Clone, Copy, Debug)]
@@ -35,6 +35,16 @@ pub fn ellipse_cosine(k_squared: [f32; 2], [x, y, z, w]: [f32; 4]) -> Cosine {
     let rho = (1.0 / (k2 + u * (k1 - k2))).min(PI * PI);
     let along = cos2 - sin2;
     Cosine { d: along - n * cos_sqrt(rho), n, cos2, along }
+}
+
+/// Whether the test cannot vouch for its verdict: D within `band`·n of zero, or the limb near
+/// the singular −z (where u is ill-conditioned) unless cos θ lies below `outside_below`, outside
+/// whatever u. (`|`, not `||`: the CPU screen's loop stays branch-free.)
+#[inline(always)]
+pub fn cosine_unsure(test: &Cosine, band: f32, outside_below: f32) -> bool {
+    let near_singular = test.cos2 < COSINE_NEAR_SINGULAR as f32 * test.n;
+    let clearly_outside = test.along < outside_below * test.n;
+    (test.d.abs() <= band * test.n) | (near_singular & !clearly_outside)
 }
 
 /// cos √ρ for 0 ≤ ρ ≤ π² by its series to ρ⁹ (the next term is under 4e-9), nested so that

@@ -3,7 +3,7 @@
 //! uncertain bit where the f32 arithmetic cannot vouch for the status, and a clamp's boundary
 //! point as a seed for the host's f64 polish.
 
-use super::ellipse_cosine::ellipse_cosine;
+use super::ellipse_cosine::{cosine_unsure, ellipse_cosine};
 use super::joint::{Kernel, SWING_ELLIPSE, SWING_POLYGON, SWING_SPHERICAL_POLYGON, TWIST_CONSTANT, TWIST_UNLIMITED};
 use super::planted::TwinFault;
 use super::quat::{quat_is_usable, quat_prescale, quat_rotate};
@@ -12,9 +12,9 @@ use super::swing_twist::{
 };
 use super::twist::{twist_clamp, twist_margin};
 use crate::layout::{
-    AXIS_ANGLE, COSINE_NEAR_SINGULAR, ClampRow, ClassifyRow, FLAG_ELLIPSE_COSINE, SINGULAR_BAND, STATUS_BOTH_OUT,
-    STATUS_INVALID, STATUS_SWING_OUT, STATUS_TWIST_OUT, STATUS_VALID, TWIST_VARYING, UNCERTAIN_MARGIN,
-    UNCERTAIN_ROUNDING, WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
+    AXIS_ANGLE, ClampRow, ClassifyRow, FLAG_ELLIPSE_COSINE, SINGULAR_BAND, STATUS_BOTH_OUT, STATUS_INVALID,
+    STATUS_SWING_OUT, STATUS_TWIST_OUT, STATUS_VALID, TWIST_VARYING, UNCERTAIN_MARGIN, UNCERTAIN_ROUNDING,
+    WORD_SINGULAR, WORD_SWING_MOVED, WORD_UNCERTAIN,
 };
 use glam::{Vec2, Vec2Swizzles, Vec3, Vec4, Vec4Swizzles};
 
@@ -210,10 +210,7 @@ impl Kernel<'_> {
         let band = if ignored { 0.0 } else { uncertain_band(singularity) };
         let (swing_ok, swing_unsure) = match self.limits.kind[1] {
             SWING_ELLIPSE if cosine => {
-                let within = test.d.abs() <= if ignored { 0.0 } else { cosine_band } * test.n;
-                let near_singular = test.cos2 < COSINE_NEAR_SINGULAR as f32 * test.n;
-                let clearly_outside = test.along < outside_below * test.n;
-                (test.d >= 0.0, within || (near_singular && !clearly_outside))
+                (test.d >= 0.0, cosine_unsure(&test, if ignored { 0.0 } else { cosine_band }, outside_below))
             }
             SWING_ELLIPSE => {
                 let radii = Vec2::new(self.limits.swing[0], self.limits.swing[1]);

@@ -5,9 +5,8 @@
 //! the reference's.
 
 use super::twist_arc::TwistArc;
-use crate::cpu::ellipse_cosine::ellipse_cosine;
+use crate::cpu::ellipse_cosine::{cosine_unsure, ellipse_cosine};
 use crate::lane::{AtLevel, Lane};
-use crate::limits::ellipse::COSINE_NEAR_SINGULAR;
 use crate::limits::{SwingLimit, TwistLimit};
 use crate::{Joint, Parametrization};
 
@@ -109,10 +108,8 @@ impl EllipseCosine {
         let test = ellipse_cosine(self.k_squared, q);
         let usable = NORM_RANGE.contains(&test.n);
         let (twist_in, near_end) = twist.contains(q[2], q[3]);
-        let near_singular = test.cos2 < COSINE_NEAR_SINGULAR as f32 * test.n;
-        let clearly_outside = test.along < self.outside_below * test.n;
-        let undecided = (near_singular & !clearly_outside) | (test.cos2 < NEAR_SINGULAR_BAND * test.n);
-        let unsure = !usable | undecided | (test.d.abs() <= self.band * test.n) | near_end;
+        let by_singular_band = test.cos2 < NEAR_SINGULAR_BAND * test.n;
+        let unsure = !usable | cosine_unsure(&test, self.band, self.outside_below) | by_singular_band | near_end;
         let status = (test.d < 0.0) as u8 | ((!twist_in) as u8) << 1;
         if unsure { UNSURE } else { status }
     }

@@ -157,13 +157,23 @@ impl OrientationReader {
 
     /// The next at most `max_rows` quaternions (`[x, y, z, w]`, as given), or `None` at the end.
     pub fn next_chunk(&mut self, max_rows: usize) -> Result<Option<Vec<[f64; 4]>>> {
+        let mut rows = NativeRows::default();
+        Ok(self.next_native(max_rows, &mut rows)?.then(|| rows.into_f64()))
+    }
+
+    /// The next at most `max_rows` quaternions into `into`, in the file's own float type where
+    /// it is an .npy (float32 rows not widened; `into`'s buffer reused), else as float64;
+    /// false at the end.
+    pub fn next_native(&mut self, max_rows: usize, into: &mut NativeRows) -> Result<bool> {
         let path = &self.path;
-        let chunk = match &mut self.source {
+        match &mut self.source {
             Source::Npy { file, header } => {
                 let rows = header.rows.min(max_rows);
-                let chunk = npy::read_rows(file, header, rows).map_err(|e| Error::io(path, e))?;
+                if rows == 0 {
+                    return Ok(false);
+                }
+                npy::read_native(file, header, rows, into).map_err(|e| Error::io(path, e))?;
                 header.rows -= rows;
-                chunk
             }
             Source::Csv { lines, index, parser } => {
                 let mut chunk = Vec::new();
@@ -175,27 +185,12 @@ impl OrientationReader {
                     }
                     *index += 1;
                 }
-                chunk
+                if chunk.is_empty() {
+                    return Ok(false);
+                }
+                *into = NativeRows::F64(chunk);
             }
-        };
-        Ok(if chunk.is_empty() { None } else { Some(chunk) })
-    }
-
-    /// The next at most `max_rows` quaternions into `into`, in the file's own float type where
-    /// it is an .npy (float32 rows not widened; `into`'s buffer reused), else as float64;
-    /// false at the end.
-    pub fn next_native(&mut self, max_rows: usize, into: &mut NativeRows) -> Result<bool> {
-        if let Source::Npy { file, header } = &mut self.source {
-            let rows = header.rows.min(max_rows);
-            if rows == 0 {
-                return Ok(false);
-            }
-            npy::read_native(file, header, rows, into).map_err(|e| Error::io(&self.path, e))?;
-            header.rows -= rows;
-            return Ok(true);
         }
-        let Some(chunk) = self.next_chunk(max_rows)? else { return Ok(false) };
-        *into = NativeRows::F64(chunk);
         Ok(true)
     }
 

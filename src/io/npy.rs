@@ -282,10 +282,3 @@ fn fill<T: bytemuck::Pod + Default>(
     }
     Ok(())
 }
-
-/// Reads exactly `rows` rows of 4 floats following a parsed header, as float64.
-pub fn read_rows(r: &mut impl Read, header: &OrientationHeader, rows: usize) -> std::io::Result<Vec<[f64; 4]>> {
-    let mut native = NativeRows::default();
-    read_native(r, header, rows, &mut native)?;
-    Ok(native.into_f64())
-}
