@@ -47,35 +47,30 @@ fn shoemake(w: vec3<u32>) -> vec4<f32> {
     return vec4<f32>(a * sin(t2), a * cos(t2), b * sin(t3), b * cos(t3));
 }
 
-// Point j of the Sobol sequence in dimension `dim` (0, 1, 2), 32-bit fixed point. Direction
+// Point j of the Sobol sequence in its three dimensions, 32-bit fixed point. Direction
 // numbers: dimension 0 is van der Corput; 1 is x + 1 (m = 1); 2 is x² + x + 1 (a = 1,
-// m = 1, 3), as Joe & Kuo list them.
-fn sobol(j: u32, dim: u32) -> u32 {
-    if (dim == 0u) {
-        return reverseBits(j);
+// m = 1, 3), as Joe & Kuo list them. One loop for dimensions 1 and 2, branch-free within:
+// a scrambled j has all 32 bits, and a loop a dimension with branches on the dimension was
+// most of lavapipe's QMC sampling. Dimension 2's recurrence v_b = v_{b−2} ^ (v_{b−2} >> 2)
+// ^ v_{b−1} starts from v_{−1} = 0x55555555, which gives v_1 = 0xc0000000.
+fn sobol(j: u32) -> vec3<u32> {
+    var x1 = 0u;
+    var x2 = 0u;
+    var v1 = 0x80000000u;
+    var v2 = 0x80000000u;
+    var v2_before = 0x55555555u;
+    var rest = j;
+    while (rest != 0u) {
+        let take = 0u - (rest & 1u);
+        x1 ^= v1 & take;
+        x2 ^= v2 & take;
+        v1 ^= v1 >> 1u;
+        let next = v2_before ^ (v2_before >> 2u) ^ v2;
+        v2_before = v2;
+        v2 = next;
+        rest >>= 1u;
     }
-    var x = 0u;
-    var previous = 0u;
-    var before = 0u;
-    for (var b = 0u; b < 32u; b++) {
-        if ((j >> b) == 0u) {
-            break;
-        }
-        var v = 0x80000000u;
-        if (dim == 1u && b > 0u) {
-            v = previous ^ (previous >> 1u);
-        } else if (dim == 2u && b == 1u) {
-            v = 0xc0000000u;
-        } else if (dim == 2u && b > 1u) {
-            v = before ^ (before >> 2u) ^ previous;
-        }
-        if (((j >> b) & 1u) != 0u) {
-            x ^= v;
-        }
-        before = previous;
-        previous = v;
-    }
-    return x;
+    return vec3<u32>(reverseBits(j), x1, x2);
 }
 
 // Owen scrambling by hashing (Burley 2020, after Laine & Karras).
@@ -98,11 +93,8 @@ fn sample_point(sampler: u32, index: vec2<u32>, seed: vec2<u32>) -> vec3<u32> {
         let j = (index.x >> 3u) | (index.y << 29u);
         let keys = hash4(vec4<u32>(r, 0x9e3779b9u, seed.x, seed.y));
         let shuffled = nested_scramble(j, keys.w);
-        var u = vec3<u32>();
-        for (var dim = 0u; dim < 3u; dim++) {
-            u[dim] = nested_scramble(sobol(shuffled, dim), keys[dim]);
-        }
-        return u;
+        let x = sobol(shuffled);
+        return vec3<u32>(nested_scramble(x.x, keys.x), nested_scramble(x.y, keys.y), nested_scramble(x.z, keys.z));
     }
     return hash4(vec4<u32>(index.x, index.y, seed.x, seed.y)).xyz;
 }
