@@ -128,6 +128,16 @@ impl Joint {
         (status, singular, out)
     }
 
+    /// The f64 clamp of `q` in the form a file stores it (for example a BVH joint's Euler
+    /// angles in degrees): `accept` turns a candidate into that form, or refuses one whose form
+    /// would not classify valid; the first of the clamp and its inward steps (from 1e-15 rad,
+    /// doubling, as the f64 clamp's own) that it takes. `None` for a valid or invalid input
+    /// (a valid one needs no clamp).
+    pub fn clamp_through<T>(&self, q: [f64; 4], accept: impl Fn([f64; 4]) -> Option<T>) -> Option<T> {
+        let e = self.evaluate(q, None, Find::ClampTarget)?;
+        (e.classification.status != Status::Valid).then(|| self.settle(&self.target(&e), F64_STEP, accept))
+    }
+
     /// The clamp target of an invalid (or, for f32 output, rounded-invalid) evaluation.
     fn target(&self, e: &Evaluation) -> Target {
         let param = self.parametrization;

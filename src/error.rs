@@ -17,6 +17,28 @@ pub enum Error {
         /// What is wrong and how to fix it.
         message: String,
     },
+    /// A rig file (which BVH joints carry which limits) is malformed or does not fit its clip.
+    #[error("{source_name}: line {line}: `{key}`: {message}")]
+    RigFile {
+        /// The rig file's path.
+        source_name: String,
+        /// 1-based line of the offending key.
+        line: usize,
+        /// Dotted key path, e.g. `joint.reference`.
+        key: String,
+        /// What is wrong and how to fix it.
+        message: String,
+    },
+    /// A motion-capture clip (BVH) is malformed.
+    #[error("{path}: line {line}: {message}", path = path.display())]
+    MotionFile {
+        /// The clip.
+        path: PathBuf,
+        /// 1-based line of the problem.
+        line: usize,
+        /// What is wrong and how to fix it.
+        message: String,
+    },
     /// A joint built in code has limits out of range.
     #[error("invalid joint limits: {0}")]
     InvalidLimits(String),

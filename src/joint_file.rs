@@ -49,23 +49,31 @@ struct RawTwistSample {
     max_deg: Spanned<f64>,
 }
 
-/// Where errors point: the source text and its name.
-struct Source<'a> {
-    text: &'a str,
-    name: &'a str,
+/// Which strict TOML format a source is in: its errors' variant.
+#[derive(Clone, Copy)]
+pub(crate) enum FileKind {
+    Joint,
+    Rig,
+}
+
+/// Where errors point: the source text and its name (joint files here, rig files in
+/// `motion::rig`).
+pub(crate) struct Source<'a> {
+    pub(crate) text: &'a str,
+    pub(crate) name: &'a str,
+    pub(crate) kind: FileKind,
 }
 
 impl Source<'_> {
-    fn line(&self, span: &Range<usize>) -> usize {
+    pub(crate) fn line(&self, span: &Range<usize>) -> usize {
         self.text[..span.start.min(self.text.len())].matches('\n').count() + 1
     }
 
-    fn error(&self, span: &Range<usize>, key: &str, message: impl Into<String>) -> Error {
-        Error::JointFile {
-            source_name: self.name.into(),
-            line: self.line(span),
-            key: key.into(),
-            message: message.into(),
+    pub(crate) fn error(&self, span: &Range<usize>, key: &str, message: impl Into<String>) -> Error {
+        let (source_name, line, key, message) = (self.name.into(), self.line(span), key.into(), message.into());
+        match self.kind {
+            FileKind::Joint => Error::JointFile { source_name, line, key, message },
+            FileKind::Rig => Error::RigFile { source_name, line, key, message },
         }
     }
 
@@ -79,7 +87,7 @@ impl Source<'_> {
 
     /// A TOML syntax or schema error: the key is the one the message names (unknown or
     /// missing field), else the one on the line it points at.
-    fn toml_error(&self, e: toml::de::Error) -> Error {
+    pub(crate) fn toml_error(&self, e: toml::de::Error) -> Error {
         let span = e.span().unwrap_or(0..0);
         let message = e.message().trim();
         let named = ["unknown field `", "missing field `"]
@@ -103,7 +111,7 @@ impl Source<'_> {
         if v.is_finite() { Ok(v) } else { Err(self.error(&value.span(), key, format!("{v} is not a finite number"))) }
     }
 
-    fn array<const N: usize>(&self, value: &Spanned<Vec<f64>>, key: &str, what: &str) -> Result<[f64; N]> {
+    pub(crate) fn array<const N: usize>(&self, value: &Spanned<Vec<f64>>, key: &str, what: &str) -> Result<[f64; N]> {
         let items = value.get_ref();
         let array: [f64; N] = items.as_slice().try_into().map_err(|_| {
             self.error(&value.span(), key, format!("expected {N} numbers ({what}), got {}", items.len()))
@@ -144,7 +152,7 @@ impl Joint {
 
 /// Parses a joint definition; `source_name` labels errors.
 pub fn parse(text: &str, source_name: &str) -> Result<Joint> {
-    let src = Source { text, name: source_name };
+    let src = Source { text, name: source_name, kind: FileKind::Joint };
     let raw: RawJoint = toml::from_str(text).map_err(|e| src.toml_error(e))?;
     if raw.name.get_ref().trim().is_empty() {
         return Err(src.error(&raw.name.span(), "name", "the name is empty: give the joint a name"));

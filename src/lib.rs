@@ -83,6 +83,7 @@ pub mod layout;
 pub mod limits;
 #[doc(hidden)]
 pub mod math;
+pub mod motion;
 #[doc(hidden)]
 pub mod numbers;
 pub mod plot;

@@ -153,12 +153,65 @@ pub enum Command {
         #[arg(long, hide = true)]
         planted_fault: Option<String>,
     },
+    /// Motion-capture clips (BVH) against joint limits: check, clamp or export the rigged
+    /// joints' orientations frame by frame.
+    Motion {
+        #[command(subcommand)]
+        command: MotionCommand,
+    },
     /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
     Clamp {
         #[command(flatten)]
         batch: BatchArgs,
         /// The .npy or .csv to write.
         #[arg(long)]
+        output: PathBuf,
+    },
+}
+
+/// `swingtwist motion …`: a BVH clip and a rig (README, "Motion clips").
+#[derive(Subcommand)]
+pub enum MotionCommand {
+    /// Each rigged joint's statuses over the clip, worst margins and invalid runs (JSON).
+    Check {
+        /// The BVH clip.
+        clip: PathBuf,
+        /// The rig file (TOML): which BVH joints carry which limits.
+        #[arg(long)]
+        rig: PathBuf,
+        /// Also write one CSV row per frame and rigged joint: frame, joint, status,
+        /// swing_margin, twist_margin, singular.
+        #[arg(long, value_name = "OUT.csv")]
+        per_frame: Option<PathBuf>,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
+    /// The clip with each rigged joint's invalid frames clamped, in its own channel order.
+    Clamp {
+        /// The BVH clip.
+        clip: PathBuf,
+        /// The rig file (TOML).
+        #[arg(long)]
+        rig: PathBuf,
+        /// The BVH clip to write.
+        #[arg(long, short)]
+        output: PathBuf,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
+    /// One rigged joint's orientation in its limit's terms, every frame, as an (N, 4) float64
+    /// .npy or CSV (for classify, clamp, plot and fit).
+    Export {
+        /// The BVH clip.
+        clip: PathBuf,
+        /// The rig file (TOML).
+        #[arg(long)]
+        rig: PathBuf,
+        /// The rigged BVH joint to export.
+        #[arg(long)]
+        joint: String,
+        /// The .npy or .csv to write.
+        #[arg(long, short)]
         output: PathBuf,
     },
 }

@@ -10,6 +10,7 @@ mod classify;
 mod compare;
 mod memory_bound;
 mod merge;
+mod motion;
 mod plot;
 mod progress;
 mod report;
@@ -38,6 +39,7 @@ pub fn run(cli: Cli) -> Result<()> {
             classify::run(&batch, &output, contents)
         }
         Command::Clamp { batch, output } => clamp::run(&batch, &output),
+        Command::Motion { command } => motion::run(&command),
         Command::Bench { quick, json, adapter } => bench::run(quick, json, adapter.as_deref()),
         Command::Volume { joint, stream, shard, device } => volume::run(&joint, &stream, shard.as_deref(), &device),
         Command::Merge { files } => merge::run(&files),

@@ -342,6 +342,34 @@ impl QuatWriter {
     }
 }
 
+/// A text file written in pieces, renamed into place by `commit` (nothing left behind
+/// otherwise).
+pub struct TextWriter {
+    out: AtomicOutput,
+    writer: BufWriter<File>,
+}
+
+impl TextWriter {
+    /// Starts `dest`.
+    pub fn create(dest: &Path) -> Result<Self> {
+        let out = AtomicOutput::create(dest)?;
+        let writer = BufWriter::with_capacity(1 << 20, out.file()?);
+        Ok(TextWriter { out, writer })
+    }
+
+    /// Appends `text`.
+    pub fn write_str(&mut self, text: &str) -> Result<()> {
+        self.writer.write_all(text.as_bytes()).map_err(|e| self.out.error(e))
+    }
+
+    /// Flushes and puts the file in place.
+    pub fn commit(mut self) -> Result<()> {
+        self.writer.flush().map_err(|e| self.out.error(e))?;
+        drop(self.writer);
+        self.out.commit()
+    }
+}
+
 /// Reads a whole orientation file (see [`OrientationReader`]).
 pub fn read_orientations(path: &Path) -> Result<(Vec<[f64; 4]>, SourceFormat)> {
     let reader = OrientationReader::open(path)?;

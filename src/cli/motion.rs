@@ -1,0 +1,174 @@
+//! `swingtwist motion check | clamp | export`: a BVH clip's rigged joints against their limits,
+//! streamed a chunk of frames at a time.
+
+use super::args::{DeviceArgs, MotionCommand};
+use super::progress::Progress;
+use super::report::print_run;
+use super::{evaluator, extension};
+use anyhow::{Result, bail};
+use serde_json::json;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+use swingtwist::io::{QuatWriter, TextWriter, npy::Dtype};
+use swingtwist::motion::{self, BvhReader, BvhWriter, Clamper, Frames, JointRecord, Rig, RiggedJoint};
+
+/// Runs one `motion` command.
+pub fn run(command: &MotionCommand) -> Result<()> {
+    match command {
+        MotionCommand::Check { clip, rig, per_frame, device } => check(clip, rig, per_frame.as_deref(), device),
+        MotionCommand::Clamp { clip, rig, output, device } => clamp(clip, rig, output, device),
+        MotionCommand::Export { clip, rig, joint, output } => export(clip, rig, joint, output),
+    }
+}
+
+/// The clip opened and the rig bound to it.
+fn open(clip: &Path, rig: &Path) -> Result<(BvhReader, Vec<RiggedJoint>)> {
+    let reader = BvhReader::open(clip)?;
+    let joints = Rig::load(rig)?.bind(reader.hierarchy())?;
+    Ok((reader, joints))
+}
+
+fn check(clip: &Path, rig: &Path, per_frame: Option<&Path>, device: &DeviceArgs) -> Result<()> {
+    let started = Instant::now();
+    if let Some(path) = per_frame.filter(|p| extension(p) != "csv") {
+        bail!("--per-frame {}: the per-frame table is CSV; give a path ending in .csv", path.display());
+    }
+    let (mut reader, joints) = open(clip, rig)?;
+    let evaluator = evaluator(device)?;
+    let mut table = per_frame.map(TextWriter::create).transpose()?;
+    if let Some(t) = &mut table {
+        t.write_str("frame,joint,status,swing_margin,twist_margin,singular\n")?;
+    }
+    let per = reader.hierarchy().values_per_frame;
+    let progress = Progress::new("motion check", reader.hierarchy().frames as u64);
+    let mut records = vec![JointRecord::default(); joints.len()];
+    let mut frames = Frames::default();
+    let mut text = String::new();
+    while reader.next_frames(motion::CHUNK_FRAMES, false, &mut frames)? {
+        let classes = motion::classify_chunk(&evaluator, &joints, &frames, per)?;
+        for (record, rows) in records.iter_mut().zip(&classes) {
+            for (f, c) in rows.iter().enumerate() {
+                record.add(frames.first + f, c);
+            }
+        }
+        if let Some(t) = &mut table {
+            text.clear();
+            for f in 0..frames.count {
+                for (joint, rows) in joints.iter().zip(&classes) {
+                    let c = &rows[f];
+                    let _ = writeln!(
+                        text,
+                        "{},{},{},{},{},{}",
+                        frames.first + f,
+                        joint.bvh,
+                        c.status as u8,
+                        c.swing_margin,
+                        c.twist_margin,
+                        u8::from(c.singular)
+                    );
+                }
+            }
+            t.write_str(&text)?;
+        }
+        progress.advance(frames.count as u64);
+    }
+    if let Some(t) = table {
+        t.commit()?;
+    }
+    let h = reader.hierarchy();
+    let joints_json: Vec<_> = joints
+        .iter()
+        .zip(&records)
+        .map(|(j, r)| {
+            let mut v = r.json();
+            v["bvh"] = json!(j.bvh);
+            v["limits"] = json!(j.limits_name);
+            v
+        })
+        .collect();
+    let summary = json!({
+        "clip": clip.display().to_string(),
+        "frames": h.frames,
+        "frame_time": h.frame_time,
+        "joints": joints_json,
+    });
+    print_run(summary, &evaluator, started);
+    Ok(())
+}
+
+fn clamp(clip: &Path, rig: &Path, output: &Path, device: &DeviceArgs) -> Result<()> {
+    let started = Instant::now();
+    if extension(output) != "bvh" {
+        bail!("-o {}: motion clamp writes a BVH clip; give a path ending in .bvh", output.display());
+    }
+    let (mut reader, joints) = open(clip, rig)?;
+    let evaluator = evaluator(device)?;
+    let mut writer = BvhWriter::create(output, reader.hierarchy())?;
+    let per = reader.hierarchy().values_per_frame;
+    let progress = Progress::new("motion clamp", reader.hierarchy().frames as u64);
+    let mut clamper = Clamper::new(joints);
+    let mut frames = Frames::default();
+    while reader.next_frames(motion::CHUNK_FRAMES, true, &mut frames)? {
+        let changed = clamper.clamp_chunk(&evaluator, &mut frames, per)?;
+        writer.write(&frames, &changed, per)?;
+        progress.advance(frames.count as u64);
+    }
+    writer.commit()?;
+    let h = reader.hierarchy();
+    let joints_json: Vec<_> = clamper
+        .joints()
+        .iter()
+        .zip(&clamper.corrections)
+        .map(|(j, c)| {
+            json!({
+                "bvh": j.bvh,
+                "limits": j.limits_name,
+                "frames_changed": c.frames_changed,
+                "largest_correction": c.largest,
+                "mean_correction": c.mean(),
+            })
+        })
+        .collect();
+    let summary = json!({
+        "clip": clip.display().to_string(),
+        "output": output.display().to_string(),
+        "frames": h.frames,
+        "frame_time": h.frame_time,
+        "joints": joints_json,
+    });
+    print_run(summary, &evaluator, started);
+    Ok(())
+}
+
+fn export(clip: &Path, rig: &Path, name: &str, output: &Path) -> Result<()> {
+    let started = Instant::now();
+    let ext = extension(output);
+    if ext != "npy" && ext != "csv" {
+        bail!("-o {}: motion export writes .npy or .csv; give a path ending in one of them", output.display());
+    }
+    let (mut reader, joints) = open(clip, rig)?;
+    let Some(joint) = joints.iter().find(|j| j.bvh == name) else {
+        let rigged: Vec<&str> = joints.iter().map(|j| j.bvh.as_str()).collect();
+        bail!("--joint {name}: the rig does not rig `{name}` (it rigs {})", rigged.join(", "));
+    };
+    let h = reader.hierarchy();
+    let per = h.values_per_frame;
+    let mut writer =
+        if ext == "csv" { QuatWriter::csv(output)? } else { QuatWriter::npy(output, Dtype::F64, h.frames)? };
+    let mut frames = Frames::default();
+    while reader.next_frames(motion::CHUNK_FRAMES, false, &mut frames)? {
+        writer.write(&motion::orientations(joint, &frames, per))?;
+    }
+    writer.commit()?;
+    let summary = json!({
+        "clip": clip.display().to_string(),
+        "joint": joint.bvh,
+        "limits": joint.limits_name,
+        "output": output.display().to_string(),
+        "frames": reader.hierarchy().frames,
+        "elapsed_s": started.elapsed().as_secs_f64(),
+    });
+    println!("{summary}");
+    Ok(())
+}

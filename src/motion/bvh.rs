@@ -1,0 +1,400 @@
+//! BVH motion-capture clips, read strictly and streamed: the hierarchy at once, the frames a
+//! chunk at a time (a clip of millions of frames is never held whole), each frame line kept as
+//! written so that a writer can copy the lines it does not change.
+//!
+//! Our own reader rather than the `bvh_anim` crate: that crate holds every frame in memory and
+//! writes motion values back at a fixed number of significant figures, where `motion clamp`
+//! must stream and leave every value it does not change as it was written.
+
+use crate::{Error, Result};
+use glam::DVec3;
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+
+/// One channel of a joint, as CHANNELS lists it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Channel {
+    /// Translation along an axis (0 = x, 1 = y, 2 = z), carried through untouched.
+    Position(usize),
+    /// Rotation about an axis (0 = x, 1 = y, 2 = z), in degrees.
+    Rotation(usize),
+}
+
+impl Channel {
+    fn from_name(name: &str) -> Option<Channel> {
+        let axis = |c: u8| match c {
+            b'X' => Some(0),
+            b'Y' => Some(1),
+            b'Z' => Some(2),
+            _ => None,
+        };
+        let (first, rest) = name.as_bytes().split_first()?;
+        match rest {
+            b"position" => axis(*first).map(Channel::Position),
+            b"rotation" => axis(*first).map(Channel::Rotation),
+            _ => None,
+        }
+    }
+}
+
+/// A joint of the hierarchy (ROOT or JOINT).
+#[derive(Clone, Debug)]
+pub struct BvhJoint {
+    /// Its name.
+    pub name: String,
+    /// The parent joint's index in [`Hierarchy::joints`] (`None` for a root).
+    pub parent: Option<usize>,
+    /// OFFSET: the joint's origin in its parent's frame.
+    pub offset: DVec3,
+    /// CHANNELS, in the order listed.
+    pub channels: Vec<Channel>,
+    /// Where its channels start in a frame's values.
+    pub first_value: usize,
+    /// The OFFSET of its first child (a joint or its End Site), if it has one.
+    pub first_child_offset: Option<DVec3>,
+    /// The line of its ROOT or JOINT keyword.
+    pub line: usize,
+}
+
+impl BvhJoint {
+    /// The rotation channels' axes in the order listed and each one's index in a frame's
+    /// values, when the joint has exactly three rotation channels about three different axes.
+    pub fn rotation_channels(&self) -> Option<([usize; 3], [usize; 3])> {
+        let rotations: Vec<(usize, usize)> = self
+            .channels
+            .iter()
+            .enumerate()
+            .filter_map(|(k, c)| match c {
+                Channel::Rotation(axis) => Some((*axis, self.first_value + k)),
+                Channel::Position(_) => None,
+            })
+            .collect();
+        let [a, b, c] = rotations.as_slice() else { return None };
+        (a.0 != b.0 && b.0 != c.0 && a.0 != c.0).then_some(([a.0, b.0, c.0], [a.1, b.1, c.1]))
+    }
+
+    /// Its rotation channels' order as written in the file, such as "ZXY".
+    pub fn rotation_order(&self) -> String {
+        let letters: String = self
+            .channels
+            .iter()
+            .filter_map(|c| match c {
+                Channel::Rotation(axis) => Some(['X', 'Y', 'Z'][*axis]),
+                Channel::Position(_) => None,
+            })
+            .collect();
+        if letters.is_empty() { "none".into() } else { letters }
+    }
+}
+
+/// A clip's hierarchy and motion header.
+#[derive(Clone, Debug)]
+pub struct Hierarchy {
+    /// Every ROOT and JOINT, in file order (a parent before its children).
+    pub joints: Vec<BvhJoint>,
+    /// Values in each frame line: the sum of every joint's channels.
+    pub values_per_frame: usize,
+    /// `Frames:`.
+    pub frames: usize,
+    /// `Frame Time:`, seconds.
+    pub frame_time: f64,
+    /// The header's text, byte for byte, through the `Frame Time:` line.
+    pub text: String,
+}
+
+impl Hierarchy {
+    /// The joint named `name`.
+    pub fn joint(&self, name: &str) -> Option<&BvhJoint> {
+        self.joints.iter().find(|j| j.name == name)
+    }
+}
+
+/// A clip being read: its hierarchy, then its frames in chunks.
+pub struct BvhReader {
+    path: PathBuf,
+    input: Box<dyn BufRead + Send>,
+    hierarchy: Hierarchy,
+    /// 1-based line number of the last line read.
+    line: usize,
+    /// Frames read so far.
+    read: usize,
+}
+
+/// A chunk of frames: each one's values and, when asked for, its line as written.
+#[derive(Default)]
+pub struct Frames {
+    /// Values, `values_per_frame` a frame.
+    pub values: Vec<f64>,
+    /// Each frame's line, without its line ending (kept only when asked for).
+    pub lines: Vec<String>,
+    /// The first frame's number (from 0).
+    pub first: usize,
+    /// Frames in this chunk.
+    pub count: usize,
+}
+
+impl BvhReader {
+    /// Opens a clip and reads its hierarchy.
+    pub fn open(path: &Path) -> Result<BvhReader> {
+        let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+        BvhReader::new(path, Box::new(std::io::BufReader::with_capacity(1 << 20, file)))
+    }
+
+    /// Reads the hierarchy of a clip from `input`; `path` labels errors.
+    pub fn new(path: &Path, mut input: Box<dyn BufRead + Send>) -> Result<BvhReader> {
+        let mut header = HeaderParser { path, text: String::new(), tokens: Vec::new(), next: 0, line: 0 };
+        header.read(&mut input)?;
+        let hierarchy = header.parse()?;
+        let line = header.line;
+        Ok(BvhReader { path: path.to_path_buf(), input, hierarchy, line, read: 0 })
+    }
+
+    /// The hierarchy and motion header.
+    pub fn hierarchy(&self) -> &Hierarchy {
+        &self.hierarchy
+    }
+
+    fn error(&self, line: usize, message: impl Into<String>) -> Error {
+        motion_error(&self.path, line, message)
+    }
+
+    /// Reads up to `max` frames into `into` (its buffers reused); false when every frame has
+    /// been read. Errors name the line: a value that is not a number, a line with too few or
+    /// too many values, fewer or more frame lines than `Frames:` says.
+    pub fn next_frames(&mut self, max: usize, keep_lines: bool, into: &mut Frames) -> Result<bool> {
+        let per_frame = self.hierarchy.values_per_frame;
+        into.values.clear();
+        into.lines.clear();
+        into.first = self.read;
+        into.count = 0;
+        let mut text = String::new();
+        while into.count < max && self.read < self.hierarchy.frames {
+            text.clear();
+            let n = self.input.read_line(&mut text).map_err(|e| Error::io(&self.path, e))?;
+            self.line += 1;
+            if n == 0 {
+                return Err(self.error(
+                    self.line - 1,
+                    format!(
+                        "the clip ends after {} frame lines, but `Frames:` says {}: add the missing frames or correct `Frames:`",
+                        self.read, self.hierarchy.frames
+                    ),
+                ));
+            }
+            let line = text.trim_end_matches(['\n', '\r']);
+            let before = into.values.len();
+            for token in line.split_ascii_whitespace() {
+                let value: f64 = token
+                    .parse()
+                    .map_err(|_| self.error(self.line, format!("frame {}: `{token}` is not a number", self.read)))?;
+                if !value.is_finite() {
+                    return Err(self.error(self.line, format!("frame {}: `{token}` is not a finite number", self.read)));
+                }
+                into.values.push(value);
+            }
+            let got = into.values.len() - before;
+            if got != per_frame {
+                let what = if got < per_frame { "too few" } else { "too many" };
+                return Err(self.error(
+                    self.line,
+                    format!(
+                        "frame {}: {got} values, {what}: the hierarchy's channels take {per_frame} a frame",
+                        self.read
+                    ),
+                ));
+            }
+            if keep_lines {
+                into.lines.push(line.to_string());
+            }
+            self.read += 1;
+            into.count += 1;
+        }
+        if self.read == self.hierarchy.frames && into.count == 0 {
+            self.check_end()?;
+            return Ok(false);
+        }
+        Ok(true)
+    }
+
+    /// After the last frame only blank lines may follow.
+    fn check_end(&mut self) -> Result<()> {
+        let mut text = String::new();
+        loop {
+            text.clear();
+            if self.input.read_line(&mut text).map_err(|e| Error::io(&self.path, e))? == 0 {
+                return Ok(());
+            }
+            self.line += 1;
+            if !text.trim().is_empty() {
+                return Err(self.error(
+                    self.line,
+                    format!(
+                        "more frame lines than `Frames:` says ({}): remove them or correct `Frames:`",
+                        self.hierarchy.frames
+                    ),
+                ));
+            }
+        }
+    }
+}
+
+fn motion_error(path: &Path, line: usize, message: impl Into<String>) -> Error {
+    Error::MotionFile { path: path.to_path_buf(), line, message: message.into() }
+}
+
+/// The header read as tokens with their lines.
+struct HeaderParser<'a> {
+    path: &'a Path,
+    text: String,
+    tokens: Vec<(String, usize)>,
+    next: usize,
+    line: usize,
+}
+
+impl HeaderParser<'_> {
+    /// Reads lines through the one that starts with `Frame Time:`.
+    fn read(&mut self, input: &mut dyn BufRead) -> Result<()> {
+        let mut text = String::new();
+        loop {
+            text.clear();
+            let n = input.read_line(&mut text).map_err(|e| Error::io(self.path, e))?;
+            if n == 0 {
+                let message = "the clip ends before its `Frame Time:` line (a BVH file has HIERARCHY, then MOTION, `Frames:` and `Frame Time:`)";
+                return Err(motion_error(self.path, self.line.max(1), message));
+            }
+            self.line += 1;
+            self.text.push_str(&text);
+            for token in text.split_ascii_whitespace() {
+                self.tokens.push((token.to_string(), self.line));
+            }
+            if text.trim_start().starts_with("Frame Time:") {
+                return Ok(());
+            }
+        }
+    }
+
+    fn error(&self, line: usize, message: impl Into<String>) -> Error {
+        motion_error(self.path, line, message)
+    }
+
+    /// The next token and its line (an error at the end of the header).
+    fn token(&mut self, expected: &str) -> Result<(String, usize)> {
+        let Some(t) = self.tokens.get(self.next) else {
+            return Err(self.error(self.line, format!("the header ends where {expected} was expected")));
+        };
+        self.next += 1;
+        Ok(t.clone())
+    }
+
+    fn keyword(&mut self, word: &str) -> Result<usize> {
+        let (t, line) = self.token(&format!("`{word}`"))?;
+        if t != word {
+            return Err(self.error(line, format!("`{t}` where `{word}` was expected")));
+        }
+        Ok(line)
+    }
+
+    fn number(&mut self, what: &str) -> Result<f64> {
+        let (t, line) = self.token(what)?;
+        match t.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(self.error(line, format!("`{t}` is not a number ({what})"))),
+        }
+    }
+
+    fn count(&mut self, what: &str) -> Result<usize> {
+        let (t, line) = self.token(what)?;
+        t.parse::<usize>().map_err(|_| self.error(line, format!("`{t}` is not a whole number ({what})")))
+    }
+
+    fn offset(&mut self) -> Result<DVec3> {
+        self.keyword("OFFSET")?;
+        Ok(DVec3::new(self.number("OFFSET x")?, self.number("OFFSET y")?, self.number("OFFSET z")?))
+    }
+
+    fn parse(&mut self) -> Result<Hierarchy> {
+        self.keyword("HIERARCHY")?;
+        let mut joints = Vec::new();
+        let mut values = 0;
+        loop {
+            let (t, line) = self.token("`ROOT` or `MOTION`")?;
+            match t.as_str() {
+                "ROOT" => self.joint(None, line, &mut joints, &mut values)?,
+                "MOTION" if !joints.is_empty() => break,
+                "MOTION" => return Err(self.error(line, "the hierarchy has no ROOT joint")),
+                other => return Err(self.error(line, format!("`{other}` where `ROOT` or `MOTION` was expected"))),
+            };
+        }
+        self.keyword("Frames:")?;
+        let frames = self.count("the frame count after `Frames:`")?;
+        let line = self.keyword("Frame")?;
+        let (t, _) = self.token("`Time:`")?;
+        if t != "Time:" {
+            return Err(self.error(line, format!("`Frame {t}` where `Frame Time:` was expected")));
+        }
+        let frame_time = self.number("the frame time after `Frame Time:`")?;
+        if frame_time <= 0.0 {
+            return Err(
+                self.error(line, format!("`Frame Time:` is {frame_time}: give the seconds a frame lasts, above 0"))
+            );
+        }
+        if let Some((t, line)) = self.tokens.get(self.next) {
+            return Err(self.error(*line, format!("`{t}` after the frame time: the frames begin on the next line")));
+        }
+        Ok(Hierarchy { joints, values_per_frame: values, frames, frame_time, text: std::mem::take(&mut self.text) })
+    }
+
+    /// A ROOT or JOINT (its keyword read), with its braces and children.
+    fn joint(
+        &mut self,
+        parent: Option<usize>,
+        line: usize,
+        joints: &mut Vec<BvhJoint>,
+        values: &mut usize,
+    ) -> Result<()> {
+        let (name, _) = self.token("the joint's name")?;
+        if ["{", "}", "OFFSET", "CHANNELS", "JOINT", "End"].contains(&name.as_str()) {
+            return Err(self.error(line, format!("the joint has no name (`{name}` follows its keyword)")));
+        }
+        if joints.iter().any(|j: &BvhJoint| j.name == name) {
+            return Err(self.error(line, format!("a second joint named `{name}`: joint names must differ")));
+        }
+        self.keyword("{")?;
+        let offset = self.offset()?;
+        self.keyword("CHANNELS")?;
+        let n = self.count("the channel count after `CHANNELS`")?;
+        let mut channels = Vec::with_capacity(n);
+        for _ in 0..n {
+            let (t, line) = self.token("a channel name")?;
+            let channel = Channel::from_name(&t).ok_or_else(|| {
+                self.error(line, format!("unknown channel `{t}` (channels are Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation)"))
+            })?;
+            channels.push(channel);
+        }
+        let index = joints.len();
+        joints.push(BvhJoint { name, parent, offset, channels, first_value: *values, first_child_offset: None, line });
+        *values += n;
+        loop {
+            let (t, line) = self.token("`JOINT`, `End Site` or `}`")?;
+            match t.as_str() {
+                "}" => return Ok(()),
+                "JOINT" => {
+                    let child = joints.len();
+                    self.joint(Some(index), line, joints, values)?;
+                    let offset = joints[child].offset;
+                    joints[index].first_child_offset.get_or_insert(offset);
+                }
+                "End" => {
+                    self.keyword("Site")?;
+                    self.keyword("{")?;
+                    let offset = self.offset()?;
+                    self.keyword("}")?;
+                    joints[index].first_child_offset.get_or_insert(offset);
+                }
+                other => {
+                    return Err(self.error(line, format!("`{other}` where `JOINT`, `End Site` or `}}` was expected")));
+                }
+            }
+        }
+    }
+}
