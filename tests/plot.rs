@@ -439,7 +439,12 @@ fn cli_writes_pictures_and_refuses_bad_requests() {
     let t = target.to_str().unwrap();
     let jpg = dir.path().join("picture.jpg").to_string_lossy().into_owned();
     let missing = dir.path().join("missing/dir/p.png").to_string_lossy().into_owned();
-    let cases: [(&[&str], &str); 7] = [
+    let clip = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/test_mocapbank.bvh");
+    let rig = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/mocap-rig.toml");
+    let cases: [(&[&str], &str); 10] = [
+        (&["plot", "--trace", clip, "-o", t], "a BVH trace needs --rig RIG.toml and --trace-joint NAME"),
+        (&["plot", "--trace", clip, "--rig", rig, "--trace-joint", "Neck", "-o", t], "does not rig `Neck`"),
+        (&["plot", "--compare", "shoulder", "hip", "--trace", clip, "-o", t], "cannot be used with"),
         (&["plot", "--views", "front,top", "-o", t], "unknown view `top`; the views are front, side, rear"),
         (&["plot", "--layers", "boundary,shadow", "-o", t], "unknown layer `shadow`; the layers are boundary"),
         (&["plot", "--layers", "density,twist-map", "-o", t], "choose one"),
@@ -459,6 +464,73 @@ fn cli_writes_pictures_and_refuses_bad_requests() {
     }
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left.len(), 2, "failed runs left files: {left:?}");
+    // A BVH trace draws over the traced joint's limits in the rig.
+    let traced = dir.path().join("trace.svg");
+    let ok = cli(&["plot", "--trace", clip, "--rig", rig, "--trace-joint", "LeftHip", "-o", traced.to_str().unwrap()]);
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    let text = std::fs::read_to_string(&traced).unwrap();
+    assert!(
+        text.contains("hip (Euler XY polygon") && text.contains("invalid frames (216)"),
+        "the hip's legend and its 216 invalid frames"
+    );
+    std::fs::remove_file(&traced).unwrap();
     let font = cli(&["plot", "--font", dir.path().join("cmp.svg").to_str().unwrap(), "-o", t]);
     assert!(String::from_utf8_lossy(&font.stderr).contains("not a TrueType or OpenType font"));
+}
+
+#[test]
+fn a_trace_is_drawn_valid_and_invalid_in_its_colours_with_the_worst_frame_ringed() {
+    let shoulder = common::preset("shoulder");
+    // The limb swung about local x from 0° to 88° (the ellipse's radius there is 80°; the front
+    // view sees up to 90°), and back to 40°: valid, then invalid, then valid again.
+    let angles: Vec<f64> = (0..=176).chain((80..176).rev()).map(|k| f64::from(k) / 2.0).collect();
+    let qs: Vec<[f64; 4]> = angles.iter().map(|a| common::rot(DVec3::X, *a)).collect();
+    let trace = swingtwist::plot::Trace::new(&shoulder, &qs).unwrap();
+    assert_eq!(trace.invalid, angles.iter().filter(|a| **a > 80.0).count());
+    assert_eq!(angles[trace.worst], 88.0);
+    let traced = PlotSpec { trace: Some(trace), ..spec(&[View::Front], &[Layer::Boundary]) };
+    let (text, figure) = svg(&[&shoulder], &traced);
+    let panel = figure.panels[0];
+    let (valid, invalid) = (polylines(&text, palette::TRACE_VALID), polylines(&text, palette::TRACE_INVALID));
+    assert!(!valid.is_empty() && !invalid.is_empty(), "valid {} and invalid {} paths", valid.len(), invalid.len());
+    // A path's points are frames' directions, each run in its colour (a run starts at the
+    // frame before it, of the other colour).
+    let frames_at = |p: (i32, i32)| -> Vec<bool> {
+        let d: Vec<bool> = angles
+            .iter()
+            .zip(&qs)
+            .filter_map(|(a, q)| {
+                let at = panel.pixel(glam::DQuat::from_array(*q) * DVec3::Z)?;
+                ((at.0 - p.0 as f64).abs() <= 1.0 && (at.1 - p.1 as f64).abs() <= 1.0).then_some(*a <= 80.0)
+            })
+            .collect();
+        d
+    };
+    for (paths, inside) in [(&valid, true), (&invalid, false)] {
+        for path in paths {
+            for p in &path[1..] {
+                let near = frames_at(*p);
+                assert!(
+                    near.contains(&inside),
+                    "a point at {p:?} of a path drawn valid = {inside} lies on frames {near:?}"
+                );
+            }
+        }
+    }
+    let ring = format!(
+        "stroke=\"#{:02X}{:02X}{:02X}\"",
+        palette::TRACE_WORST.0,
+        palette::TRACE_WORST.1,
+        palette::TRACE_WORST.2
+    );
+    let worst = panel.pixel(DVec3::new(0.0, -(88f64.to_radians().sin()), 88f64.to_radians().cos())).unwrap();
+    let circle = text.lines().find(|l| l.starts_with("<circle") && l.contains(&ring)).expect("the worst frame's ring");
+    let attr = |name: &str| {
+        circle.split(&format!("{name}=\"")).nth(1).unwrap().split('"').next().unwrap().parse::<f64>().unwrap()
+    };
+    assert!((attr("cx") - worst.0).abs() <= 1.0 && (attr("cy") - worst.1).abs() <= 1.0, "{circle} vs {worst:?}");
+    // One joint only.
+    let both = PlotSpec { trace: traced.trace.clone(), ..spec(&[View::Front], &[Layer::Boundary]) };
+    let polygon = common::preset("shoulder-polygon");
+    assert!(render(&[&shoulder, &polygon], &both, Format::Svg).is_err());
 }

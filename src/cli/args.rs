@@ -103,9 +103,10 @@ pub enum Command {
     /// Draw a joint's limits on the sphere (SVG or PNG): swing boundary, zero-twist arrows,
     /// singular points, twist ranges, and optionally a colour layer.
     Plot {
-        /// A joint file (TOML) or preset name.
-        #[arg(long, default_value = "shoulder", conflicts_with = "compare")]
-        joint: String,
+        /// A joint file (TOML) or preset name [default: shoulder; with a BVH trace, the
+        /// traced joint's limits in the rig].
+        #[arg(long, conflicts_with = "compare")]
+        joint: Option<String>,
         /// Draw two joints' boundaries in one picture, in two colours.
         #[arg(long, num_args = 2, value_names = ["A", "B"])]
         compare: Option<Vec<String>>,
@@ -130,6 +131,17 @@ pub enum Command {
         /// A TrueType font for the labels (default: the system's DejaVu Sans).
         #[arg(long)]
         font: Option<PathBuf>,
+        /// Draw a motion over the views: orientations (.npy or CSV, one a frame, as `motion
+        /// export` writes them) or a BVH clip (with --rig and --trace-joint); valid and
+        /// invalid frames in two colours, the worst frame ringed.
+        #[arg(long, conflicts_with = "compare")]
+        trace: Option<PathBuf>,
+        /// The rig of a BVH trace.
+        #[arg(long, requires = "trace")]
+        rig: Option<PathBuf>,
+        /// The rigged BVH joint to trace.
+        #[arg(long, requires = "rig")]
+        trace_joint: Option<String>,
     },
     /// Adversarial orientation families, run on the device and compared with the f64
     /// reference, family by family; exits 1 when anything outside the bands disagrees.

@@ -50,8 +50,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Stress { joint, samples, seed, json, device, planted_fault } => {
             stress::run(&joint, samples, seed, json, &device, planted_fault.as_deref())
         }
-        Command::Plot { joint, compare, output, views, layers, samples, seed, font } => {
-            plot::run(joint, compare, &output, views, layers, samples, seed, font)
+        Command::Plot { joint, compare, output, views, layers, samples, seed, font, trace, rig, trace_joint } => {
+            let picture = plot::Picture { joint, compare, views, layers, samples, seed, font };
+            plot::run(picture, &output, plot::TraceArgs { path: trace, rig, joint: trace_joint })
         }
     }
 }

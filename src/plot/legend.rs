@@ -73,6 +73,12 @@ fn legend_entries(joints: &[&Joint], spec: &PlotSpec) -> Vec<LegendEntry> {
     if spec.has(Layer::TwistRange) && !marks::twist_arcs(joints[0], TWIST_ARC_RADIUS).is_empty() {
         entries.push(((None, palette::TWIST), "twist range".into()));
     }
+    if let Some(trace) = &spec.trace {
+        let frames = trace.directions.len();
+        entries.push(((None, palette::TRACE_VALID), format!("valid frames ({} of {frames})", frames - trace.invalid)));
+        entries.push(((None, palette::TRACE_INVALID), format!("invalid frames ({})", trace.invalid)));
+        entries.push(((None, palette::TRACE_WORST), format!("worst frame ({})", trace.worst)));
+    }
     if spec.has(Layer::Singularities) {
         let mut names: Vec<&str> = joints.iter().map(|j| j.parametrization.name()).collect();
         names.dedup();

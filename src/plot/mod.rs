@@ -6,8 +6,10 @@
 mod legend;
 pub mod marks;
 mod render;
+mod trace;
 pub mod view;
 
+pub use trace::Trace;
 pub use view::View;
 
 use crate::{Error, Joint, Result};
@@ -84,6 +86,8 @@ pub struct PlotSpec {
     pub density_bands: usize,
     /// A TrueType font for the labels, instead of the system's DejaVu Sans.
     pub font: Option<PathBuf>,
+    /// A motion to draw over the views (one joint only).
+    pub trace: Option<Trace>,
 }
 
 impl Default for PlotSpec {
@@ -95,6 +99,7 @@ impl Default for PlotSpec {
             seed: 0,
             density_bands: 48,
             font: None,
+            trace: None,
         }
     }
 }
@@ -124,6 +129,9 @@ impl PlotSpec {
                  use boundary and singularities with --compare",
                 l.name()
             ));
+        }
+        if self.trace.is_some() && joints == 2 {
+            return bad("a trace is drawn over one joint's limits, not when comparing two".into());
         }
         if self.has(Layer::Density) && (self.samples == 0 || self.density_bands == 0) {
             return bad("the density layer needs at least one sample and one band".into());
@@ -216,6 +224,12 @@ pub mod palette {
     pub const TWIST: RGBColor = RGBColor(230, 110, 0);
     /// Singular points.
     pub const SINGULAR: RGBColor = RGBColor(170, 0, 130);
+    /// A trace's valid frames.
+    pub const TRACE_VALID: RGBColor = RGBColor(0, 140, 60);
+    /// A trace's invalid frames.
+    pub const TRACE_INVALID: RGBColor = RGBColor(215, 0, 0);
+    /// The ring around a trace's worst frame.
+    pub const TRACE_WORST: RGBColor = RGBColor(0, 0, 0);
 
     /// The colour of a colour-layer value in [0, 1] (viridis).
     pub fn colour_map(value: f64) -> RGBColor {

@@ -200,6 +200,9 @@ fn draw_panel<DB: DrawingBackend>(
             root.draw(&Circle::new(centre, 2, palette::TWIST.filled())).map_err(plot_error)?;
         }
     }
+    if let Some(trace) = &spec.trace {
+        draw_trace(root, panel, trace)?;
+    }
     if spec.has(Layer::Singularities) {
         for d in singular_directions(joints) {
             if view.sees(d) {
@@ -207,6 +210,45 @@ fn draw_panel<DB: DrawingBackend>(
                 root.draw(&Circle::new(at, SINGULAR_RADIUS, palette::SINGULAR.filled())).map_err(plot_error)?;
             }
         }
+    }
+    Ok(())
+}
+
+/// A trace on one panel: a segment between consecutive visible frames, in the later frame's
+/// colour (valid or not), and a ring at the worst frame.
+fn draw_trace<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panel: &Panel, trace: &super::Trace) -> Result<()> {
+    let colour = |valid: bool| if valid { palette::TRACE_VALID } else { palette::TRACE_INVALID };
+    let d = &trace.directions;
+    // Runs of one colour drawn as one path each: an SVG of a long clip stays small.
+    let mut run: Vec<(i32, i32)> = Vec::new();
+    let mut run_colour = true;
+    let flush = |run: &mut Vec<(i32, i32)>, valid: bool| -> Result<()> {
+        if run.len() > 1 {
+            root.draw(&PathElement::new(std::mem::take(run), colour(valid).stroke_width(2))).map_err(plot_error)?;
+        }
+        run.clear();
+        Ok(())
+    };
+    for k in 1..d.len() {
+        let (Some(a), Some(b)) = (panel.pixel(d[k - 1]), panel.pixel(d[k])) else {
+            flush(&mut run, run_colour)?;
+            continue;
+        };
+        if trace.valid[k] != run_colour || run.is_empty() {
+            flush(&mut run, run_colour)?;
+            run_colour = trace.valid[k];
+            run.push(px(a));
+        }
+        run.push(px(b));
+    }
+    flush(&mut run, run_colour)?;
+    if d.len() == 1
+        && let Some(a) = panel.pixel(d[0])
+    {
+        root.draw(&Circle::new(px(a), 3, colour(trace.valid[0]).filled())).map_err(plot_error)?;
+    }
+    if let Some(w) = panel.pixel(d[trace.worst]) {
+        root.draw(&Circle::new(px(w), 7, palette::TRACE_WORST.stroke_width(2))).map_err(plot_error)?;
     }
     Ok(())
 }
