@@ -65,16 +65,14 @@ pub fn run(picture: Picture, output: &Path, trace: TraceArgs) -> Result<()> {
     Ok(())
 }
 
-/// A trace's orientations, and for a BVH clip the traced joint's limits (as the rig names
-/// them, and loaded).
-fn trace_orientations(path: &Path, args: &TraceArgs) -> Result<(Vec<[f64; 4]>, Option<(String, Joint)>)> {
+/// A traced BVH joint's limits: as the rig names them, and loaded.
+type RiggedLimits = (String, Joint);
+
+/// A trace's orientations, and for a BVH clip the traced joint's limits.
+fn trace_orientations(path: &Path, args: &TraceArgs) -> Result<(Vec<[f64; 4]>, Option<RiggedLimits>)> {
     if extension(path) != "bvh" {
-        if args.rig.is_some() {
-            bail!(
-                "--rig {}: a rig goes with a BVH trace; --trace {} is orientations",
-                args.rig.as_ref().unwrap().display(),
-                path.display()
-            );
+        if let Some(rig) = &args.rig {
+            bail!("--rig {}: a rig goes with a BVH trace; --trace {} is orientations", rig.display(), path.display());
         }
         return Ok((swingtwist::io::read_orientations(path)?.0, None));
     }
