@@ -68,6 +68,7 @@ pub mod evaluator;
 pub mod fast;
 #[doc(hidden)]
 pub mod finish;
+pub mod fit;
 #[doc(hidden)]
 pub mod fuzzing;
 #[doc(hidden)]

@@ -171,6 +171,36 @@ pub enum Command {
         #[command(subcommand)]
         command: MotionCommand,
     },
+    /// Fit a joint file's limits to recorded orientations (as `motion export` writes them):
+    /// the limits hold all of them, or the share --coverage nearest the inside.
+    Fit {
+        /// Orientations [x, y, z, w]: an .npy (N, 4) float32/float64 array, or CSV.
+        #[arg(long)]
+        input: PathBuf,
+        /// The swing region: an ellipse or a polygon in the swing-parameter plane, or a
+        /// spherical polygon of limb directions.
+        #[arg(long, value_enum)]
+        shape: FitShapeArg,
+        /// The swing parametrization.
+        #[arg(long, value_enum, default_value_t = ParametrizationArg::AxisAngle)]
+        parametrization: ParametrizationArg,
+        /// The share of the orientations the limits hold, in (0, 1]: the farthest outside
+        /// the fit are dropped.
+        #[arg(long, default_value_t = 1.0)]
+        coverage: f64,
+        /// A constant twist range, or ranges varying with the limb direction.
+        #[arg(long, value_enum, default_value_t = TwistArg::Constant)]
+        twist: TwistArg,
+        /// Polygons' vertices (the radial hull's sectors).
+        #[arg(long, default_value_t = 16)]
+        max_vertices: usize,
+        /// The fitted joint's name.
+        #[arg(long, default_value = "fitted")]
+        name: String,
+        /// The joint file (TOML) to write.
+        #[arg(long, short)]
+        output: PathBuf,
+    },
     /// Clamp orientations to the nearest valid ones; writes .npy (input's dtype) or .csv.
     Clamp {
         #[command(flatten)]
@@ -280,6 +310,25 @@ pub enum SamplerArg {
     Random,
     Qmc,
     Grid,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum FitShapeArg {
+    Ellipse,
+    Polygon,
+    SphericalPolygon,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum ParametrizationArg {
+    AxisAngle,
+    EulerXy,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum TwistArg {
+    Constant,
+    Varying,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]

@@ -8,6 +8,7 @@ mod check;
 mod clamp;
 mod classify;
 mod compare;
+mod fit;
 mod memory_bound;
 mod merge;
 mod motion;
@@ -40,6 +41,9 @@ pub fn run(cli: Cli) -> Result<()> {
         }
         Command::Clamp { batch, output } => clamp::run(&batch, &output),
         Command::Motion { command } => motion::run(&command),
+        Command::Fit { input, shape, parametrization, coverage, twist, max_vertices, name, output } => {
+            fit::run(&input, fit::Request { shape, parametrization, coverage, twist, max_vertices, name }, &output)
+        }
         Command::Bench { quick, json, adapter } => bench::run(quick, json, adapter.as_deref()),
         Command::Volume { joint, stream, shard, device } => volume::run(&joint, &stream, shard.as_deref(), &device),
         Command::Merge { files } => merge::run(&files),
