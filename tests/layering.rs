@@ -32,7 +32,9 @@ const LAYERS: &[&str] = &[
     "backend",
     "stress",
     "evaluator",
+    "motion",
     "plot",
+    "fit",
     "fuzzing",
 ];
 

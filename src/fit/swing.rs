@@ -50,7 +50,7 @@ pub fn radial_hull(points: &[DVec2], sectors: usize, least: f64) -> Vec<(f64, f6
                 return far[k].max(least);
             }
             // The nearest filled sectors before and after, around the circle.
-            let before = filled.iter().copied().filter(|&f| f < k).next_back().unwrap_or(*filled.last().unwrap());
+            let before = filled.iter().copied().rfind(|&f| f < k).unwrap_or(*filled.last().unwrap());
             let after = filled.iter().copied().find(|&f| f > k).unwrap_or(filled[0]);
             let (db, da) = ((k + sectors - before) % sectors, (after + sectors - k) % sectors);
             let t = db as f64 / (db + da) as f64;
