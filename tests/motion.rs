@@ -367,8 +367,13 @@ fn malformed_clips_are_refused_with_their_line_and_nothing_written() {
     let rig = write(&dir, "rig.toml", &arm_rig("shoulder"));
     let frame_line = good.lines().count() - 1;
     let cases: Vec<(String, usize, Vec<&str>)> = vec![
-        (good.replacen("    }\n  }\n}\n", "    }\n  }\n", 1), 15, vec!["MOTION", "`}`"]),
+        (
+            good.replacen("    }\n  }\n}\n", "    }\n  }\n", 1),
+            15,
+            vec!["`MOTION` before the `}` that closes joint `Hips` (line 2)", "do not balance"],
+        ),
         (good.replace("End Site", "End Sight"), 10, vec!["`Sight`", "`Site`"]),
+        (good.replacen("}\nMOTION", "}\n}\nMOTION", 1), 16, vec!["a `}` too many"]),
         (good.replace("JOINT Arm", "BONE Arm"), 6, vec!["`BONE`"]),
         (
             good.replace("Zrotation Xrotation Yrotation", "Zrotation Xrotation Wrotation"),

@@ -8,6 +8,7 @@
 
 pub mod bvh;
 pub mod euler;
+mod header;
 pub mod rig;
 pub mod summary;
 pub mod writer;
