@@ -122,6 +122,27 @@ fn euler_angles_follow_the_previous_frame_across_turns() {
 }
 
 #[test]
+fn at_gimbal_lock_the_first_angle_stays_and_the_rotation_is_kept() {
+    for order in ORDERS {
+        let o = ChannelOrder(order);
+        // The middle angle through ±90°, where only the outer angles' sum or difference counts.
+        for middle in [90.0, -90.0, 89.99999999, -90.00000001] {
+            let previous = [33.0, middle, -12.0];
+            let r = o.rotation([40.0, middle, 25.0]);
+            let got = o.angles(r, previous);
+            let off = angle(o.rotation(got).to_array(), r.to_array());
+            assert!(off < 1e-9, "{} at {middle}: {got:?} is {off:e} rad off", order_name(order));
+            assert!(
+                (got[0] - 33.0).abs() < 1e-6,
+                "{} at {middle}: the first angle moved to {}",
+                order_name(order),
+                got[0]
+            );
+        }
+    }
+}
+
+#[test]
 fn check_of_a_clip_of_the_stress_families_agrees_with_classify() {
     let dir = tmp();
     for (order, limits) in [([2, 0, 1], "shoulder"), ([0, 1, 2], "hip"), ([2, 1, 0], "shoulder-polygon")] {
@@ -350,6 +371,12 @@ fn valid_lines_are_copied_as_written() {
     assert_eq!(lines[n - 3], "0.25   -1.50 7.000 0.5 -0.25 3 5.0 10.00 0");
     assert_eq!(lines[n - 1], "2.25 -1.5 7 0.5 -0.25 3 1 2 3");
     assert!(lines[n - 2].starts_with("1.25 -1.5 7 0.5 -0.25 3 "), "{}", lines[n - 2]);
+    // A clip with CRLF line ends reads the same and keeps them.
+    let crlf = write(&dir, "crlf.bvh", &text.replace('\n', "\r\n"));
+    let out = p(&dir, "crlf-out.bvh");
+    let summary = run_ok(&["motion", "clamp", s(&crlf), "--rig", s(&rig), "-o", s(&out)]);
+    assert_eq!(summary["joints"][0]["frames_changed"], 1);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), written.replace('\n', "\r\n"));
 }
 
 fn assert_says(err: &str, path: &Path, line: usize, words: &[&str]) {
