@@ -19,3 +19,14 @@ if [ ${#packages[@]} -gt 0 ]; then
 fi
 
 cargo test --release --locked "$@"
+
+# The Python package (python/): built into a virtual environment of its own, then its pytest
+# tests, which compare it with the binary the Rust tests just built.
+venv=target/python-venv
+if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv"
+fi
+"$venv/bin/python" -m pip install --quiet --disable-pip-version-check maturin numpy scipy pytest "dask[distributed]"
+(cd python && CARGO_TARGET_DIR=../target VIRTUAL_ENV="$PWD/../$venv" PATH="$PWD/../$venv/bin:$PATH" \
+    maturin develop --release --locked --quiet)
+"$venv/bin/python" -m pytest -q python/tests

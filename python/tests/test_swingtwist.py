@@ -3,6 +3,7 @@
 import json
 import os
 import subprocess
+import sys
 import tempfile
 
 import numpy as np
@@ -114,3 +115,34 @@ def test_euler_xy_angles_are_scipys_intrinsic_xyz():
     ok = np.abs(expected[:, 1]) < np.radians(89.0)
     np.testing.assert_allclose(swing[ok], expected[ok, :2], rtol=0, atol=1e-9)
     np.testing.assert_allclose(twist[ok], expected[ok, 2], rtol=0, atol=1e-9)
+
+
+def test_the_readmes_python_examples_run():
+    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    section = text.split("## From Python", 1)[1].split("\n## ", 1)[0]
+    blocks = [b.split("```", 1)[0] for b in section.split("```python\n")[1:]]
+    assert blocks, "no Python examples in the README's From Python section"
+    for block in blocks:
+        exec(compile(block, "README.md (From Python)", "exec"), {})
+
+
+MEMORY_PROBE = """
+import json, resource, numpy as np, swingtwist
+q = np.random.default_rng(11).standard_normal((10_000_000, 4), dtype=np.float32)
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+r = swingtwist.Joint.load("shoulder").classify(q, device="cpu")
+after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+outputs = r.status.nbytes + r.singular.nbytes + r.swing_margin.nbytes + r.twist_margin.nbytes
+print(json.dumps({"input": q.nbytes, "outputs": outputs, "grown": after - before, "total": r.summary["total"]}))
+"""
+
+
+def test_ten_million_rows_end_to_end_in_bounded_memory():
+    # A fresh process, so that the peak is this run's: its growth over the input is the
+    # outputs and the working set (chunks of 65,536 rows), no copy of the input.
+    out = subprocess.run([sys.executable, "-c", MEMORY_PROBE], check=True, capture_output=True, text=True).stdout
+    m = json.loads(out.strip().splitlines()[-1])
+    print(f"10,000,000 float32 rows: input {m['input'] / 1e6:.0f} MB, outputs {m['outputs'] / 1e6:.0f} MB, "
+          f"peak RSS grew {m['grown'] / 1e6:.0f} MB")
+    assert m["total"] == 10_000_000
+    assert 0.9 * m["outputs"] < m["grown"] < m["outputs"] + 200e6, m
