@@ -77,6 +77,7 @@ pub mod gradient;
 pub mod io;
 pub mod joint;
 mod joint_file;
+mod joint_summary;
 #[doc(hidden)]
 pub mod lane;
 #[doc(hidden)]
@@ -106,4 +107,5 @@ pub use error::{Error, Result};
 struct ReadmeDoctests;
 pub use gradient::Gradients;
 pub use joint::{BOUNDARY_TOLERANCE, Classification, Joint, SINGULAR_BAND, SINGULAR_BIT, Status};
+pub use joint_summary::JointSummary;
 pub use swing_twist::{Parametrization, SwingTwist};

@@ -19,6 +19,7 @@ const LAYERS: &[&str] = &[
     "gradient",
     "presets",
     "joint_file",
+    "joint_summary",
     "sampling",
     "layout",
     "tally",

@@ -243,6 +243,11 @@ impl Joint {
         })
     }
 
+    /// The joint's summary (JSON), as `swingtwist check --json`.
+    fn check(&self) -> String {
+        self.joint.summary().json.to_string()
+    }
+
     /// The nearest valid orientations, in `q`'s dtype and shape.
     #[pyo3(signature = (q, device = "auto", adapter = None))]
     fn clamp<'py>(
@@ -437,7 +442,9 @@ fn decompose<'py>(
         "axis-angle" => swingtwist::Parametrization::AxisAngle,
         "euler-xy" => swingtwist::Parametrization::EulerXy,
         other => {
-            return Err(PyValueError::new_err(format!("parametrization {other:?}: use \"axis-angle\" or \"euler-xy\"")));
+            return Err(PyValueError::new_err(format!(
+                "parametrization {other:?}: use \"axis-angle\" or \"euler-xy\""
+            )));
         }
     };
     with_rows(q, |rows, _| {

@@ -85,6 +85,11 @@ class Joint:
         as the float32 values returned)."""
         return self._native.clamp(q, device, adapter)
 
+    def check(self) -> dict:
+        """The limits summarized, as ``swingtwist check --json``: shape, radii or vertex
+        count, swing area, twist range, warnings."""
+        return json.loads(self._native.check())
+
     def __repr__(self) -> str:
         return f"Joint({self.name!r}, {self.parametrization})"
 

@@ -146,3 +146,26 @@ def test_ten_million_rows_end_to_end_in_bounded_memory():
           f"peak RSS grew {m['grown'] / 1e6:.0f} MB")
     assert m["total"] == 10_000_000
     assert 0.9 * m["outputs"] < m["grown"] < m["outputs"] + 200e6, m
+
+
+def test_check_equals_the_cli_and_a_missing_adapter_is_a_runtime_error():
+    for name in ["shoulder", "hip", "shoulder-varying-twist"]:
+        theirs = json.loads(subprocess.run([CLI, "check", name, "--json"], check=True, capture_output=True).stdout)
+        assert swingtwist.Joint.load(name).check() == theirs
+    with pytest.raises(RuntimeError, match="no-such-adapter"):
+        swingtwist.Joint.load("hip").classify(haar(4), device="gpu", adapter="no-such-adapter")
+
+
+def test_batches_release_the_gil():
+    import threading
+
+    joint = swingtwist.Joint.load("shoulder")
+    q = haar(1_000_000, 12)
+    worker = threading.Thread(target=lambda: joint.classify(q, device="reference"))
+    worker.start()
+    # While the batch runs, this thread keeps running Python (it could not with the GIL held).
+    steps = 0
+    while worker.is_alive():
+        steps += 1
+    worker.join()
+    assert steps > 10_000, f"only {steps} steps of Python ran beside the batch"
