@@ -2,7 +2,7 @@
 //! arrays. The Python package (`swingtwist/__init__.py`) wraps it: dicts from the JSON strings
 //! returned here, keyword defaults, docstrings.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -94,39 +94,36 @@ impl Rows<'_> {
     }
 }
 
-/// The rows of `q` (float32 or float64, shape (N, 4)), copied once into C order when they are
-/// not C-contiguous.
-fn with_rows<R>(q: &Bound<'_, PyAny>, f: impl FnOnce(Rows, bool) -> PyResult<R>) -> PyResult<R> {
-    let shape_error = |what: String| {
-        PyValueError::new_err(format!(
-            "q must be an (N, 4) array of float32 or float64 quaternions [x, y, z, w]; got {what}"
-        ))
+fn shape_error(what: String) -> PyErr {
+    PyValueError::new_err(format!(
+        "q must be an (N, 4) array of float32 or float64 quaternions [x, y, z, w]; got {what}"
+    ))
+}
+
+/// An (N, 4) array's rows, read in place when C-contiguous, else copied once into C order.
+fn c_rows<T: numpy::Element + Copy, R>(
+    a: &Bound<'_, PyArray2<T>>,
+    f: impl FnOnce(&[[T; 4]]) -> PyResult<R>,
+) -> PyResult<R> {
+    let a = if a.is_c_contiguous() {
+        a.clone()
+    } else {
+        a.to_owned_array().as_standard_layout().into_owned().into_pyarray(a.py())
     };
+    let r = a.readonly();
+    if r.shape()[1] != 4 {
+        return Err(shape_error(format!("shape {:?}", r.shape())));
+    }
+    f(bytemuck_rows(r.as_slice().expect("C-contiguous")))
+}
+
+/// The rows of `q` (float32 or float64, shape (N, 4)).
+fn with_rows<R>(q: &Bound<'_, PyAny>, f: impl FnOnce(Rows) -> PyResult<R>) -> PyResult<R> {
     if let Ok(a) = q.cast::<PyArray2<f64>>() {
-        let a = if a.is_c_contiguous() {
-            a.clone()
-        } else {
-            a.to_owned_array().as_standard_layout().into_owned().into_pyarray(q.py())
-        };
-        let r: PyReadonlyArray2<f64> = a.readonly();
-        if r.shape()[1] != 4 {
-            return Err(shape_error(format!("shape {:?}", r.shape())));
-        }
-        let flat = r.as_slice().expect("C-contiguous");
-        return f(Rows::F64(bytemuck_rows(flat)), false);
+        return c_rows(a, |rows| f(Rows::F64(rows)));
     }
     if let Ok(a) = q.cast::<PyArray2<f32>>() {
-        let a = if a.is_c_contiguous() {
-            a.clone()
-        } else {
-            a.to_owned_array().as_standard_layout().into_owned().into_pyarray(q.py())
-        };
-        let r: PyReadonlyArray2<f32> = a.readonly();
-        if r.shape()[1] != 4 {
-            return Err(shape_error(format!("shape {:?}", r.shape())));
-        }
-        let flat = r.as_slice().expect("C-contiguous");
-        return f(Rows::F32(bytemuck_rows(flat)), true);
+        return c_rows(a, |rows| f(Rows::F32(rows)));
     }
     let what = match q.getattr("dtype").and_then(|d| d.str()) {
         Ok(dtype) => format!(
@@ -143,8 +140,6 @@ fn bytemuck_rows<T: Copy>(flat: &[T]) -> &[[T; 4]] {
     debug_assert!(rest.is_empty());
     rows
 }
-
-use numpy::IntoPyArray;
 
 #[pymethods]
 impl Joint {
@@ -183,7 +178,7 @@ impl Joint {
     ) -> PyResult<Classified<'py>> {
         let started = std::time::Instant::now();
         let evaluator = evaluator(device, adapter)?;
-        with_rows(q, |rows, _| {
+        with_rows(q, |rows| {
             let n = rows.len();
             let status = PyArray1::<u8>::zeros(py, n, false);
             let singular = PyArray1::<bool>::zeros(py, n, false);
@@ -258,7 +253,8 @@ impl Joint {
         adapter: Option<&str>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let evaluator = evaluator(device, adapter)?;
-        with_rows(q, |rows, is_f32| {
+        with_rows(q, |rows| {
+            let is_f32 = matches!(rows, Rows::F32(_));
             let n = rows.len();
             let joint = &self.joint;
             if is_f32 {
@@ -430,14 +426,13 @@ fn twist_map<'py>(
     )
 }
 
+/// Swing parameters (N, 2) and twists (N,).
+type Decomposed<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// The swing parameters (N, 2) and twists (N,) of `q` (float64, (N, 4)) in a
 /// parametrization, radians, as the library decomposes them (q = q_swing ⊗ q_twist).
 #[pyfunction]
-fn decompose<'py>(
-    py: Python<'py>,
-    q: &Bound<'py, PyAny>,
-    parametrization: &str,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+fn decompose<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, parametrization: &str) -> PyResult<Decomposed<'py>> {
     let param = match parametrization {
         "axis-angle" => swingtwist::Parametrization::AxisAngle,
         "euler-xy" => swingtwist::Parametrization::EulerXy,
@@ -447,7 +442,7 @@ fn decompose<'py>(
             )));
         }
     };
-    with_rows(q, |rows, _| {
+    with_rows(q, |rows| {
         let mut swing = Vec::with_capacity(2 * rows.len());
         let mut twist = Vec::with_capacity(rows.len());
         rows.chunks(|_, chunk| {
