@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it: unit, integration (GPU ones included) and documentation
-# tests, in release mode. The GPU tests run on any Vulkan adapter; where none is installed
-# this script installs lavapipe (Mesa's software Vulkan) first. They fail, never skip, when no
-# adapter can be created.
+# tests, in release mode, then the Python package's tests. The GPU tests run on any Vulkan
+# adapter; where none is installed this script installs lavapipe (Mesa's software Vulkan)
+# first. They fail, never skip, when no adapter can be created.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -18,15 +18,17 @@ if [ ${#packages[@]} -gt 0 ]; then
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${packages[@]}" >/dev/null
 fi
 
-cargo test --release --locked "$@"
+# The workspace: the library's tests, and the Python package (python/) built in the same
+# resolution of features, so that its build below reuses this build of the library.
+cargo test --release --locked --workspace "$@"
 
-# The Python package (python/): built into a virtual environment of its own, then its pytest
-# tests, which compare it with the binary the Rust tests just built.
+# The Python package, installed by the README's command into a virtual environment of its
+# own, then its pytest tests, which compare it with the binary the Rust tests just built.
 venv=target/python-venv
 if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
-"$venv/bin/python" -m pip install --quiet --disable-pip-version-check maturin numpy scipy pytest "dask[distributed]"
-(cd python && CARGO_TARGET_DIR=../target VIRTUAL_ENV="$PWD/../$venv" PATH="$PWD/../$venv/bin:$PATH" \
-    maturin develop --release --locked --quiet)
+pip=("$venv/bin/python" -m pip --disable-pip-version-check)
+"${pip[@]}" install --quiet numpy scipy pytest "dask[distributed]"
+"${pip[@]}" install --quiet ./python
 "$venv/bin/python" -m pytest -q python/tests

@@ -16,6 +16,7 @@ use crate::sampling::Sampler;
 use crate::tally::{Comparison, Tallies};
 use rayon::prelude::*;
 use std::ops::Range;
+use std::time::Instant;
 
 pub use crate::backend::ops::to_f32;
 
@@ -122,8 +123,19 @@ impl Evaluator {
         on_backend!(self, b => b.adapter_name())
     }
 
-    fn chunk_rows(&self) -> usize {
+    /// Rows a chunk of a stream takes on this device: a batch handed over in chunks of this
+    /// size keeps the device busy with a bounded working set.
+    pub fn chunk_rows(&self) -> usize {
         on_backend!(self, b => b.chunk_rows())
+    }
+
+    /// Adds what every run reports to `summary`: `device`, `adapter`, `cpu_path` (the lanes'
+    /// instruction set) and `elapsed_s` since `started`.
+    pub fn report_run(&self, summary: &mut serde_json::Value, started: Instant) {
+        summary["device"] = self.device_name().into();
+        summary["adapter"] = self.adapter_name().into();
+        summary["cpu_path"] = Level::active().name().into();
+        summary["elapsed_s"] = started.elapsed().as_secs_f64().into();
     }
 
     /// Classifies every quaternion of `reader`, handing results to `sink` chunk by chunk.
@@ -244,6 +256,44 @@ impl Evaluator {
             Ok(())
         })?;
         Ok(out)
+    }
+
+    /// [`Self::classify`] of rows already in memory, handed over in `chunks` (slices of the
+    /// caller's array, or rows widened a chunk at a time; [`Self::chunk_rows`] each keeps the
+    /// device busy), the results to `sink` chunk by chunk in order. On a GPU the chunks'
+    /// uploads, runs and readbacks overlap, as for a reader.
+    pub fn classify_chunks<C: std::ops::Deref<Target = [[f64; 4]]>>(
+        &self,
+        joint: &Joint,
+        chunks: impl Iterator<Item = C>,
+        mut sink: impl FnMut(&[Classification]) -> Result<()>,
+    ) -> Result<Timings> {
+        self.run_chunks::<ClassifyOp, C>(joint, chunks.map(Ok), Precision::F64, |rows| sink(&rows))
+    }
+
+    /// [`Self::status`] of rows in memory, as [`Self::classify_chunks`].
+    pub fn status_chunks<C: std::ops::Deref<Target = [[f64; 4]]>>(
+        &self,
+        joint: &Joint,
+        chunks: impl Iterator<Item = C>,
+        mut sink: impl FnMut(&[Classification]) -> Result<()>,
+    ) -> Result<Timings> {
+        self.run_chunks::<StatusOp, C>(joint, chunks.map(Ok), Precision::F64, |rows| sink(&rows))
+    }
+
+    /// [`Self::clamp`] of rows in memory, as [`Self::classify_chunks`].
+    pub fn clamp_chunks<C: std::ops::Deref<Target = [[f64; 4]]>>(
+        &self,
+        joint: &Joint,
+        chunks: impl Iterator<Item = C>,
+        precision: Precision,
+        mut sink: impl FnMut(&[Clamped]) -> Result<()>,
+    ) -> Result<Timings> {
+        if status_then_lanes(joint) {
+            self.run_chunks::<StatusThenLanesClampOp, C>(joint, chunks.map(Ok), precision, |rows| sink(&rows))
+        } else {
+            self.run_chunks::<ClampOp, C>(joint, chunks.map(Ok), precision, |rows| sink(&rows))
+        }
     }
 
     fn run<O: Op>(

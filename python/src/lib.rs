@@ -6,9 +6,15 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMetho
 use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use rayon::prelude::*;
+use std::borrow::Cow;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+use swingtwist::Classification;
 use swingtwist::evaluator::{Device, Evaluator};
-use swingtwist::finish::Precision;
+use swingtwist::finish::{Clamped, Precision};
 use swingtwist::sampling::Sampler;
+use swingtwist::tally::StatusCounts;
 use swingtwist::volume::VolumeCounts;
 
 create_exception!(
@@ -17,10 +23,6 @@ create_exception!(
     PyValueError,
     "A joint file or definition is malformed (the message names the key and line)."
 );
-
-/// Rows handed to the library at a time: float32 rows are widened a chunk at a time, and the
-/// GIL is released for each.
-const CHUNK: usize = 1 << 16;
 
 fn error(e: swingtwist::Error) -> PyErr {
     use swingtwist::Error as E;
@@ -32,7 +34,22 @@ fn error(e: swingtwist::Error) -> PyErr {
     }
 }
 
-fn evaluator(device: &str, adapter: Option<&str>) -> PyResult<Evaluator> {
+/// The evaluator of a device and adapter, made on first use and kept for the process: a GPU's
+/// device and pipelines are set up once, not on every call.
+fn evaluator(device: &str, adapter: Option<&str>) -> PyResult<Arc<Evaluator>> {
+    type Made = Mutex<HashMap<(String, Option<String>), Arc<Evaluator>>>;
+    static MADE: OnceLock<Made> = OnceLock::new();
+    let key = (device.to_string(), adapter.map(String::from));
+    let mut made = MADE.get_or_init(Made::default).lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(e) = made.get(&key) {
+        return Ok(e.clone());
+    }
+    let e = Arc::new(new_evaluator(device, adapter)?);
+    made.insert(key, e.clone());
+    Ok(e)
+}
+
+fn new_evaluator(device: &str, adapter: Option<&str>) -> PyResult<Evaluator> {
     let device = match device {
         "auto" => Device::Auto,
         "gpu" => Device::Gpu,
@@ -63,8 +80,9 @@ struct Joint {
     joint: swingtwist::Joint,
 }
 
-/// An (N, 4) array's rows as f64 quaternions, a chunk at a time: a C-contiguous float64
-/// array read in place, float32 widened a chunk at a time.
+/// An (N, 4) array's rows as f64 quaternions, a chunk at a time (the device's chunk, so that
+/// the working set is bounded): a C-contiguous float64 array read in place, float32 widened a
+/// chunk at a time.
 enum Rows<'a> {
     F64(&'a [[f64; 4]]),
     F32(&'a [[f32; 4]]),
@@ -78,19 +96,15 @@ impl Rows<'_> {
         }
     }
 
-    /// Calls `f` with each chunk's rows as f64 and the chunk's first row.
-    fn chunks(&self, mut f: impl FnMut(usize, &[[f64; 4]]) -> swingtwist::Result<()>) -> swingtwist::Result<()> {
-        match self {
-            Rows::F64(rows) => rows.chunks(CHUNK).enumerate().try_for_each(|(k, c)| f(k * CHUNK, c)),
-            Rows::F32(rows) => {
-                let mut wide = Vec::with_capacity(CHUNK);
-                rows.chunks(CHUNK).enumerate().try_for_each(|(k, c)| {
-                    wide.clear();
-                    wide.extend(c.iter().map(|q| q.map(f64::from)));
-                    f(k * CHUNK, &wide)
-                })
-            }
-        }
+    /// The rows as f64, `size` a chunk: slices of a float64 array, float32 rows widened a
+    /// chunk at a time (on all threads).
+    fn chunks(&self, size: usize) -> impl Iterator<Item = Cow<'_, [[f64; 4]]>> + '_ {
+        let (wide, narrow) = match self {
+            Rows::F64(rows) => (Some(rows.chunks(size)), None),
+            Rows::F32(rows) => (None, Some(rows.chunks(size))),
+        };
+        let widened = |c: &[[f32; 4]]| Cow::Owned(c.par_iter().map(|q| q.map(f64::from)).collect());
+        wide.into_iter().flatten().map(Cow::Borrowed).chain(narrow.into_iter().flatten().map(widened))
     }
 }
 
@@ -182,6 +196,7 @@ impl Joint {
             let n = rows.len();
             let status = PyArray1::<u8>::zeros(py, n, false);
             let singular = PyArray1::<bool>::zeros(py, n, false);
+            let mut counts = StatusCounts::default();
             let swing = (!status_only).then(|| PyArray1::<f64>::zeros(py, n, false));
             let twist = (!status_only).then(|| PyArray1::<f64>::zeros(py, n, false));
             {
@@ -193,48 +208,30 @@ impl Joint {
                 let mut sw = sw.as_mut().map(|a| a.as_slice_mut().unwrap());
                 let mut tw = tw.as_mut().map(|a| a.as_slice_mut().unwrap());
                 let joint = &self.joint;
+                let mut first = 0;
+                let sink = |classes: &[Classification]| {
+                    let end = first + classes.len();
+                    let margins =
+                        sw.as_mut().zip(tw.as_mut()).map(|(sw, tw)| (&mut sw[first..end], &mut tw[first..end]));
+                    counts = counts.merge(scatter(classes, &mut st[first..end], &mut si[first..end], margins));
+                    first = end;
+                    Ok(())
+                };
+                let chunks = rows.chunks(evaluator.chunk_rows());
                 py.detach(|| {
-                    rows.chunks(|first, chunk| {
-                        let classes = if status_only {
-                            evaluator.status_slice(joint, chunk)?
-                        } else {
-                            evaluator.classify_slice(joint, chunk)?
-                        };
-                        for (k, c) in classes.iter().enumerate() {
-                            st[first + k] = c.status as u8;
-                            si[first + k] = c.singular;
-                            if let (Some(sw), Some(tw)) = (sw.as_mut(), tw.as_mut()) {
-                                sw[first + k] = c.swing_margin;
-                                tw[first + k] = c.twist_margin;
-                            }
-                        }
-                        Ok(())
-                    })
+                    if status_only {
+                        evaluator.status_chunks(joint, chunks, sink)
+                    } else {
+                        evaluator.classify_chunks(joint, chunks, sink)
+                    }
                 })
                 .map_err(error)?;
             }
-            let counts = {
-                let st = status.readonly();
-                let si = singular.readonly();
-                let mut c = [0usize; 5];
-                for s in st.as_slice().unwrap() {
-                    c[*s as usize] += 1;
-                }
-                let singular_count = si.as_slice().unwrap().iter().filter(|s| **s).count();
-                let mut m = serde_json::Map::new();
-                m.insert("total".into(), n.into());
-                for s in swingtwist::Status::ALL {
-                    m.insert(s.name().into(), c[s as usize].into());
-                }
-                m.insert("singular".into(), singular_count.into());
-                m.insert("joint".into(), self.joint.name.clone().into());
-                m.insert("device".into(), evaluator.device_name().into());
-                m.insert("adapter".into(), evaluator.adapter_name().map(String::from).into());
-                m.insert("cpu_path".into(), swingtwist::lane::Level::active().name().into());
-                m.insert("elapsed_s".into(), started.elapsed().as_secs_f64().into());
-                serde_json::Value::Object(m).to_string()
-            };
-            Ok((status, swing, twist, singular, counts))
+            let mut summary = counts.json();
+            summary["joint"] = self.joint.name.clone().into();
+            evaluator.report_run(&mut summary, started);
+            let summary = summary.to_string();
+            Ok((status, swing, twist, singular, summary))
         })
     }
 
@@ -253,47 +250,119 @@ impl Joint {
         adapter: Option<&str>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let evaluator = evaluator(device, adapter)?;
-        with_rows(q, |rows| {
-            let is_f32 = matches!(rows, Rows::F32(_));
-            let n = rows.len();
-            let joint = &self.joint;
-            if is_f32 {
-                let out = PyArray2::<f32>::zeros(py, [n, 4], false);
-                {
-                    let mut w = out.readwrite();
-                    let flat = w.as_slice_mut().unwrap();
-                    py.detach(|| {
-                        rows.chunks(|first, chunk| {
-                            let c = evaluator.clamp_slice(joint, chunk, Precision::F32)?;
-                            for (k, q) in c.iter().enumerate() {
-                                for j in 0..4 {
-                                    flat[4 * (first + k) + j] = q[j] as f32;
-                                }
-                            }
-                            Ok(())
-                        })
-                    })
-                    .map_err(error)?;
-                }
-                Ok(out.into_any())
-            } else {
-                let out = PyArray2::<f64>::zeros(py, [n, 4], false);
-                {
-                    let mut w = out.readwrite();
-                    let flat = w.as_slice_mut().unwrap();
-                    py.detach(|| {
-                        rows.chunks(|first, chunk| {
-                            let c = evaluator.clamp_slice(joint, chunk, Precision::F64)?;
-                            flat[4 * first..4 * (first + c.len())].copy_from_slice(c.as_flattened());
-                            Ok(())
-                        })
-                    })
-                    .map_err(error)?;
-                }
-                Ok(out.into_any())
-            }
+        with_rows(q, |rows| match rows {
+            Rows::F32(_) => clamped(py, &evaluator, &self.joint, &rows, Precision::F32, |v| v as f32),
+            Rows::F64(_) => clamped(py, &evaluator, &self.joint, &rows, Precision::F64, |v| v),
         })
     }
+}
+
+/// Rows a task of the copies into the result arrays: they are written on all threads, so
+/// that neither the copy nor the first touch of the arrays' pages runs on one.
+const COPY_ROWS: usize = 1 << 13;
+
+/// `classes` into the arrays of statuses, singular flags and (unless status only) margins;
+/// their status counts.
+fn scatter(
+    classes: &[Classification],
+    status: &mut [u8],
+    singular: &mut [bool],
+    margins: Option<(&mut [f64], &mut [f64])>,
+) -> StatusCounts {
+    let counted = |c: &[Classification]| {
+        let mut counts = StatusCounts::default();
+        counts.add(c.iter().map(|c| (c.status, c.singular)));
+        counts
+    };
+    let flags =
+        classes.par_chunks(COPY_ROWS).zip(status.par_chunks_mut(COPY_ROWS)).zip(singular.par_chunks_mut(COPY_ROWS));
+    match margins {
+        Some((swing, twist)) => flags
+            .zip(swing.par_chunks_mut(COPY_ROWS))
+            .zip(twist.par_chunks_mut(COPY_ROWS))
+            .map(|((((c, st), si), sw), tw)| {
+                for (k, c) in c.iter().enumerate() {
+                    (st[k], si[k], sw[k], tw[k]) = (c.status as u8, c.singular, c.swing_margin, c.twist_margin);
+                }
+                counted(c)
+            })
+            .reduce(StatusCounts::default, StatusCounts::merge),
+        None => flags
+            .map(|((c, st), si)| {
+                for (k, c) in c.iter().enumerate() {
+                    (st[k], si[k]) = (c.status as u8, c.singular);
+                }
+                counted(c)
+            })
+            .reduce(StatusCounts::default, StatusCounts::merge),
+    }
+}
+
+/// The clamp of `rows` to `precision` in a new (N, 4) array of `T`, each value `narrow`ed.
+fn clamped<'py, T: numpy::Element + Copy + Send>(
+    py: Python<'py>,
+    evaluator: &Evaluator,
+    joint: &swingtwist::Joint,
+    rows: &Rows,
+    precision: Precision,
+    narrow: fn(f64) -> T,
+) -> PyResult<Bound<'py, PyAny>> {
+    let out = PyArray2::<T>::zeros(py, [rows.len(), 4], false);
+    {
+        let mut w = out.readwrite();
+        let flat = w.as_slice_mut().unwrap();
+        let mut first = 0;
+        let sink = |clamped: &[Clamped]| {
+            let end = first + clamped.len();
+            flat[4 * first..4 * end].par_chunks_mut(4 * COPY_ROWS).zip(clamped.par_chunks(COPY_ROWS)).for_each(
+                |(out, rows)| {
+                    for (o, (_, _, q)) in out.as_chunks_mut::<4>().0.iter_mut().zip(rows) {
+                        *o = q.map(narrow);
+                    }
+                },
+            );
+            first = end;
+            Ok(())
+        };
+        let chunks = rows.chunks(evaluator.chunk_rows());
+        py.detach(|| evaluator.clamp_chunks(joint, chunks, precision, sink)).map_err(error)?;
+    }
+    Ok(out.into_any())
+}
+
+/// Seconds that the library call `Joint.classify` (op "classify" or "status") or
+/// `Joint.clamp` ("clamp") wraps takes over the whole of `q` (float64) at once, its results
+/// kept in Rust: the baseline of the Python benchmark (`python/benchmarks/bench_python.py`).
+#[pyfunction]
+#[pyo3(signature = (joint, q, op, device = "auto", adapter = None))]
+fn library_seconds(
+    py: Python<'_>,
+    joint: &Joint,
+    q: &Bound<'_, PyAny>,
+    op: &str,
+    device: &str,
+    adapter: Option<&str>,
+) -> PyResult<f64> {
+    if !["classify", "status", "clamp"].contains(&op) {
+        return Err(PyValueError::new_err(format!("op {op:?}: use \"classify\", \"status\" or \"clamp\"")));
+    }
+    let evaluator = evaluator(device, adapter)?;
+    let j = &joint.joint;
+    with_rows(q, |rows| {
+        let Rows::F64(rows) = rows else {
+            return Err(PyValueError::new_err("the library call takes float64 rows"));
+        };
+        let started = std::time::Instant::now();
+        let done = py
+            .detach(|| match op {
+                "classify" => evaluator.classify_slice(j, rows).map(|r| r.len()),
+                "status" => evaluator.status_slice(j, rows).map(|r| r.len()),
+                _ /* "clamp" */ => evaluator.clamp_slice(j, rows, Precision::F64).map(|r| r.len()),
+            })
+            .map_err(error)?;
+        std::hint::black_box(done);
+        Ok(started.elapsed().as_secs_f64())
+    })
 }
 
 fn sampler(name: &str, samples: u64) -> PyResult<(Sampler, u64)> {
@@ -334,21 +403,11 @@ fn volume(
     let range = swingtwist::sampling::shard_range(samples, k, n);
     let j = &joint.joint;
     let tallies = py.detach(|| evaluator.volume(j, sampler, seed, range.clone(), |_| {})).map_err(error)?;
-    let counts = VolumeCounts {
-        joint: j.name.clone(),
-        fingerprint: swingtwist::volume::fingerprint(j),
-        sampler,
-        seed,
-        stream_samples: samples,
-        ranges: vec![range.clone()],
-        tallies,
-    };
-    let mut summary = counts.summary();
+    let total = range.end - range.start;
+    let mut summary = VolumeCounts::of_run(j, sampler, seed, samples, range, tallies).summary();
     summary["shard"] = format!("{k}/{n}").into();
-    summary["device"] = evaluator.device_name().into();
-    summary["adapter"] = evaluator.adapter_name().map(String::from).into();
-    summary["cpu_path"] = swingtwist::lane::Level::active().name().into();
-    summary["elapsed_s"] = started.elapsed().as_secs_f64().into();
+    summary["samples_per_s"] = (total as f64 / started.elapsed().as_secs_f64()).into();
+    evaluator.report_run(&mut summary, started);
     Ok(summary.to_string())
 }
 
@@ -393,9 +452,7 @@ fn compare(
     summary["second"] = jb.name.clone().into();
     summary["sampler"] = sampler.name().into();
     summary["seed"] = seed.into();
-    summary["device"] = evaluator.device_name().into();
-    summary["adapter"] = evaluator.adapter_name().map(String::from).into();
-    summary["elapsed_s"] = started.elapsed().as_secs_f64().into();
+    evaluator.report_run(&mut summary, started);
     Ok(summary.to_string())
 }
 
@@ -445,15 +502,13 @@ fn decompose<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, parametrization: &str)
     with_rows(q, |rows| {
         let mut swing = Vec::with_capacity(2 * rows.len());
         let mut twist = Vec::with_capacity(rows.len());
-        rows.chunks(|_, chunk| {
-            for q in chunk {
+        for chunk in rows.chunks(rows.len().max(1)) {
+            for q in chunk.iter() {
                 let parts = param.decompose(glam::DQuat::from_array(*q).normalize());
                 swing.extend(parts.swing);
                 twist.push(parts.twist);
             }
-            Ok(())
-        })
-        .map_err(error)?;
+        }
         let swing = numpy::ndarray::Array2::from_shape_vec((twist.len(), 2), swing).expect("two a row");
         Ok((swing.into_pyarray(py), twist.into_pyarray(py)))
     })
@@ -477,6 +532,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(twist_map, m)?)?;
     m.add_function(wrap_pyfunction!(decompose, m)?)?;
+    m.add_function(wrap_pyfunction!(library_seconds, m)?)?;
     m.add("JointError", m.py().get_type::<JointError>())?;
     Ok(())
 }

@@ -30,22 +30,74 @@ def cli_classify(joint, q, device):
             return {k: z[k] for k in z.files}, summary
 
 
-@pytest.mark.parametrize("device", ["reference", "cpu"])
+def cli_clamp(joint, q, device):
+    with tempfile.TemporaryDirectory() as d:
+        path, out = os.path.join(d, "q.npy"), os.path.join(d, "c.npy")
+        np.save(path, q)
+        subprocess.run([CLI, "clamp", "--joint", joint, "--input", path, "--output", out, "--device", device],
+                       check=True, capture_output=True)
+        return np.load(out)
+
+
+# "gpu" is any adapter the machine has (lavapipe in CI, which scripts/test.sh installs): the
+# tests fail, never skip, without one.
+DEVICES = ["reference", "cpu", "gpu"]
+
+
+@pytest.mark.parametrize("device", DEVICES + ["auto"])
+@pytest.mark.parametrize("joint_name", ["shoulder", "hip"])
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_classify_equals_the_cli(device, dtype):
+def test_classify_and_clamp_equal_the_cli(device, joint_name, dtype):
     q = haar(20_000, 1, dtype)
-    joint = swingtwist.Joint.load("shoulder")
+    joint = swingtwist.Joint.load(joint_name)
     r = joint.classify(q, device=device)
-    expected, summary = cli_classify("shoulder", q, device)
+    expected, summary = cli_classify(joint_name, q, device)
     np.testing.assert_array_equal(r.status, expected["status"])
     np.testing.assert_array_equal(r.singular, expected["singular"])
     np.testing.assert_array_equal(r.swing_margin, expected["swing_margin"])
     np.testing.assert_array_equal(r.twist_margin, expected["twist_margin"])
-    for key in ["total", "valid", "swing_out", "twist_out", "both_out", "invalid", "singular", "device"]:
+    assert set(r.summary) == set(summary)
+    for key in set(summary) - {"elapsed_s"}:
         assert r.summary[key] == summary[key], key
     s = joint.classify(q, device=device, status_only=True)
     np.testing.assert_array_equal(s.status, expected["status"])
     assert s.swing_margin is None
+    np.testing.assert_array_equal(joint.clamp(q, device=device), cli_clamp(joint_name, q, device))
+
+
+CONE = """name = "cone 40°, twist 120°"
+parametrization = "axis-angle"
+[swing]
+shape = "ellipse"
+radii_deg = [40.0, 40.0]
+[twist]
+min_deg = -60.0
+max_deg = 60.0
+"""
+
+
+@pytest.mark.parametrize("device", DEVICES)
+@pytest.mark.parametrize("sampler", ["random", "qmc"])
+def test_volumes_are_within_four_standard_errors_of_the_closed_form(device, sampler):
+    # A cone of half-angle 40° holds (1 − cos 40°)/2 of the limb directions; a third of the
+    # twists (120° of 360°) is allowed about each.
+    exact = (1.0 - np.cos(np.radians(40.0))) / 2.0 / 3.0
+    n = 1_000_000
+    v = swingtwist.volume(swingtwist.Joint.from_toml(CONE), samples=n, sampler=sampler, seed=7, device=device)
+    sigma = np.sqrt(exact * (1.0 - exact) / n)
+    assert v["samples"] == n
+    assert abs(v["fraction"] - exact) < 4.0 * sigma, (v["fraction"], exact, sigma)
+    np.testing.assert_allclose(v["volume"], v["fraction"] * 8.0 * np.pi**2, rtol=1e-15)
+
+
+def test_the_benchmarks_numpy_script_agrees_with_swingtwist():
+    sys.path.insert(0, os.path.join(ROOT, "python", "benchmarks"))
+    import numpy_peer
+
+    q = haar(200_000, 9)
+    peer = numpy_peer.classify(q, **numpy_peer.SHOULDER)
+    ours = swingtwist.Joint.load("shoulder").classify(q, device="reference", status_only=True).status
+    np.testing.assert_array_equal(peer, ours)
 
 
 def test_other_layouts_are_copied_and_bad_arrays_refused():
@@ -127,11 +179,20 @@ def test_the_readmes_python_examples_run():
 
 
 MEMORY_PROBE = """
-import json, resource, numpy as np, swingtwist
+import json, numpy as np, swingtwist
+
+def status_kib(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key + ":"):
+            return int(line.split()[1]) * 1024
+
 q = np.random.default_rng(11).standard_normal((10_000_000, 4), dtype=np.float32)
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-r = swingtwist.Joint.load("shoulder").classify(q, device="cpu")
-after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+joint = swingtwist.Joint.load("shoulder")
+joint.classify(q[:1000], device="cpu")  # the thread pool and lanes set up before measuring
+open("/proc/self/clear_refs", "w").write("5")  # the peak RSS reset to the RSS now
+before = status_kib("VmRSS")
+r = joint.classify(q, device="cpu")
+after = status_kib("VmHWM")
 outputs = r.status.nbytes + r.singular.nbytes + r.swing_margin.nbytes + r.twist_margin.nbytes
 print(json.dumps({"input": q.nbytes, "outputs": outputs, "grown": after - before, "total": r.summary["total"]}))
 """
@@ -139,13 +200,13 @@ print(json.dumps({"input": q.nbytes, "outputs": outputs, "grown": after - before
 
 def test_ten_million_rows_end_to_end_in_bounded_memory():
     # A fresh process, so that the peak is this run's: its growth over the input is the
-    # outputs and the working set (chunks of 65,536 rows), no copy of the input.
+    # outputs and the working set (the device's chunks: 262,144 rows on the CPU), no copy of the input.
     out = subprocess.run([sys.executable, "-c", MEMORY_PROBE], check=True, capture_output=True, text=True).stdout
     m = json.loads(out.strip().splitlines()[-1])
     print(f"10,000,000 float32 rows: input {m['input'] / 1e6:.0f} MB, outputs {m['outputs'] / 1e6:.0f} MB, "
           f"peak RSS grew {m['grown'] / 1e6:.0f} MB")
     assert m["total"] == 10_000_000
-    assert 0.9 * m["outputs"] < m["grown"] < m["outputs"] + 200e6, m
+    assert m["outputs"] <= m["grown"] < m["outputs"] + 100e6, m
 
 
 def test_check_equals_the_cli_and_a_missing_adapter_is_a_runtime_error():
@@ -169,3 +230,65 @@ def test_batches_release_the_gil():
         steps += 1
     worker.join()
     assert steps > 10_000, f"only {steps} steps of Python ran beside the batch"
+
+
+def test_the_stubs_name_what_the_extension_has():
+    # _native.pyi and the extension are two copies of one interface: the same names, and the
+    # same parameters in the same order.
+    import ast
+    import inspect
+
+    from swingtwist import _native
+
+    stub = ast.parse(open(os.path.join(ROOT, "python", "swingtwist", "_native.pyi"), encoding="utf-8").read())
+
+    def params(f):
+        return [a.arg for a in f.args.args if a.arg != "self"]
+
+    stubbed = {}
+    for node in stub.body:
+        if isinstance(node, ast.FunctionDef):
+            stubbed[node.name] = params(node)
+        elif isinstance(node, ast.ClassDef):
+            stubbed[node.name] = None
+            for member in node.body:
+                if isinstance(member, ast.FunctionDef):
+                    stubbed[f"{node.name}.{member.name}"] = params(member)
+    native = {}
+    for name, value in vars(_native).items():
+        if name.startswith("_"):
+            continue
+        if isinstance(value, type):
+            native[name] = None
+            for member in vars(value):
+                if not member.startswith("_"):
+                    attr = getattr(value, member)
+                    # Properties have no signature (and their stubs no parameters).
+                    has_signature = getattr(attr, "__text_signature__", None) is not None
+                    native[f"{name}.{member}"] = ([p for p in inspect.signature(attr).parameters if p != "self"]
+                                                  if has_signature else [])
+        else:
+            native[name] = list(inspect.signature(value).parameters)
+    assert set(stubbed) == set(native)
+    for name, expected in native.items():
+        assert stubbed[name] == expected, name
+
+
+def test_threads_share_one_gpu_and_get_their_own_results():
+    import threading
+
+    joint = swingtwist.Joint.load("hip")
+    inputs = [haar(50_000, 20 + k) for k in range(3)]
+    expected = [joint.classify(q, device="gpu").status for q in inputs]
+    results = [None] * len(inputs)
+
+    def run(k):
+        results[k] = joint.classify(inputs[k], device="gpu").status
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(len(inputs))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for k in range(len(inputs)):
+        np.testing.assert_array_equal(results[k], expected[k])

@@ -2,7 +2,7 @@
 
 use super::args::BatchArgs;
 use super::progress::Progress;
-use super::report::{Counts, print_batch};
+use super::report::print_batch;
 use super::{evaluator, extension};
 use anyhow::{Result, bail};
 use std::path::Path;
@@ -10,6 +10,7 @@ use std::time::Instant;
 use swingtwist::Joint;
 use swingtwist::finish::Precision;
 use swingtwist::io::{OrientationReader, QuatWriter, SourceFormat, npy::Dtype};
+use swingtwist::tally::StatusCounts;
 
 /// Clamps `batch.input` into `output` (.npy or .csv).
 pub fn run(batch: &BatchArgs, output: &Path) -> Result<()> {
@@ -32,7 +33,7 @@ pub fn run(batch: &BatchArgs, output: &Path) -> Result<()> {
         (_, SourceFormat::Csv) => QuatWriter::npy(output, Dtype::F64, reader.rows())?,
     };
     let progress = Progress::new("clamp", reader.rows() as u64);
-    let mut counts = Counts::default();
+    let mut counts = StatusCounts::default();
     evaluator.clamp(&joint, &mut reader, precision, |rows| {
         progress.advance(rows.len() as u64);
         // The summary counts the input's statuses.

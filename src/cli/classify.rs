@@ -3,12 +3,13 @@
 
 use super::args::BatchArgs;
 use super::progress::Progress;
-use super::report::{Counts, print_batch};
+use super::report::print_batch;
 use super::{evaluator, extension};
 use anyhow::{Result, bail};
 use std::path::Path;
 use std::time::Instant;
 use swingtwist::io::{ArchiveContents, ClassificationWriter, OrientationReader};
+use swingtwist::tally::StatusCounts;
 use swingtwist::{Classification, Joint};
 
 /// Classifies `batch.input` into the .npz `output`.
@@ -22,7 +23,7 @@ pub fn run(batch: &BatchArgs, output: &Path, contents: ArchiveContents) -> Resul
     let evaluator = evaluator(&batch.device)?;
     let mut writer = ClassificationWriter::create(output, reader.rows(), contents)?;
     let progress = Progress::new("classify", reader.rows() as u64);
-    let mut counts = Counts::default();
+    let mut counts = StatusCounts::default();
     // Each chunk's statuses and singular flags counted as it is written.
     let mut note = |chunk: &[Classification]| {
         counts.add(chunk.iter().map(|c| (c.status, c.singular)));

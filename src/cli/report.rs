@@ -3,56 +3,13 @@
 
 use serde_json::{Value, json};
 use std::time::Instant;
+use swingtwist::Joint;
 use swingtwist::evaluator::Evaluator;
-use swingtwist::lane::Level;
-use swingtwist::{Joint, SINGULAR_BIT, Status};
-
-/// Status counts of a stream of classifications.
-#[derive(Default)]
-pub struct Counts {
-    statuses: [usize; 5],
-    singular: usize,
-}
-
-impl Counts {
-    pub fn add(&mut self, results: impl Iterator<Item = (Status, bool)>) {
-        for (status, singular) in results {
-            self.statuses[status as usize] += 1;
-            self.singular += singular as usize;
-        }
-    }
-
-    /// Adds rows by their status codes ([`swingtwist::Classification::code`]), in runs of 255
-    /// counted in bytes: such a count vectorizes (0.02 s per 1e8 rows here; 14× faster than
-    /// counting in words).
-    pub fn add_codes(&mut self, codes: &[u8]) {
-        for run in codes.chunks(255) {
-            let count = |test: &dyn Fn(u8) -> bool| run.iter().fold(0u8, |n, &c| n + test(c) as u8) as usize;
-            for status in Status::ALL {
-                self.statuses[status as usize] += count(&|c| c & !SINGULAR_BIT == status as u8);
-            }
-            self.singular += count(&|c| c & SINGULAR_BIT != 0);
-        }
-    }
-
-    pub fn json(&self) -> Value {
-        let mut summary = serde_json::Map::new();
-        summary.insert("total".into(), json!(self.statuses.iter().sum::<usize>()));
-        for status in Status::ALL {
-            summary.insert(status.name().into(), json!(self.statuses[status as usize]));
-        }
-        summary.insert("singular".into(), json!(self.singular));
-        Value::Object(summary)
-    }
-}
 
 /// Adds what every run reports (`device`, `adapter`, `cpu_path`, `elapsed_s`) to `summary` and
 /// prints it.
 pub fn print_run(mut summary: Value, evaluator: &Evaluator, started: Instant) {
-    summary["device"] = json!(evaluator.device_name());
-    summary["adapter"] = json!(evaluator.adapter_name());
-    summary["cpu_path"] = json!(Level::active().name());
-    summary["elapsed_s"] = json!(started.elapsed().as_secs_f64());
+    evaluator.report_run(&mut summary, started);
     println!("{summary}");
 }
 

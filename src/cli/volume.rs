@@ -32,15 +32,7 @@ pub fn run(joint: &str, stream_args: &StreamArgs, shard: Option<&str>, device: &
     let progress = Progress::new("volume", total);
     let tallies = evaluator.volume(&joint, sampler, seed, range.clone(), |step| progress.advance(step))?;
     drop(progress);
-    let counts = VolumeCounts {
-        joint: joint.name.clone(),
-        fingerprint: swingtwist::volume::fingerprint(&joint),
-        sampler,
-        seed,
-        stream_samples: samples,
-        ranges: vec![range],
-        tallies,
-    };
+    let counts = VolumeCounts::of_run(&joint, sampler, seed, samples, range, tallies);
     let mut summary = counts.summary();
     summary["shard"] = json!(format!("{k}/{n}"));
     summary["samples_per_s"] = json!(total as f64 / started.elapsed().as_secs_f64());
