@@ -292,3 +292,19 @@ def test_threads_share_one_gpu_and_get_their_own_results():
         t.join()
     for k in range(len(inputs)):
         np.testing.assert_array_equal(results[k], expected[k])
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_empty_and_invalid_rows(device):
+    joint = swingtwist.Joint.load("shoulder")
+    for dtype in [np.float32, np.float64]:
+        empty = np.zeros((0, 4), dtype=dtype)
+        r = joint.classify(empty, device=device)
+        assert r.status.shape == (0,) and r.summary["total"] == 0
+        c = joint.clamp(empty, device=device)
+        assert c.shape == (0, 4) and c.dtype == dtype
+        bad = np.array([[0, 0, 0, 0], [np.nan, 0, 0, 1], [np.inf, 0, 0, 1], [0, 0, 0, 1]], dtype=dtype)
+        r = joint.classify(bad, device=device)
+        np.testing.assert_array_equal(r.status, [4, 4, 4, 0])
+        assert r.summary["invalid"] == 3
+        assert np.isnan(joint.clamp(bad, device=device)[:3]).all()

@@ -2,7 +2,7 @@
 //! .npy and .npz files it writes.
 
 use serde_json::Value;
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use swingtwist::io::npy::{Dtype, write_header};
@@ -93,14 +93,56 @@ pub fn parse_npy(bytes: &[u8]) -> Array {
     (descr, shape, bytes[10 + len..].to_vec())
 }
 
+/// The arrays of an .npz: a ZIP archive of stored entries (ZIP64 included), read through its
+/// central directory as a ZIP reader reads it, each entry's CRC-32 checked. Independent of
+/// the library's writer; numpy's reader reads the same archives in python/tests.
 pub fn read_npz(path: &Path) -> Vec<(String, Array)> {
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
-    (0..zip.len())
-        .map(|i| {
-            let mut f = zip.by_index(i).unwrap();
-            let mut bytes = Vec::new();
-            f.read_to_end(&mut bytes).unwrap();
-            (f.name().unwrap().to_string(), parse_npy(&bytes))
+    let bytes = std::fs::read(path).unwrap();
+    let u16_at = |i: usize| u16::from_le_bytes(bytes[i..i + 2].try_into().unwrap()) as usize;
+    let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
+    let u64_at = |i: usize| u64::from_le_bytes(bytes[i..i + 8].try_into().unwrap()) as usize;
+    const FULL: u32 = u32::MAX; // a 32-bit field whose value is in the ZIP64 extra field
+    let end = bytes.len() - 22; // the end record, without an archive comment
+    assert_eq!(u32_at(end), 0x0605_4b50, "{}: no end of central directory", path.display());
+    let (mut entries, mut at) = (u16_at(end + 10), u32_at(end + 16) as usize);
+    if entries == 0xFFFF || at == FULL as usize {
+        let locator = end - 20;
+        assert_eq!(u32_at(locator), 0x0706_4b50, "ZIP64 locator");
+        let end64 = u64_at(locator + 8);
+        assert_eq!(u32_at(end64), 0x0606_4b50, "ZIP64 end of central directory");
+        (entries, at) = (u64_at(end64 + 32), u64_at(end64 + 48));
+    }
+    (0..entries)
+        .map(|_| {
+            assert_eq!(u32_at(at), 0x0201_4b50, "central directory entry");
+            assert_eq!(u16_at(at + 10), 0, "a stored entry");
+            let (name_len, extra_len, comment_len) = (u16_at(at + 28), u16_at(at + 30), u16_at(at + 32));
+            let name = std::str::from_utf8(&bytes[at + 46..at + 46 + name_len]).unwrap().to_string();
+            let (mut size, mut offset) = (u32_at(at + 24) as usize, u32_at(at + 42) as usize);
+            let mut extra = at + 46 + name_len;
+            while extra < at + 46 + name_len + extra_len {
+                if u16_at(extra) == 1 {
+                    // ZIP64: the full fields in order (uncompressed, compressed, offset).
+                    let mut field = extra + 4;
+                    for (value, full) in [
+                        (&mut size, u32_at(at + 24) == FULL),
+                        (&mut 0, u32_at(at + 20) == FULL),
+                        (&mut offset, u32_at(at + 42) == FULL),
+                    ] {
+                        if full {
+                            *value = u64_at(field);
+                            field += 8;
+                        }
+                    }
+                }
+                extra += 4 + u16_at(extra + 2);
+            }
+            assert_eq!(u32_at(offset), 0x0403_4b50, "{name}: local header");
+            let data = offset + 30 + u16_at(offset + 26) + u16_at(offset + 28);
+            let content = &bytes[data..data + size];
+            assert_eq!(crc32fast::hash(content), u32_at(at + 16), "{name}: CRC-32");
+            at += 46 + name_len + extra_len + comment_len;
+            (name, parse_npy(content))
         })
         .collect()
 }
