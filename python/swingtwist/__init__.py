@@ -2,7 +2,9 @@
 
 Quaternions are ``[x, y, z, w]`` rows of an ``(N, 4)`` float32 or float64 array. A
 C-contiguous array is read in place (float32 rows are widened a chunk at a time); any other
-layout is copied once into C order. Batches release the GIL.
+layout is copied once into C order. Batches release the GIL. Each device is set up on its
+first use and kept for the process (one per device and adapter name); ``SWINGTWIST_CPU_PATH``
+is read once a process, as in the CLI.
 """
 
 import json
