@@ -55,6 +55,15 @@ impl Sampler {
         }
     }
 
+    /// Samples in the stream of a run that asks for `samples`: a grid's own point count
+    /// (twists × directions, near the request), else `samples`.
+    pub fn stream_samples(self, samples: u64) -> u64 {
+        match self {
+            Sampler::Grid { twists, directions } => twists as u64 * directions as u64,
+            _ => samples,
+        }
+    }
+
     /// The shaders' grid parameters (twists, directions); zero for other samplers.
     pub fn grid_shape(self) -> (u32, u32) {
         match self {

@@ -366,17 +366,15 @@ fn library_seconds(
 }
 
 fn sampler(name: &str, samples: u64) -> PyResult<(Sampler, u64)> {
-    match name {
-        "random" => Ok((Sampler::Random, samples)),
-        "qmc" => Ok((Sampler::Qmc, samples)),
+    let sampler = match name {
+        "random" => Sampler::Random,
+        "qmc" => Sampler::Qmc,
         "grid" => {
-            let grid =
-                Sampler::grid(samples).ok_or_else(|| PyValueError::new_err("a grid has at most 4294967295 points"))?;
-            let (twists, directions) = grid.grid_shape();
-            Ok((grid, twists as u64 * directions as u64))
+            Sampler::grid(samples).ok_or_else(|| PyValueError::new_err("a grid has at most 4294967295 points"))?
         }
-        other => Err(PyValueError::new_err(format!("sampler {other:?}: use \"random\", \"qmc\" or \"grid\""))),
-    }
+        other => return Err(PyValueError::new_err(format!("sampler {other:?}: use \"random\", \"qmc\" or \"grid\""))),
+    };
+    Ok((sampler, sampler.stream_samples(samples)))
 }
 
 /// The volume summary (JSON) of shard `k` of `n` of a sample stream, as `swingtwist volume`.
@@ -502,7 +500,8 @@ fn decompose<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, parametrization: &str)
     with_rows(q, |rows| {
         let mut swing = Vec::with_capacity(2 * rows.len());
         let mut twist = Vec::with_capacity(rows.len());
-        for chunk in rows.chunks(rows.len().max(1)) {
+        // Float32 rows widened 65,536 at a time.
+        for chunk in rows.chunks(1 << 16) {
             for q in chunk.iter() {
                 let parts = param.decompose(glam::DQuat::from_array(*q).normalize());
                 swing.extend(parts.swing);

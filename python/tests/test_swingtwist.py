@@ -308,3 +308,14 @@ def test_empty_and_invalid_rows(device):
         np.testing.assert_array_equal(r.status, [4, 4, 4, 0])
         assert r.summary["invalid"] == 3
         assert np.isnan(joint.clamp(bad, device=device)[:3]).all()
+
+
+def test_grid_volumes_equal_the_cli():
+    joint = swingtwist.Joint.load("shoulder")
+    mine = swingtwist.volume(joint, samples=100_000, sampler="grid", device="cpu")
+    out = subprocess.run([CLI, "volume", "--joint", "shoulder", "--samples", "100000", "--sampler", "grid", "--device", "cpu"],
+                         check=True, capture_output=True).stdout
+    theirs = json.loads(out)
+    assert mine["stream_samples"] == mine["samples"] != 100_000
+    for key in ["stream_samples", "samples", "valid", "fraction", "grid", "accuracy"]:
+        assert mine[key] == theirs[key], key

@@ -79,16 +79,13 @@ fn evaluator(args: &DeviceArgs) -> Result<Evaluator> {
 /// The sampler, and the stream's length: a grid has its own size, near the one asked for.
 fn stream(args: &StreamArgs) -> Result<(Sampler, u64)> {
     let samples = args.samples;
-    Ok(match args.sampler {
-        SamplerArg::Random => (Sampler::Random, samples),
-        SamplerArg::Qmc => (Sampler::Qmc, samples),
-        SamplerArg::Grid => {
-            let grid = Sampler::grid(samples)
-                .ok_or_else(|| anyhow::anyhow!("--samples {samples}: a grid has at most 4294967295 points"))?;
-            let (twists, directions) = grid.grid_shape();
-            (grid, twists as u64 * directions as u64)
-        }
-    })
+    let sampler = match args.sampler {
+        SamplerArg::Random => Sampler::Random,
+        SamplerArg::Qmc => Sampler::Qmc,
+        SamplerArg::Grid => Sampler::grid(samples)
+            .ok_or_else(|| anyhow::anyhow!("--samples {samples}: a grid has at most 4294967295 points"))?,
+    };
+    Ok((sampler, sampler.stream_samples(samples)))
 }
 
 fn extension(path: &Path) -> String {
