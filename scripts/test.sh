@@ -6,11 +6,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# What the tests need from Debian: lavapipe when no Vulkan driver is present, and DejaVu Sans
-# for the labels of the pictures that tests/plot.rs renders.
+# What the tests need from Debian: lavapipe when no Vulkan driver is present, DejaVu Sans for
+# the labels of the pictures that tests/plot.rs renders, and the venv module for the Python
+# package's environment.
 packages=()
 if ! ls /usr/share/vulkan/icd.d/*.json >/dev/null 2>&1; then packages+=(mesa-vulkan-drivers); fi
 if [ ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ]; then packages+=(fonts-dejavu-core); fi
+# Debian's python3 makes virtual environments only with python3-venv (ensurepip).
+if ! python3 -c "import ensurepip, venv" >/dev/null 2>&1; then packages+=(python3-venv); fi
 if [ ${#packages[@]} -gt 0 ]; then
     echo "scripts/test.sh: installing ${packages[*]}" >&2
     if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
