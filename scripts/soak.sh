@@ -27,7 +27,7 @@ for round in $(seq 1 "$rounds"); do
             line=$(python3 -c '
 import json, sys
 r = json.loads(sys.argv[1])
-n = sum(f["count"] for f in r["families"])
+n = sum(f["samples"] for f in r["families"])
 print(n, r["failures"], max(f["max_swing_margin_diff"] for f in r["families"]),
       max(f["max_clamp_diff"] for f in r["families"]), sum(f["non_unique_clamps"] for f in r["families"]))
 ' "$report") || { echo "soak: $joint on $device (seed $round) gave no report" >&2; exit 1; }

@@ -116,7 +116,7 @@ fn f32_clamps_of_inputs_on_the_boundary_are_valid() {
         }
     }
     for q in qs {
-        let (status, _, out) = shoulder.clamp_f32(q, None);
+        let swingtwist::Clamped { status, q: out, .. } = shoulder.clamp_f32(q, None);
         let out = out.map(f64::from);
         assert_eq!(shoulder.status_only(out), Status::Valid, "{q:?} ({status:?}) clamped to {out:?}");
         assert!(
@@ -138,7 +138,7 @@ fn clamp_alone_is_classify_and_clamp_to_the_bit() {
         qs.extend([[0.0; 4], [f64::NAN, 0.0, 0.0, 1.0]]);
         for q in qs {
             let (c, out) = j.classify_and_clamp(q);
-            let (status, singular, alone) = j.clamp_from(q, None);
+            let swingtwist::Clamped { status, singular, q: alone } = j.clamp_from(q, None);
             assert_eq!((status, singular), (c.status, c.singular), "{name}: {q:?}");
             assert_eq!(
                 alone.map(f64::to_bits),

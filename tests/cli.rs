@@ -28,7 +28,7 @@ fn classify_npy_writes_the_four_arrays_and_a_summary() {
         assert_eq!((swing.0.as_str(), twist.0.as_str(), singular.0.as_str()), ("<f8", "<f8", "|b1"));
         assert_eq!(swing.1, [n]);
         let counts = |code: u8| status.2.iter().filter(|&&s| s == code).count() as u64;
-        assert_eq!(summary["total"], n as u64);
+        assert_eq!(summary["rows"], n as u64);
         for (key, st) in [
             ("valid", Status::Valid),
             ("swing_out", Status::SwingOut),
@@ -36,9 +36,9 @@ fn classify_npy_writes_the_four_arrays_and_a_summary() {
             ("both_out", Status::BothOut),
             ("invalid", Status::InvalidInput),
         ] {
-            assert_eq!(summary[key].as_u64(), Some(counts(st as u8)), "{key}");
+            assert_eq!(summary["counts"][key].as_u64(), Some(counts(st as u8)), "{key}");
         }
-        assert_eq!(summary["invalid"], 2);
+        assert_eq!(summary["counts"]["invalid"], 2);
         assert!(summary["elapsed_s"].as_f64().unwrap() >= 0.0);
         if dtype == Dtype::F64 {
             for (i, e) in expected.iter().enumerate() {
@@ -61,7 +61,7 @@ fn classify_csv_with_and_without_header() {
     ] {
         std::fs::write(&input, text).unwrap();
         let summary = run_ok(&["classify", "--joint", "paper-shoulder", "--input", s(&input), "--output", s(&output)]);
-        assert_eq!((summary["total"].as_u64(), summary["valid"].as_u64()), (Some(2), Some(2)));
+        assert_eq!((summary["rows"].as_u64(), summary["counts"]["valid"].as_u64()), (Some(2), Some(2)));
         let arrays = read_npz(&output);
         assert_eq!(arrays[1].1.1, [2]);
         assert!((f64s(&arrays[1].1.2)[0] - 20f64.to_radians()).abs() < 1e-9);
@@ -77,7 +77,7 @@ fn clamp_keeps_the_input_dtype_and_shape() {
         let (input, output) = (p(&dir, "in.npy"), p(&dir, "out.npy"));
         write_npy(&input, &qs, dtype);
         let summary = run_ok(&["clamp", "--joint", "paper-hip", "--input", s(&input), "--output", s(&output)]);
-        assert_eq!(summary["total"], qs.len() as u64);
+        assert_eq!(summary["rows"], qs.len() as u64);
         let (descr, shape, data) = parse_npy(&std::fs::read(&output).unwrap());
         assert_eq!(shape, [qs.len(), 4]);
         let values: Vec<f64> = match dtype {
@@ -126,7 +126,7 @@ fn clamp_csv_in_csv_out_round_trips_exactly() {
     let qs = quats(50, 33);
     let (input, output) = (p(&dir, "in.csv"), p(&dir, "out.csv"));
     let text: String = std::iter::once(swingtwist::io::csv::HEADER.to_string())
-        .chain(qs.iter().map(swingtwist::io::csv::format_row))
+        .chain(qs.iter().map(|q| swingtwist::io::csv::format_row(q, swingtwist::io::npy::Dtype::F64)))
         .collect();
     std::fs::write(&input, text).unwrap();
     run_ok(&["clamp", "--joint", "paper-shoulder-polygon", "--input", s(&input), "--output", s(&output)]);
@@ -354,7 +354,7 @@ fn empty_input_gives_empty_outputs() {
     let (input, output) = (p(&dir, "in.npy"), p(&dir, "out.npz"));
     write_npy(&input, &[], Dtype::F32);
     let summary = run_ok(&["classify", "--joint", "paper-shoulder", "--input", s(&input), "--output", s(&output)]);
-    assert_eq!(summary["total"], 0);
+    assert_eq!(summary["rows"], 0);
     assert!(read_npz(&output).iter().all(|(_, a)| a.1 == [0] && a.2.is_empty()));
 }
 
@@ -372,7 +372,10 @@ fn device_choice_is_reported_and_a_missing_gpu_is_an_error() {
     let cpu = run_ok(&args(&["--device", "cpu"]));
     assert_eq!((cpu["device"].as_str(), cpu["adapter"].is_null()), (Some("cpu"), true));
     let reference = run_ok(&args(&["--device", "reference"]));
-    assert_eq!((reference["device"].as_str(), reference["valid"].clone()), (Some("reference"), cpu["valid"].clone()));
+    assert_eq!(
+        (reference["device"].as_str(), reference["counts"]["valid"].clone()),
+        (Some("reference"), cpu["counts"]["valid"].clone())
+    );
     let err = run_err(&args(&["--device", "gpu", "--adapter", "no-such-adapter"]));
     assert!(err.contains("no-such-adapter") && err.contains("adapters are"), "{err}");
     // auto falls back to the CPU, saying so in one line.
@@ -384,7 +387,7 @@ fn device_choice_is_reported_and_a_missing_gpu_is_an_error() {
     assert!(notes[0].contains("running on the CPU"));
     let summary: Value = serde_json::from_slice(&fallback.stdout).unwrap();
     assert_eq!(summary["device"], "cpu");
-    assert_eq!(summary["valid"], cpu["valid"]);
+    assert_eq!(summary["counts"], cpu["counts"]);
 }
 
 #[test]
@@ -420,7 +423,6 @@ fn volume_reports_its_keys_and_shards_merge_to_the_whole() {
     let whole = run_ok(&base);
     for key in [
         "samples",
-        "valid",
         "fraction",
         "ci95",
         "volume",
@@ -589,9 +591,9 @@ fn twist_map_and_compare_write_what_they_say() {
     }
     let json_out = run(&["twist-map", "--joint", "paper-shoulder", "--directions", "1000", "--format", "json"]);
     let map: Value = serde_json::from_slice(&json_out.stdout).unwrap();
-    assert_eq!(map["rows"].as_array().unwrap().len(), 1000);
+    assert_eq!(map["map"].as_array().unwrap().len(), 1000);
     // Degrees as the joint file writes them: the shoulder's −50°..55° allows 105°, not 105.00000000000001.
-    let inside = map["rows"].as_array().unwrap().iter().find(|r| r["swing_inside"] == true).unwrap();
+    let inside = map["map"].as_array().unwrap().iter().find(|r| r["swing_inside"] == true).unwrap();
     assert_eq!((&inside["twist_min_deg"], &inside["twist_max_deg"]), (&json!(-50.0), &json!(55.0)), "{inside}");
     assert_eq!(inside["allowed_twist_deg"], json!(105.0), "{inside}");
     let csv = String::from_utf8(run(&["twist-map", "--joint", "paper-shoulder", "--directions", "10"]).stdout).unwrap();
@@ -600,7 +602,7 @@ fn twist_map_and_compare_write_what_they_say() {
     let json_file = p(&dir, "map.json");
     assert!(run(&["twist-map", "--directions", "100", "-o", s(&json_file)]).status.success());
     let map: Value = serde_json::from_str(&std::fs::read_to_string(&json_file).unwrap()).unwrap();
-    assert_eq!(map["rows"].as_array().unwrap().len(), 100);
+    assert_eq!(map["map"].as_array().unwrap().len(), 100);
     assert!(run(&["twist-map", "--directions", "100", "--format", "csv", "-o", s(&json_file)]).status.success());
     assert!(std::fs::read_to_string(&json_file).unwrap().starts_with("x,y,z,"));
     let err = run_err(&["twist-map", "-o", s(&p(&dir, "map.txt"))]);
@@ -615,7 +617,7 @@ fn twist_map_and_compare_write_what_they_say() {
         "cpu",
     ]);
     assert_eq!(compared["jaccard"], 1.0);
-    assert_eq!(compared["counts"]["first_only"], 0);
+    assert_eq!(compared["overlap"]["first_only"], 0);
     for key in ["volume_both", "volume_first_only", "volume_second_only"] {
         assert!(compared[key].is_f64(), "{key}");
     }
@@ -684,7 +686,7 @@ fn inputs_and_messages_a_new_user_meets() {
     let out = run_with_input(&args, &bom);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
-    for key in ["total", "valid", "swing_out", "twist_out", "both_out"] {
+    for key in ["rows", "counts", "singular"] {
         assert_eq!(summary[key], from_file[key], "{key}");
     }
     assert_eq!(read_npz(&piped), read_npz(&p(&dir, "a.npz")));

@@ -192,8 +192,7 @@ fn the_lanes_agree_at_every_level() {
                 "{name}: {level:?} differs from the baseline"
             );
             for precision in [Precision::F64, Precision::F32] {
-                let clamped: Vec<[f64; 4]> =
-                    lanes.clamp_at(&qs, precision, level).into_iter().map(|(_, _, q)| q).collect();
+                let clamped: Vec<[f64; 4]> = lanes.clamp_at(&qs, precision, level).into_iter().map(|c| c.q).collect();
                 let report =
                     stress::compare_with_reference(j, &qs, &reference, &classified, Some((&clamped, precision)));
                 assert_agrees(&format!("{name}, lanes at {level:?}, clamp to {precision:?}"), &report);

@@ -238,7 +238,7 @@ fn reference(joint: &Joint, qs: &[[f64; 4]]) -> Vec<(Classification, [f64; 4])> 
     match SimdKernels::new(joint) {
         Some(lanes) => {
             let clamped = lanes.clamp(qs, Precision::F64);
-            lanes.classify(qs).into_iter().zip(clamped).map(|(c, (_, _, q))| (c, q)).collect()
+            lanes.classify(qs).into_iter().zip(clamped).map(|(c, clamped)| (c, clamped.q)).collect()
         }
         None => stress::reference(joint, qs),
     }
@@ -402,5 +402,119 @@ fn stress_command_runs_every_family_on_the_gpu() {
     assert_eq!(report["device"], "gpu");
     assert_eq!(report["failures"], 0);
     let rows = report["families"].as_array().unwrap();
-    assert!(rows.len() >= 9 && rows.iter().all(|r| r["count"].as_u64().unwrap() >= 4900), "{report}");
+    assert!(rows.len() >= 9 && rows.iter().all(|r| r["samples"].as_u64().unwrap() >= 4900), "{report}");
+}
+
+/// How far the twin's rows lay from the GPU's on one model.
+#[derive(Debug, Default)]
+struct TwinAgainstGpu {
+    rows: usize,
+    /// Rows where a stage's status differed with both devices certain of it.
+    status_differs: usize,
+    /// Rows where the singular flag differed with both devices certain of it.
+    singular_differs: usize,
+    worst_margin: f64,
+    worst_clamp: f64,
+    /// Rows whose clamps lay apart, each as near the input: a second nearest valid orientation.
+    ties: usize,
+    examples: Vec<String>,
+}
+
+/// The twin computes what the shaders compute: on the same f32 rows, each of its stages'
+/// raw rows (classify, status, clamp) against the GPU's, for every model. A status or singular
+/// flag that either device marks uncertain (a classify row's margin within the f32 error band,
+/// an uncertain word) is the host's to decide again and may differ; every other must be equal,
+/// margins within [`MARGIN_BAND`] of each other, valid inputs back bit for bit from both, and
+/// the other clamps within 1e-5 rad of each other (each lies that close to the reference's
+/// where the nearest valid orientation is unique; both are checked against it above) or, where
+/// two valid orientations are as near the input, each at one of them.
+#[test]
+fn the_twins_rows_equal_the_gpus() {
+    let _turn = one_at_a_time();
+    let band = MARGIN_BAND as f32;
+    for (seed, (name, j)) in models().into_iter().enumerate() {
+        let mut qs = haar_chunk(seed as u64 + 500, 0, 1 << 17);
+        for family in stress::families(&j, 2_000, 11) {
+            qs.extend(swingtwist::evaluator::to_f32(&family.quats));
+        }
+        let (gpu, twin) =
+            (run_path(Path::Gpu, &j, &qs, RunOptions::default()), run_path(Path::Twin, &j, &qs, RunOptions::default()));
+        let mut found = TwinAgainstGpu { rows: qs.len(), ..Default::default() };
+        let mut differs = |what: &str, i: usize, a: &dyn std::fmt::Debug, b: &dyn std::fmt::Debug| {
+            if found.examples.len() < 6 {
+                found.examples.push(format!("{what} of {:?}: GPU {a:?}, twin {b:?}", qs[i]));
+            }
+        };
+        for i in 0..qs.len() {
+            let (a, b) = (&gpu.classified[i], &twin.classified[i]);
+            let uncertain = |r: &ClassifyRow| {
+                r.status & WORD_UNCERTAIN != 0 || r.swing_margin.abs() <= band || r.twist_margin.abs() <= band
+            };
+            if !uncertain(a) && !uncertain(b) {
+                if a.status != b.status {
+                    found.status_differs += 1;
+                    differs("classify status", i, a, b);
+                }
+                if a.singular != b.singular {
+                    found.singular_differs += 1;
+                    differs("classify singular flag", i, a, b);
+                }
+            }
+            for (x, y) in [(a.swing_margin, b.swing_margin), (a.twist_margin, b.twist_margin)] {
+                if x.is_finite() && y.is_finite() {
+                    found.worst_margin = found.worst_margin.max((x - y).abs() as f64);
+                } else if x.to_bits() != y.to_bits() && !(x.is_nan() && y.is_nan()) {
+                    found.worst_margin = f64::INFINITY;
+                    differs("margin", i, a, b);
+                }
+            }
+            let (a, b) = (gpu.words[i], twin.words[i]);
+            if (a | b) & WORD_UNCERTAIN == 0 && a & !WORD_UNCERTAIN != b & !WORD_UNCERTAIN {
+                found.status_differs += 1;
+                differs("status word", i, &a, &b);
+            }
+            let (a, b) = (&gpu.clamped[i], &twin.clamped[i]);
+            if (a.word | b.word) & WORD_UNCERTAIN != 0 {
+                continue;
+            }
+            if a.word & (0xff | WORD_SINGULAR) != b.word & (0xff | WORD_SINGULAR) {
+                found.status_differs += 1;
+                differs("clamp word", i, a, b);
+            } else if a.word & 0xff == swingtwist::devices::shader_abi::STATUS_VALID {
+                if a.q.map(f32::to_bits) != b.q.map(f32::to_bits) {
+                    found.worst_clamp = f64::INFINITY;
+                    differs("valid input's clamp", i, a, b);
+                }
+            } else if let (Some(x), Some(y)) = (normalize_quat(a.q.map(f64::from)), normalize_quat(b.q.map(f64::from)))
+            {
+                let apart = orientation_angle(x, y);
+                let input = normalize_quat(qs[i].map(f64::from)).expect("a certain clamp has a rotation for input");
+                if apart <= 1e-5 {
+                    found.worst_clamp = found.worst_clamp.max(apart);
+                } else if (orientation_angle(input, x) - orientation_angle(input, y)).abs() <= 1e-5 || {
+                    // Both limbs on a nearest boundary point (the swing margin's distance away),
+                    // as the checks against the reference accept.
+                    use swingtwist::swing_twist::{great_circle_angle, limb_direction};
+                    let optimum = (-gpu.classified[i].swing_margin as f64).max(0.0) + 1e-5;
+                    let reached = |c| great_circle_angle(limb_direction(input), limb_direction(c));
+                    gpu.classified[i].swing_margin < 0.0 && reached(x) <= optimum && reached(y) <= optimum
+                } {
+                    // Two nearest valid orientations (a twist halfway round from its range,
+                    // two boundary points as near): each device took one.
+                    found.ties += 1;
+                } else {
+                    found.worst_clamp = found.worst_clamp.max(apart);
+                    differs("clamp", i, a, b);
+                }
+            }
+        }
+        eprintln!("{name}: twin against GPU: {found:?}");
+        assert!(
+            found.status_differs == 0 && found.singular_differs == 0,
+            "{name}: the twin's statuses differ from the GPU's: {found:?}"
+        );
+        assert!(found.worst_margin <= MARGIN_BAND, "{name}: margins {:e} apart: {found:?}", found.worst_margin);
+        assert!(found.worst_clamp <= 1e-5, "{name}: clamps {:e} rad apart: {found:?}", found.worst_clamp);
+        assert!((found.ties as f64) < 1e-3 * found.rows as f64, "{name}: {} ties: {found:?}", found.ties);
+    }
 }

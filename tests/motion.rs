@@ -199,7 +199,7 @@ fn check_of_a_clip_of_the_stress_families_agrees_with_classify() {
         assert!(compared > qs.len() * 9 / 10, "{limits}: only {compared} of {} rows compared", qs.len());
         let j = &summary["joints"][0];
         for status in Status::ALL {
-            let n = j[status.name()].as_u64().unwrap() as usize;
+            let n = j["counts"][status.name()].as_u64().unwrap() as usize;
             assert!(
                 n.abs_diff(counts[status as usize]) <= qs.len() - compared,
                 "{limits} {}: {n} vs {counts:?}",
@@ -244,7 +244,7 @@ fn the_real_clip_checks_as_its_export_classifies_on_every_device() {
             run_ok(&["motion", "check", CLIP, "--rig", RIG, "--per-frame", s(&per_frame), "--device", device]);
         assert_eq!(summary["frames"], 455);
         assert_eq!(summary["frame_time"], 0.033333);
-        for key in ["clip", "device", "adapter", "elapsed_s", "cpu_path"] {
+        for key in ["input", "rig", "output", "device", "adapter", "elapsed_s", "cpu_path"] {
             assert!(summary.get(key).is_some(), "{device}: no `{key}` in {summary}");
         }
         let rows = table(&per_frame);
@@ -286,12 +286,12 @@ fn the_real_clip_checks_as_its_export_classifies_on_every_device() {
                 }
             }
             let j = &summary["joints"][k];
-            assert_eq!(j["bvh"], joint.bvh.as_str());
+            assert_eq!(j["bvh_joint"], joint.bvh.as_str());
             // serde_json's default parsing may be an ulp off the shortest form printed.
             assert_close!(j["worst_swing_margin"].as_f64().unwrap(), worst.0, 1e-15);
             assert_eq!(j["worst_swing_frame"], worst.1);
             let valid = status.iter().filter(|&&c| c == 0).count();
-            assert_eq!(j["valid"], valid);
+            assert_eq!(j["counts"]["valid"], valid);
             let first_invalid = status.iter().position(|&c| c != 0);
             assert_eq!(j["first_invalid_frame"], serde_json::json!(first_invalid));
             let longest = status.split(|&c| c == 0).map(<[u8]>::len).max().unwrap();
@@ -307,14 +307,14 @@ fn a_clamped_clip_checks_valid_on_every_device_and_keeps_the_rest() {
     let before = run_ok(&["motion", "check", CLIP, "--rig", TIGHT_RIG, "--device", "reference"]);
     let clamped = run_ok(&["motion", "clamp", CLIP, "--rig", TIGHT_RIG, "-o", s(&out), "--device", "cpu"]);
     for (j, b) in clamped["joints"].as_array().unwrap().iter().zip(before["joints"].as_array().unwrap()) {
-        assert_eq!(j["frames_changed"], 455 - b["valid"].as_u64().unwrap(), "{j}");
+        assert_eq!(j["changed"], 455 - b["counts"]["valid"].as_u64().unwrap(), "{j}");
         assert!(j["largest_correction"].as_f64().unwrap() >= -b["worst_swing_margin"].as_f64().unwrap().min(0.0));
     }
-    assert!(clamped["joints"][0]["frames_changed"].as_u64().unwrap() > 0);
+    assert!(clamped["joints"][0]["changed"].as_u64().unwrap() > 0);
     for device in DEVICES {
         let after = run_ok(&["motion", "check", s(&out), "--rig", TIGHT_RIG, "--device", device]);
         for j in after["joints"].as_array().unwrap() {
-            assert_eq!(j["valid"], 455, "{device}: {j}");
+            assert_eq!(j["counts"]["valid"], 455, "{device}: {j}");
             assert_eq!(j["first_invalid_frame"], Value::Null);
         }
     }
@@ -336,8 +336,12 @@ fn a_clamped_clip_checks_valid_on_every_device_and_keeps_the_rest() {
             if j.limits.status_only(q) == Status::Valid {
                 assert_eq!(j.values(x), j.values(y), "frame {f}: {}'s valid frame changed", j.bvh);
             } else {
+                // Written with the clip's 2 decimals: within three times the rounding of three
+                // channels (half a unit in the last place each) of the clamp, the clamp moved
+                // inward by the least step that the rounding leaves valid.
+                let rounding = 3f64.sqrt() * 0.5e-2f64.to_radians();
                 let off = angle(j.orientation(y), j.limits.clamp(q));
-                assert!(off < 1e-6, "frame {f}: {} written {off:e} rad from its clamp", j.bvh);
+                assert!(off < 3.0 * rounding, "frame {f}: {} written {off:e} rad from its clamp", j.bvh);
             }
         }
     }
@@ -352,6 +356,21 @@ fn a_clamped_clip_checks_valid_on_every_device_and_keeps_the_rest() {
             }
         }
     }
+    // A rewritten value is written with the decimals of the one it replaces (2 in this clip).
+    let motion_lines = |text: &str| -> Vec<Vec<String>> {
+        let start = text.find("Frame Time:").unwrap();
+        text[start..].lines().skip(1).map(|l| l.split_whitespace().map(str::to_string).collect()).collect()
+    };
+    let decimals = |token: &str| token.split_once('.').map_or(0, |(_, f)| f.len());
+    let (was, now) = (motion_lines(&original), motion_lines(&written));
+    let mut rewritten = 0;
+    for (x, y) in was.iter().zip(&now) {
+        for (a, b) in x.iter().zip(y).filter(|(a, b)| a != b) {
+            assert_eq!(decimals(b), decimals(a), "`{a}` rewritten as `{b}`");
+            rewritten += 1;
+        }
+    }
+    assert!(rewritten > 0);
 }
 
 #[test]
@@ -364,7 +383,7 @@ fn valid_lines_are_copied_as_written() {
     let rig = write(&dir, "rig.toml", &arm_rig("paper-shoulder"));
     let out = p(&dir, "out.bvh");
     let summary = run_ok(&["motion", "clamp", s(&clip), "--rig", s(&rig), "-o", s(&out)]);
-    assert_eq!(summary["joints"][0]["frames_changed"], 1);
+    assert_eq!(summary["joints"][0]["changed"], 1);
     let written = std::fs::read_to_string(&out).unwrap();
     let lines: Vec<&str> = written.lines().collect();
     let n = lines.len();
@@ -375,7 +394,7 @@ fn valid_lines_are_copied_as_written() {
     let crlf = write(&dir, "crlf.bvh", &text.replace('\n', "\r\n"));
     let out = p(&dir, "crlf-out.bvh");
     let summary = run_ok(&["motion", "clamp", s(&crlf), "--rig", s(&rig), "-o", s(&out)]);
-    assert_eq!(summary["joints"][0]["frames_changed"], 1);
+    assert_eq!(summary["joints"][0]["changed"], 1);
     assert_eq!(std::fs::read_to_string(&out).unwrap(), written.replace('\n', "\r\n"));
 }
 

@@ -480,9 +480,9 @@ fn cli_writes_pictures_and_refuses_bad_requests() {
     let check = cli(&["motion", "check", clip, "--rig", rig]);
     let summary: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
     let left = &summary["joints"][0];
-    assert_eq!(left["bvh"], "LeftShoulder");
+    assert_eq!(left["bvh_joint"], "LeftShoulder");
     for (status, label) in [("valid", "valid frames ("), ("swing_out", "swing out ("), ("twist_out", "twist out (")] {
-        let expected = format!("{label}{}", left[status]);
+        let expected = format!("{label}{}", left["counts"][status]);
         assert!(text.contains(&expected), "the legend lacks `{expected}`");
     }
     assert!(text.contains("left shoulder (AAOS ranges"), "the traced joint's limits");

@@ -57,7 +57,7 @@ fn check(clip: &Path, rig: &Path, device: &str) -> (Value, Vec<(String, Vec<Row>
 }
 
 fn joint_summary<'a>(summary: &'a Value, bvh: &str) -> &'a Value {
-    summary["joints"].as_array().unwrap().iter().find(|j| j["bvh"] == bvh).unwrap()
+    summary["joints"].as_array().unwrap().iter().find(|j| j["bvh_joint"] == bvh).unwrap()
 }
 
 fn proposed(dir: &tempfile::TempDir, clip: &Path, name: &str) -> (PathBuf, Value) {
@@ -73,7 +73,8 @@ fn proposed(dir: &tempfile::TempDir, clip: &Path, name: &str) -> (PathBuf, Value
 fn the_proposed_rig_finds_the_mocapbank_clip_mostly_valid() {
     let dir = tmp();
     let (rig, found) = proposed(&dir, Path::new(CLIP), "rig.toml");
-    let names: Vec<&str> = found["joints"].as_array().unwrap().iter().map(|j| j["bvh"].as_str().unwrap()).collect();
+    let names: Vec<&str> =
+        found["joints"].as_array().unwrap().iter().map(|j| j["bvh_joint"].as_str().unwrap()).collect();
     assert_eq!(names, MOCAP_JOINTS, "{found}");
     let limits: Vec<&str> = found["joints"].as_array().unwrap().iter().map(|j| j["limits"].as_str().unwrap()).collect();
     assert_eq!(limits, ["left-shoulder", "right-shoulder", "left-hip", "right-hip"]);
@@ -85,20 +86,20 @@ fn the_proposed_rig_finds_the_mocapbank_clip_mostly_valid() {
         let (summary, _) = check(Path::new(CLIP), &rig, device);
         for bvh in MOCAP_JOINTS {
             let j = joint_summary(&summary, bvh);
-            let share = j["valid"].as_f64().unwrap() / 455.0;
+            let share = j["counts"]["valid"].as_f64().unwrap() / 455.0;
             assert!(share >= 0.95, "{device}: {bvh} valid in {:.1}% of frames: {j}", 100.0 * share);
         }
-        valid.push(MOCAP_JOINTS.map(|b| joint_summary(&summary, b)["valid"].clone()));
+        valid.push(MOCAP_JOINTS.map(|b| joint_summary(&summary, b)["counts"]["valid"].clone()));
     }
     assert!(valid.windows(2).all(|w| w[0] == w[1]), "devices differ: {valid:?}");
     let out = p(&dir, "clamped.bvh");
     let clamped = run_ok(&["motion", "clamp", CLIP, "--rig", s(&rig), "-o", s(&out), "--device", "cpu"]);
     let (before, rows) = check(Path::new(CLIP), &rig, "reference");
     for bvh in MOCAP_JOINTS {
-        let changed = clamped["joints"].as_array().unwrap().iter().find(|j| j["bvh"] == bvh).unwrap()["frames_changed"]
+        let changed = clamped["joints"].as_array().unwrap().iter().find(|j| j["bvh_joint"] == bvh).unwrap()["changed"]
             .as_u64()
             .unwrap();
-        assert_eq!(changed, 455 - joint_summary(&before, bvh)["valid"].as_u64().unwrap(), "{bvh}");
+        assert_eq!(changed, 455 - joint_summary(&before, bvh)["counts"]["valid"].as_u64().unwrap(), "{bvh}");
     }
     // Frame by frame: exactly the invalid frames' rotation channels changed.
     let (a, b) = (frame_values(Path::new(CLIP)), frame_values(&out));
@@ -111,7 +112,7 @@ fn the_proposed_rig_finds_the_mocapbank_clip_mostly_valid() {
     }
     let (after, _) = check(&out, &rig, "reference");
     for bvh in MOCAP_JOINTS {
-        assert_eq!(joint_summary(&after, bvh)["valid"], 455, "{bvh}");
+        assert_eq!(joint_summary(&after, bvh)["counts"]["valid"], 455, "{bvh}");
     }
 }
 
@@ -225,7 +226,7 @@ fn mirror_serves_the_other_side() {
             assert_close!(x.margins[1], y.margins[1], 1e-9, "{name} frame {f}");
         }
     }
-    assert_eq!(joint_summary(&a, "RightHip")["valid"], joint_summary(&b, "RightHip")["valid"]);
+    assert_eq!(joint_summary(&a, "RightHip")["counts"]["valid"], joint_summary(&b, "RightHip")["counts"]["valid"]);
 }
 
 /// The zero twist is the child's to set: turning `child.x` about the limb by φ shifts every
@@ -258,8 +259,8 @@ fn turning_the_childs_x_about_the_limb_shifts_the_twist() {
     }
     assert_eq!(shifted, 455);
     assert_ne!(
-        check(Path::new(CLIP), &rig, "reference").0["joints"][0]["twist_out"],
-        check(Path::new(CLIP), &turned_rig, "reference").0["joints"][0]["twist_out"],
+        check(Path::new(CLIP), &rig, "reference").0["joints"][0]["counts"]["twist_out"],
+        check(Path::new(CLIP), &turned_rig, "reference").0["joints"][0]["counts"]["twist_out"],
         "a 20° shift of the zero twist should change which frames are out"
     );
 }
@@ -308,7 +309,8 @@ fn t_pose_and_cmu_skeletons_are_rigged() {
         let clip_text = humanoid(&names, prefix, rest_x);
         let clip = write(&dir, "humanoid.bvh", &clip_text);
         let (rig, found) = proposed(&dir, &clip, "rig.toml");
-        let bvh: Vec<&str> = found["joints"].as_array().unwrap().iter().map(|j| j["bvh"].as_str().unwrap()).collect();
+        let bvh: Vec<&str> =
+            found["joints"].as_array().unwrap().iter().map(|j| j["bvh_joint"].as_str().unwrap()).collect();
         let expected: Vec<String> =
             ["LeftArm", "RightArm", "LeftUpLeg", "RightUpLeg"].iter().map(|n| format!("{prefix}{n}")).collect();
         assert_eq!(bvh, expected, "{found}");
@@ -407,14 +409,14 @@ fn a_skeleton_without_telling_names_is_rigged_by_its_structure() {
     }
     let clip = write(&dir, "plain.bvh", &text);
     let (rig, found) = proposed(&dir, &clip, "rig.toml");
-    let bvh: Vec<&str> = found["joints"].as_array().unwrap().iter().map(|j| j["bvh"].as_str().unwrap()).collect();
+    let bvh: Vec<&str> = found["joints"].as_array().unwrap().iter().map(|j| j["bvh_joint"].as_str().unwrap()).collect();
     assert_eq!(bvh, ["pa", "qa", "pt", "qt"], "{found}");
     let sides: Vec<&str> = found["joints"].as_array().unwrap().iter().map(|j| j["side"].as_str().unwrap()).collect();
     assert_eq!(sides, ["left", "right", "left", "right"]);
     assert!(found["notes"].to_string().contains("structure"), "{found}");
     let (summary, _) = check(&clip, &rig, "reference");
     for j in summary["joints"].as_array().unwrap() {
-        assert_eq!(j["valid"], 2, "{j}");
+        assert_eq!(j["counts"]["valid"], 2, "{j}");
     }
 }
 

@@ -84,7 +84,7 @@ fn every_device_keeps_every_row_of_a_several_chunk_input() {
             run_ok(&args)
         };
         let summary = run_on("classify", &full, &[]);
-        assert_eq!(summary["total"], ROWS, "{device}");
+        assert_eq!(summary["rows"], ROWS, "{device}");
         let report = compare_with_reference(&joint, &qs, &expected, &classifications(&full), None);
         assert_agrees(&format!("classify on {device}"), &report);
 

@@ -113,7 +113,7 @@ fn cli_stress_reports_every_family() {
     assert_eq!(rows.len(), families(&joint, 500, 0).len());
     for row in rows {
         assert_eq!(row["failures"], 0, "{row}");
-        let count = row["count"].as_u64().unwrap();
+        let count = row["samples"].as_u64().unwrap();
         assert_eq!(count, row["outside_band"].as_u64().unwrap() + row["in_band"].as_u64().unwrap(), "{row}");
         assert!(row["total_s"].as_f64().unwrap() >= 0.0);
     }

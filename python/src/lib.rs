@@ -207,7 +207,7 @@ impl Joint {
                     first = end;
                     Ok(())
                 };
-                let chunks = rows.chunks(evaluator.chunk_rows());
+                let chunks = rows.chunks(evaluator.chunk_rows()).map(Ok);
                 py.detach(|| {
                     if status_only {
                         evaluator.status_chunks(joint, chunks, sink)
@@ -306,15 +306,15 @@ fn clamped<'py, T: numpy::Element + Copy + Send>(
             let end = first + clamped.len();
             flat[4 * first..4 * end].par_chunks_mut(4 * COPY_ROWS).zip(clamped.par_chunks(COPY_ROWS)).for_each(
                 |(out, rows)| {
-                    for (o, (_, _, q)) in out.as_chunks_mut::<4>().0.iter_mut().zip(rows) {
-                        *o = q.map(narrow);
+                    for (o, c) in out.as_chunks_mut::<4>().0.iter_mut().zip(rows) {
+                        *o = c.q.map(narrow);
                     }
                 },
             );
             first = end;
             Ok(())
         };
-        let chunks = rows.chunks(evaluator.chunk_rows());
+        let chunks = rows.chunks(evaluator.chunk_rows()).map(Ok);
         py.detach(|| evaluator.clamp_chunks(joint, chunks, precision, sink)).map_err(error)?;
     }
     Ok(out.into_any())

@@ -25,7 +25,7 @@ def test_dask_shards_merge_to_one_run():
         with distributed.Client(cluster) as client:
             assert len(client.scheduler_info()["workers"]) == 2
             merged = dask_volume.distributed_volume(client, "paper-hip", samples=600_000, seed=3, shards=6)
-    for key in ["valid", "samples", "fraction", "ci95", "volume"]:
+    for key in ["counts", "samples", "fraction", "ci95", "volume"]:
         assert merged[key] == whole[key], key
 
 
@@ -40,5 +40,5 @@ def test_slurm_array_tasks_merge_to_one_run():
         merged = json.loads(subprocess.run([CLI, "merge", *shards], check=True, capture_output=True).stdout)
     whole = json.loads(subprocess.run([CLI, "volume", "--joint", "paper-shoulder", "--samples", "500000", "--seed", "5"],
                                       check=True, capture_output=True).stdout)
-    for key in ["valid", "samples", "fraction", "volume"]:
+    for key in ["counts", "samples", "fraction", "volume"]:
         assert merged[key] == whole[key], key

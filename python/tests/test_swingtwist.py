@@ -56,8 +56,9 @@ def test_classify_and_clamp_equal_the_cli(device, joint_name, dtype):
     np.testing.assert_array_equal(r.singular, expected["singular"])
     np.testing.assert_array_equal(r.swing_margin, expected["swing_margin"])
     np.testing.assert_array_equal(r.twist_margin, expected["twist_margin"])
-    assert set(r.summary) == set(summary)
-    for key in set(summary) - {"elapsed_s"}:
+    # The CLI's summary less the paths it read and wrote: the same keys, the same values.
+    assert set(r.summary) == set(summary) - {"input", "output"}
+    for key in set(r.summary) - {"elapsed_s"}:
         assert r.summary[key] == summary[key], key
     s = joint.classify(q, device=device, status_only=True)
     np.testing.assert_array_equal(s.status, expected["status"])
@@ -135,7 +136,7 @@ def test_shards_merge_to_the_whole_stream():
     whole = swingtwist.volume(joint, samples=400_000, seed=4, device="cpu")
     shards = [swingtwist.volume(joint, samples=400_000, seed=4, device="cpu", shard=(k, 4)) for k in range(1, 5)]
     merged = swingtwist.merge(shards)
-    for key in ["valid", "fraction", "volume"]:
+    for key in ["counts", "fraction", "volume"]:
         assert merged[key] == whole[key], key
     assert [name for name, _ in swingtwist.presets()] == ["left-shoulder", "right-shoulder", "left-hip", "right-hip", "paper-shoulder", "paper-shoulder-polygon", "paper-shoulder-varying-twist", "paper-hip"]
 
@@ -146,7 +147,7 @@ def test_compare_and_twist_map_equal_the_cli():
     out = subprocess.run([CLI, "compare", "paper-shoulder", "paper-shoulder-polygon", "--samples", "200000", "--seed", "2", "--device", "cpu"],
                          check=True, capture_output=True).stdout
     theirs = json.loads(out)
-    for key in ["counts", "jaccard", "volume_both", "samples"]:
+    for key in ["overlap", "jaccard", "volume_both", "samples"]:
         assert mine[key] == theirs[key], key
     m = swingtwist.twist_map(a, directions=500)
     assert m["direction"].shape == (500, 3)
@@ -194,7 +195,7 @@ before = status_kib("VmRSS")
 r = joint.classify(q, device="cpu")
 after = status_kib("VmHWM")
 outputs = r.status.nbytes + r.singular.nbytes + r.swing_margin.nbytes + r.twist_margin.nbytes
-print(json.dumps({"input": q.nbytes, "outputs": outputs, "grown": after - before, "total": r.summary["total"]}))
+print(json.dumps({"input": q.nbytes, "outputs": outputs, "grown": after - before, "rows": r.summary["rows"]}))
 """
 
 
@@ -205,7 +206,7 @@ def test_ten_million_rows_end_to_end_in_bounded_memory():
     m = json.loads(out.strip().splitlines()[-1])
     print(f"10,000,000 float32 rows: input {m['input'] / 1e6:.0f} MB, outputs {m['outputs'] / 1e6:.0f} MB, "
           f"peak RSS grew {m['grown'] / 1e6:.0f} MB")
-    assert m["total"] == 10_000_000
+    assert m["rows"] == 10_000_000
     assert m["outputs"] <= m["grown"] < m["outputs"] + 100e6, m
 
 
@@ -300,13 +301,13 @@ def test_empty_and_invalid_rows(device):
     for dtype in [np.float32, np.float64]:
         empty = np.zeros((0, 4), dtype=dtype)
         r = joint.classify(empty, device=device)
-        assert r.status.shape == (0,) and r.summary["total"] == 0
+        assert r.status.shape == (0,) and r.summary["rows"] == 0
         c = joint.clamp(empty, device=device)
         assert c.shape == (0, 4) and c.dtype == dtype
         bad = np.array([[0, 0, 0, 0], [np.nan, 0, 0, 1], [np.inf, 0, 0, 1], [0, 0, 0, 1]], dtype=dtype)
         r = joint.classify(bad, device=device)
         np.testing.assert_array_equal(r.status, [4, 4, 4, 0])
-        assert r.summary["invalid"] == 3
+        assert r.summary["counts"]["invalid"] == 3
         assert np.isnan(joint.clamp(bad, device=device)[:3]).all()
 
 
@@ -317,7 +318,7 @@ def test_grid_volumes_equal_the_cli():
                          check=True, capture_output=True).stdout
     theirs = json.loads(out)
     assert mine["stream_samples"] == mine["samples"] != 100_000
-    for key in ["stream_samples", "samples", "valid", "fraction", "grid", "accuracy"]:
+    for key in ["stream_samples", "samples", "counts", "fraction", "grid", "accuracy"]:
         assert mine[key] == theirs[key], key
 
 
@@ -350,3 +351,46 @@ def test_volume_merge_and_compare_give_the_clis_keys():
         swingtwist.volume(joint, samples=100, device="cpu", shard=(3, 2))
     with pytest.raises(ValueError, match="device `tpu`: use one of auto, gpu, cpu, reference"):
         swingtwist.volume(joint, samples=100, device="tpu")
+
+
+def _keys(value, prefix=""):
+    """Every key of a JSON object, nested ones as `outer.inner` (lists' objects by their first)."""
+    keys = set()
+    if isinstance(value, dict):
+        for k, v in value.items():
+            keys.add(prefix + k)
+            keys |= _keys(v, prefix + k + ".")
+    elif isinstance(value, list) and value and isinstance(value[0], dict):
+        keys |= _keys(value[0], prefix)
+    return keys
+
+
+def test_every_summary_has_the_clis_keys():
+    """Each function that has a command gives that command's JSON keys, nested ones included,
+    less the paths the command reads and writes."""
+    def cli(*args):
+        return json.loads(subprocess.run([CLI, *args], check=True, capture_output=True).stdout)
+
+    paths = {"input", "output"}
+    joint = swingtwist.Joint.load("left-shoulder")
+    q = haar(5_000, 4)
+    _, theirs = cli_classify("left-shoulder", q, "cpu")
+    mine = joint.classify(q, device="cpu").summary
+    assert _keys(mine) == _keys(theirs) - paths
+    assert set(mine["counts"]) == {"valid", "swing_out", "twist_out", "both_out", "invalid"}
+    assert _keys(joint.check()) == _keys(cli("check", "left-shoulder", "--json"))
+    volume_args = ["--joint", "left-shoulder", "--samples", "20000", "--seed", "5", "--device", "cpu"]
+    shards = [cli("volume", *volume_args, "--shard", f"{k}/2") for k in (1, 2)]
+    mine = [swingtwist.volume(joint, samples=20_000, seed=5, device="cpu", shard=(k, 2)) for k in (1, 2)]
+    assert [_keys(m) for m in mine] == [_keys(t) for t in shards]
+    with tempfile.TemporaryDirectory() as d:
+        files = []
+        for k, shard in enumerate(shards):
+            files.append(os.path.join(d, f"{k}.json"))
+            with open(files[-1], "w") as f:
+                json.dump(shard, f)
+        assert _keys(swingtwist.merge(mine)) == _keys(cli("merge", *files))
+    other = swingtwist.Joint.load("right-shoulder")
+    mine = swingtwist.compare(joint, other, samples=20_000, device="cpu")
+    theirs = cli("compare", "left-shoulder", "right-shoulder", "--samples", "20000", "--device", "cpu")
+    assert _keys(mine) == _keys(theirs)

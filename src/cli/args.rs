@@ -1,5 +1,6 @@
 //! The command line's arguments: every command, and the argument groups commands share.
 
+use super::values::{parse_count, parse_layer, parse_seed, parse_view};
 use clap::builder::TypedValueParser;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -31,7 +32,7 @@ pub enum Command {
         #[command(flatten)]
         batch: BatchArgs,
         /// The .npz to write.
-        #[arg(long)]
+        #[arg(long, short)]
         output: PathBuf,
         /// Write only `status` and `singular`, skipping the margins (faster: no nearest-point
         /// search for ellipse and parameter-plane polygon limits).
@@ -129,7 +130,7 @@ pub enum Command {
         #[arg(long, default_value_t = 4_000_000, value_parser = parse_count::<u64>)]
         samples: u64,
         /// Seed of the density layer's samples.
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, default_value_t = 0, allow_hyphen_values = true, value_parser = parse_seed)]
         seed: u64,
         /// A TrueType font for the labels (default: the system's DejaVu Sans).
         #[arg(long)]
@@ -156,7 +157,7 @@ pub enum Command {
         #[arg(long, default_value_t = 50_000, value_parser = parse_count::<usize>)]
         samples: usize,
         /// Seed of the families' random parts.
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, default_value_t = 0, allow_hyphen_values = true, value_parser = parse_seed)]
         seed: u64,
         /// Print the table as JSON.
         #[arg(long)]
@@ -204,8 +205,9 @@ pub enum Command {
     Clamp {
         #[command(flatten)]
         batch: BatchArgs,
-        /// The .npy or .csv to write.
-        #[arg(long)]
+        /// The .npy or .csv to write, or `-` for CSV on standard output (the summary then
+        /// goes to standard error).
+        #[arg(long, short)]
         output: PathBuf,
     },
 }
@@ -277,7 +279,8 @@ pub enum MotionCommand {
         /// The rigged BVH joint to export.
         #[arg(long)]
         joint: String,
-        /// The .npy or .csv to write.
+        /// The .npy or .csv to write, or `-` for CSV on standard output (the summary then
+        /// goes to standard error).
         #[arg(long, short)]
         output: PathBuf,
     },
@@ -320,7 +323,7 @@ pub struct StreamArgs {
     #[arg(long, default_value = "random", value_parser = clap::builder::PossibleValuesParser::new(SAMPLER_NAMES))]
     pub sampler: String,
     /// The stream's seed.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_hyphen_values = true, value_parser = parse_seed)]
     pub seed: u64,
 }
 
@@ -347,33 +350,4 @@ pub enum ParametrizationArg {
 pub enum TwistArg {
     Constant,
     Varying,
-}
-
-pub fn parse_view(name: &str) -> Result<swingtwist::plot::View, String> {
-    use swingtwist::plot::View;
-    View::from_name(name).ok_or_else(|| {
-        let names: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
-        format!("unknown view `{name}`; the views are {}", names.join(", "))
-    })
-}
-
-pub fn parse_layer(name: &str) -> Result<swingtwist::plot::Layer, String> {
-    use swingtwist::plot::Layer;
-    Layer::from_name(name).ok_or_else(|| {
-        let names: Vec<&str> = Layer::ALL.iter().map(|l| l.name()).collect();
-        format!("unknown layer `{name}`; the layers are {}", names.join(", "))
-    })
-}
-
-/// A count as people write it: 1000000, 1_000_000, 1e6 or 2.5e6 (a whole number).
-pub fn parse_count<T: TryFrom<u64>>(text: &str) -> Result<T, String> {
-    let plain = text.replace('_', "");
-    let value = match plain.parse::<u64>() {
-        Ok(v) => v,
-        Err(_) => match plain.parse::<f64>() {
-            Ok(x) if x >= 0.0 && x.fract() == 0.0 && x < u64::MAX as f64 => x as u64,
-            _ => return Err(format!("`{text}` is not a count: give a whole number such as 1000000 or 1e6")),
-        },
-    };
-    T::try_from(value).map_err(|_| format!("{text} is too large here"))
 }

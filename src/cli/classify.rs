@@ -46,6 +46,6 @@ pub fn run(batch: &BatchArgs, output: &Path, contents: ArchiveContents) -> Resul
         })?,
     };
     writer.commit()?;
-    print_batch(counts.json(), &joint, &evaluator, started);
+    print_batch(counts.json(), &joint, [&batch.input, output], &evaluator, started);
     Ok(())
 }

@@ -76,17 +76,17 @@ pub fn run(input: &Path, request: Request, output: &Path) -> Result<()> {
             (valid as f64 / VOLUME_SAMPLES as f64, format!("{VOLUME_SAMPLES} random samples"))
         }
     };
-    let inputs = orientations.len();
+    let rows = orientations.len();
     let summary = json!({
         "input": input.display().to_string(),
         "output": output.display().to_string(),
-        "name": joint.name,
+        "joint": joint.name,
         "parametrization": joint.parametrization.name(),
         "method": fitted.method,
-        "inputs": inputs,
+        "rows": rows,
         "kept": fitted.kept,
         "held": fitted.held,
-        "held_share": fitted.held as f64 / inputs as f64,
+        "held_share": fitted.held as f64 / rows as f64,
         "swing_area_sr": joint.swing_area(),
         "swing_area_fraction": joint.swing_area() / (4.0 * std::f64::consts::PI),
         "volume_fraction": fraction,

@@ -17,6 +17,7 @@ mod progress;
 mod report;
 mod stress;
 mod twist_map;
+mod values;
 mod volume;
 
 use anyhow::Result;

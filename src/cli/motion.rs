@@ -83,13 +83,16 @@ fn check(clip: &Path, rig: &Path, per_frame: Option<&Path>, device: &DeviceArgs)
         .zip(&records)
         .map(|(j, r)| {
             let mut v = r.json();
-            v["bvh"] = json!(j.bvh);
+            v["bvh_joint"] = json!(j.bvh);
+            v["joint"] = json!(j.limits.name);
             v["limits"] = json!(j.limits_name);
             v
         })
         .collect();
     let summary = json!({
-        "clip": clip.display().to_string(),
+        "input": clip.display().to_string(),
+        "rig": rig.display().to_string(),
+        "output": per_frame.map(|p| p.display().to_string()),
         "frames": h.frames,
         "frame_time": h.frame_time,
         "joints": joints_json,
@@ -122,17 +125,14 @@ fn clamp(clip: &Path, rig: &Path, output: &Path, device: &DeviceArgs) -> Result<
         .iter()
         .zip(&clamper.corrections)
         .map(|(j, c)| {
-            json!({
-                "bvh": j.bvh,
-                "limits": j.limits_name,
-                "frames_changed": c.frames_changed,
-                "largest_correction": c.largest,
-                "mean_correction": c.mean(),
-            })
+            let mut v = json!({"bvh_joint": j.bvh, "joint": j.limits.name, "limits": j.limits_name});
+            c.report(&mut v);
+            v
         })
         .collect();
     let summary = json!({
-        "clip": clip.display().to_string(),
+        "input": clip.display().to_string(),
+        "rig": rig.display().to_string(),
         "output": output.display().to_string(),
         "frames": h.frames,
         "frame_time": h.frame_time,
@@ -156,13 +156,13 @@ fn propose(clip: &Path, output: &Path) -> Result<()> {
         .iter()
         .map(|j| {
             json!({
-                "bvh": j.bvh, "role": j.role.name(), "side": j.side.name(), "limits": j.limits,
+                "bvh_joint": j.bvh, "role": j.role.name(), "side": j.side.name(), "limits": j.limits,
                 "parent": j.parent, "child": j.child, "found_by": j.found_by, "rest_angle_deg": j.rest_angle_deg,
             })
         })
         .collect();
     let summary = json!({
-        "clip": clip.display().to_string(),
+        "input": clip.display().to_string(),
         "output": output.display().to_string(),
         "up": proposal.body.up.to_array(),
         "forward": proposal.body.forward.to_array(),
@@ -186,10 +186,10 @@ fn plot_rig(clip: &Path, rig: &Path, output: &Path, font: Option<&Path>) -> Resu
     let bytes = swingtwist::plot::render_rig(hierarchy, &joints, &body, &title, format, font)?;
     swingtwist::io::write_bytes(output, &bytes)?;
     let summary = json!({
-        "clip": clip.display().to_string(),
+        "input": clip.display().to_string(),
         "rig": rig.display().to_string(),
         "output": output.display().to_string(),
-        "joints": joints.iter().map(|j| j.bvh.clone()).collect::<Vec<_>>(),
+        "bvh_joints": joints.iter().map(|j| j.bvh.clone()).collect::<Vec<_>>(),
         "up": body.up.to_array(),
         "forward": body.forward.to_array(),
         "axes": axes_from,
@@ -211,18 +211,23 @@ fn export(clip: &Path, rig: &Path, name: &str, output: &Path) -> Result<()> {
     };
     let h = reader.hierarchy();
     let per = h.values_per_frame;
-    let mut writer =
-        if ext == "csv" { QuatWriter::csv(output)? } else { QuatWriter::npy(output, Dtype::F64, h.frames)? };
+    let mut writer = if ext == "csv" {
+        QuatWriter::csv(output, Dtype::F64)?
+    } else {
+        QuatWriter::npy(output, Dtype::F64, h.frames)?
+    };
     let mut frames = Frames::default();
     while reader.next_frames(motion::CHUNK_FRAMES, false, &mut frames)? {
         writer.write(&motion::orientations(joint, &frames, per))?;
     }
     writer.commit()?;
     let summary = json!({
-        "clip": clip.display().to_string(),
-        "joint": joint.bvh,
-        "limits": joint.limits_name,
+        "input": clip.display().to_string(),
+        "rig": rig.display().to_string(),
         "output": output.display().to_string(),
+        "bvh_joint": joint.bvh,
+        "joint": joint.limits.name,
+        "limits": joint.limits_name,
         "frames": reader.hierarchy().frames,
         "elapsed_s": started.elapsed().as_secs_f64(),
     });

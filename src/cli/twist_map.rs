@@ -58,7 +58,7 @@ pub fn run(joint: &str, directions: u32, format: Option<MapFormat>, output: Opti
             .collect();
         let summary = json!({
             "joint": joint.name, "directions": directions, "fraction": mean / std::f64::consts::TAU,
-            "rows": json_rows,
+            "map": json_rows,
         });
         format!("{summary}\n")
     };

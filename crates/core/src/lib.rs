@@ -32,6 +32,7 @@ pub mod simd;
 pub mod swing_twist;
 
 pub use error::{Error, Result};
+pub use joint::clamp::Clamped;
 pub use joint::gradient::Gradients;
 pub use joint::summary::JointSummary;
 pub use joint::{BOUNDARY_TOLERANCE, Classification, Joint, SINGULAR_BAND, SINGULAR_BIT, Status};

@@ -3,7 +3,18 @@
 
 /// The shortest decimal text that reads back to `x` exactly: plain digits, or an exponent
 /// form where that is shorter (1e-320 rather than 324 digits).
+/// Negative zero is written `0`: the sign of a zero means nothing in an orientation or an
+/// angle, and `-0` in a file reads as a mistake.
 pub fn shortest(x: f64) -> String {
+    let x = if x == 0.0 { 0.0 } else { x };
+    let (plain, exponent) = (format!("{x}"), format!("{x:e}"));
+    if exponent.len() < plain.len() { exponent } else { plain }
+}
+
+/// [`shortest`] for a float32 value: the fewest digits that read back to the same f32 (a
+/// float32 clamp's 0.70710677, not its widening's 0.7071067690849304).
+pub fn shortest_f32(x: f32) -> String {
+    let x = if x == 0.0 { 0.0 } else { x };
     let (plain, exponent) = (format!("{x}"), format!("{x:e}"));
     if exponent.len() < plain.len() { exponent } else { plain }
 }

@@ -145,7 +145,7 @@ pub fn status_word_as_is(word: u32) -> Option<Classification> {
 pub fn clamp_from_word_as_is(raw: [f64; 4], word: u32, precision: Precision) -> Option<Clamped> {
     status_word_as_is(word)
         .filter(|c| c.status == Status::Valid && (precision == Precision::F64 || is_f32(raw)))
-        .map(|c| (Status::Valid, c.singular, raw))
+        .map(|c| Clamped { status: Status::Valid, singular: c.singular, q: raw })
 }
 
 /// The boundary point a clamp row found, as a seed for the reference's search.
@@ -160,17 +160,15 @@ fn seed(joint: &Joint, row: &ClampRow) -> Option<Place> {
     }
 }
 
-/// What a clamp gives per row: the input's status and singular flag, and the clamped
-/// orientation.
-pub type Clamped = (Status, bool, [f64; 4]);
+pub use swingtwist_core::Clamped;
 
 /// The reference's clamp of `raw` to `precision`, its search started at `seed`.
 pub fn reference_clamp(joint: &Joint, raw: [f64; 4], precision: Precision, seed: Option<Place>) -> Clamped {
     match precision {
         Precision::F64 => joint.clamp_from(raw, seed),
         Precision::F32 => {
-            let (status, singular, q) = joint.clamp_f32(raw, seed);
-            (status, singular, q.map(f64::from))
+            let c = joint.clamp_f32(raw, seed);
+            Clamped { status: c.status, singular: c.singular, q: c.q.map(f64::from) }
         }
     }
 }
@@ -178,9 +176,9 @@ pub fn reference_clamp(joint: &Joint, raw: [f64; 4], precision: Precision, seed:
 /// A clamp row, finished.
 pub fn clamp(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Clamped {
     clamp_as_is(joint, raw, row, precision).unwrap_or_else(|| {
-        let (c, singular, q) = reference_clamp(joint, raw, precision, seed(joint, row));
+        let c = reference_clamp(joint, raw, precision, seed(joint, row));
         // The device's status where certain (the reference's, then), else the reference's.
-        if row.word & WORD_UNCERTAIN != 0 { (c, singular, q) } else { (status(row.word & 0xff), singular, q) }
+        if row.word & WORD_UNCERTAIN != 0 { c } else { Clamped { status: status(row.word & 0xff), ..c } }
     })
 }
 
@@ -189,7 +187,7 @@ pub fn clamp(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision)
 pub fn clamp_as_is(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Precision) -> Option<Clamped> {
     let code = row.word & 0xff;
     let Some(q) = normalize_quat(raw).filter(|_| code != STATUS_INVALID) else {
-        return Some((Status::InvalidInput, false, [f64::NAN; 4]));
+        return Some(Clamped::INVALID);
     };
     if row.word & WORD_UNCERTAIN != 0 {
         return None;
@@ -197,14 +195,18 @@ pub fn clamp_as_is(joint: &Joint, raw: [f64; 4], row: &ClampRow, precision: Prec
     let singular = row.word & WORD_SINGULAR != 0;
     if code == STATUS_VALID {
         // As the reference's clamp_f32: the input's f32 values when they are valid too.
-        return (precision == Precision::F64 || is_f32(raw)).then_some((Status::Valid, singular, raw));
+        return (precision == Precision::F64 || is_f32(raw)).then_some(Clamped {
+            status: Status::Valid,
+            singular,
+            q: raw,
+        });
     }
     if precision == Precision::F32 {
         let device = row.q.map(f64::from);
         let device = if DQuat::from_array(device).dot(q) < 0.0 { device.map(|c| -c) } else { device };
         let moved = great_circle_angle(limb_direction(q), limb_direction(DQuat::from_array(device).normalize()));
         if moved <= FAR && joint.status_only(device) == Status::Valid {
-            return Some((status(code), singular, device));
+            return Some(Clamped { status: status(code), singular, q: device });
         }
     }
     None

@@ -255,7 +255,7 @@ impl Evaluator {
         } else {
             self.run_slice::<ClampOp>(joint, qs, precision)?
         };
-        Ok(clamped.into_iter().map(|(_, _, q)| q).collect())
+        Ok(clamped.into_iter().map(|c| c.q).collect())
     }
 
     /// The statuses (and singular flags) of the quaternions of a slice.
@@ -286,41 +286,42 @@ impl Evaluator {
         Ok(out)
     }
 
-    /// [`Self::classify`] of rows already in memory, handed over in `chunks` (slices of the
-    /// caller's array, or rows widened a chunk at a time; [`Self::chunk_rows`] each keeps the
-    /// device busy), the results to `sink` chunk by chunk in order. On a GPU the chunks'
+    /// [`Self::classify`] of rows handed over in `chunks` (slices of the caller's array, rows
+    /// widened a chunk at a time, or a file's chunks read by the caller; [`Self::chunk_rows`]
+    /// each keeps the device busy; an error ends the run with it), the results to `sink`
+    /// chunk by chunk in order. On a GPU the chunks'
     /// uploads, runs and readbacks overlap, as for a reader.
     pub fn classify_chunks<C: std::ops::Deref<Target = [[f64; 4]]>>(
         &self,
         joint: &Joint,
-        chunks: impl Iterator<Item = C>,
+        chunks: impl Iterator<Item = Result<C>>,
         mut sink: impl FnMut(&[Classification]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run_chunks::<ClassifyOp, C>(joint, chunks.map(Ok), Precision::F64, |rows| sink(&rows))
+        self.run_chunks::<ClassifyOp, C>(joint, chunks, Precision::F64, |rows| sink(&rows))
     }
 
     /// [`Self::status`] of rows in memory, as [`Self::classify_chunks`].
     pub fn status_chunks<C: std::ops::Deref<Target = [[f64; 4]]>>(
         &self,
         joint: &Joint,
-        chunks: impl Iterator<Item = C>,
+        chunks: impl Iterator<Item = Result<C>>,
         mut sink: impl FnMut(&[Classification]) -> Result<()>,
     ) -> Result<Timings> {
-        self.run_chunks::<StatusOp, C>(joint, chunks.map(Ok), Precision::F64, |rows| sink(&rows))
+        self.run_chunks::<StatusOp, C>(joint, chunks, Precision::F64, |rows| sink(&rows))
     }
 
     /// [`Self::clamp`] of rows in memory, as [`Self::classify_chunks`].
     pub fn clamp_chunks<C: std::ops::Deref<Target = [[f64; 4]]>>(
         &self,
         joint: &Joint,
-        chunks: impl Iterator<Item = C>,
+        chunks: impl Iterator<Item = Result<C>>,
         precision: Precision,
         mut sink: impl FnMut(&[Clamped]) -> Result<()>,
     ) -> Result<Timings> {
         if status_then_lanes(joint) {
-            self.run_chunks::<StatusThenLanesClampOp, C>(joint, chunks.map(Ok), precision, |rows| sink(&rows))
+            self.run_chunks::<StatusThenLanesClampOp, C>(joint, chunks, precision, |rows| sink(&rows))
         } else {
-            self.run_chunks::<ClampOp, C>(joint, chunks.map(Ok), precision, |rows| sink(&rows))
+            self.run_chunks::<ClampOp, C>(joint, chunks, precision, |rows| sink(&rows))
         }
     }
 

@@ -77,8 +77,8 @@ pub mod twist_map;
 pub mod volume;
 
 pub use swingtwist_core::{
-    BOUNDARY_TOLERANCE, Classification, Error, Gradients, Joint, JointSummary, Parametrization, Result, SINGULAR_BAND,
-    SINGULAR_BIT, Status, SwingTwist,
+    BOUNDARY_TOLERANCE, Clamped, Classification, Error, Gradients, Joint, JointSummary, Parametrization, Result,
+    SINGULAR_BAND, SINGULAR_BIT, Status, SwingTwist,
 };
 pub use swingtwist_core::{anatomy, error, joint, limits, math, numbers, presets, rng, sampling, simd, swing_twist};
 /// The devices' crate (`swingtwist-devices`): the shader ABI, the GPU, the f32 twin, the f64

@@ -10,7 +10,14 @@ use swingtwist_core::sampling::{QMC_RANDOMIZATIONS, SO3_VOLUME, Sampler, Shard};
 use swingtwist_core::{Error, Result};
 use swingtwist_devices::tally::{Comparison, Tallies, add_tallies};
 
-/// Status counts of a batch of classifications: its summary's `total`, a count per status and
+/// The `counts` object of every summary that classifies: a count per status, by the status's
+/// name (valid, swing_out, twist_out, both_out, invalid), whatever is counted (rows, samples,
+/// frames).
+pub fn status_counts_json<T: Copy + Into<u64>>(statuses: &[T; 5]) -> Value {
+    Value::Object(Status::ALL.iter().map(|s| (s.name().to_string(), json!(statuses[*s as usize].into()))).collect())
+}
+
+/// Status counts of a batch of classifications: its summary's `rows`, `counts` and
 /// `singular`, as the command line and the Python package report them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct StatusCounts {
@@ -48,15 +55,60 @@ impl StatusCounts {
         self
     }
 
-    /// `total`, a count per status by its name, and `singular`.
+    /// `rows`, `counts` ([`status_counts_json`]) and `singular`.
     pub fn json(&self) -> Value {
-        let mut summary = serde_json::Map::new();
-        summary.insert("total".into(), json!(self.statuses.iter().sum::<usize>()));
-        for status in Status::ALL {
-            summary.insert(status.name().into(), json!(self.statuses[status as usize]));
+        let statuses = self.statuses.map(|n| n as u64);
+        json!({
+            "rows": self.statuses.iter().sum::<usize>(),
+            "counts": status_counts_json(&statuses),
+            "singular": self.singular,
+        })
+    }
+}
+
+/// What a clamp moved: the rows (or frames) it changed, and the rotations between each and its
+/// clamp, for `changed`, `largest_correction` and `mean_correction`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Corrections {
+    /// Rows whose clamp differs from them.
+    pub changed: usize,
+    /// The largest rotation between a row and its clamp (radians).
+    pub largest: f64,
+    /// The sum of those rotations (radians), for the mean.
+    pub total: f64,
+}
+
+impl Corrections {
+    /// Adds a row and its clamp; a row left as it was, or one with no clamp (an invalid
+    /// input's NaN), adds nothing.
+    pub fn add(&mut self, input: [f64; 4], output: [f64; 4]) {
+        if input == output || output.iter().any(|c| c.is_nan()) {
+            return;
         }
-        summary.insert("singular".into(), json!(self.singular));
-        Value::Object(summary)
+        let angle = swingtwist_core::swing_twist::orientation_angle(
+            glam::DQuat::from_array(input).normalize(),
+            glam::DQuat::from_array(output),
+        );
+        self.add_angle(angle);
+    }
+
+    /// Adds a change by a rotation of `angle` radians.
+    pub fn add_angle(&mut self, angle: f64) {
+        self.changed += 1;
+        self.largest = self.largest.max(angle);
+        self.total += angle;
+    }
+
+    /// The mean correction of the rows changed (0 when none).
+    pub fn mean(&self) -> f64 {
+        if self.changed == 0 { 0.0 } else { self.total / self.changed as f64 }
+    }
+
+    /// `changed`, `largest_correction` and `mean_correction` (radians) into `summary`.
+    pub fn report(&self, summary: &mut Value) {
+        summary["changed"] = json!(self.changed);
+        summary["largest_correction"] = json!(self.largest);
+        summary["mean_correction"] = json!(self.mean());
     }
 }
 
@@ -139,13 +191,12 @@ impl VolumeCounts {
             Sampler::Grid { .. } => None,
         };
         let swing_inside = t[Status::Valid as usize] + t[Status::TwistOut as usize];
-        let counts: serde_json::Map<String, Value> =
-            Status::ALL.iter().map(|s| (s.name().to_string(), json!(t[*s as usize]))).collect();
+        let counts = status_counts_json(&t);
         json!({
             "joint": self.joint, "fingerprint": self.fingerprint, "sampler": self.sampler.name(), "seed": self.seed,
             "stream_samples": self.stream_samples,
             "ranges": self.ranges.iter().map(|r| [r.start, r.end]).collect::<Vec<_>>(),
-            "samples": samples, "valid": valid, "fraction": fraction, "ci95": ci95,
+            "samples": samples, "fraction": fraction, "ci95": ci95,
             "volume": fraction * SO3_VOLUME, "volume_ci95": ci95.map(|c| c.map(|x| x * SO3_VOLUME)),
             "swing_area_fraction": swing_inside as f64 / n,
             "counts": counts, "tallies": self.tallies[..self.sampler.randomizations()].to_vec(),
@@ -292,7 +343,7 @@ pub fn comparison(c: &Comparison, [first, second]: [&Joint; 2], sampler: Sampler
     let union = c.both + c.first_only + c.second_only;
     json!({
         "samples": c.samples,
-        "counts": {"both": c.both, "first_only": c.first_only, "second_only": c.second_only},
+        "overlap": {"both": c.both, "first_only": c.first_only, "second_only": c.second_only},
         "volume_both": volume(c.both), "volume_first_only": volume(c.first_only),
         "volume_second_only": volume(c.second_only),
         "volume_first": volume(c.both + c.first_only), "volume_second": volume(c.both + c.second_only),

@@ -61,6 +61,24 @@ enum InwardFrom {
 /// outside.
 const ROUNDING_REACH: f64 = 1e-6;
 
+/// What a clamp gives per row: the input's status and singular flag, and the clamped
+/// orientation (in f64, or in f32 for float32 output).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clamped<T = f64> {
+    /// The input's status.
+    pub status: Status,
+    /// Whether the input lies within [`crate::SINGULAR_BAND`] of a singular direction.
+    pub singular: bool,
+    /// The clamped orientation `[x, y, z, w]`: the input itself where it was valid, NaN where
+    /// it was no rotation.
+    pub q: [T; 4],
+}
+
+impl Clamped {
+    /// The clamp of an input that is no rotation (zero, NaN or infinite).
+    pub const INVALID: Clamped = Clamped { status: Status::InvalidInput, singular: false, q: [f64::NAN; 4] };
+}
+
 impl Joint {
     /// The nearest valid orientation in swing-twist space.
     ///
@@ -89,10 +107,14 @@ impl Joint {
     /// [`Self::clamp`], with the input's status and singular flag, and the nearest-point
     /// search started at `seed` (the boundary point an f32 device found): the same result,
     /// from an almost exact start. No margin is computed: an allowed swing is not searched.
-    pub fn clamp_from(&self, q: [f64; 4], seed: Option<Place>) -> (Status, bool, [f64; 4]) {
+    pub fn clamp_from(&self, q: [f64; 4], seed: Option<Place>) -> Clamped {
         match self.evaluate(q, seed, Find::ClampTarget) {
-            Some(e) => (e.classification.status, e.classification.singular, self.clamp_evaluated(&e, q)),
-            None => (Status::InvalidInput, false, [f64::NAN; 4]),
+            Some(e) => Clamped {
+                status: e.classification.status,
+                singular: e.classification.singular,
+                q: self.clamp_evaluated(&e, q),
+            },
+            None => Clamped::INVALID,
         }
     }
 
@@ -109,14 +131,14 @@ impl Joint {
     /// rounding lands outside, moved inward by the least step that makes the f32 values
     /// classify valid. A valid input comes back as its own f32 values; invalid input gives NaN.
     /// `seed` as in [`Self::clamp_from`].
-    pub fn clamp_f32(&self, q: [f64; 4], seed: Option<Place>) -> (Status, bool, [f32; 4]) {
+    pub fn clamp_f32(&self, q: [f64; 4], seed: Option<Place>) -> Clamped<f32> {
         let Some(e) = self.evaluate(q, seed, Find::ClampTarget) else {
-            return (Status::InvalidInput, false, [f32::NAN; 4]);
+            return Clamped { status: Status::InvalidInput, singular: false, q: [f32::NAN; 4] };
         };
         let (status, singular) = (e.classification.status, e.classification.singular);
         let rounded = q.map(|c| c as f32);
         if status == Status::Valid && self.status_only(rounded.map(f64::from)) == Status::Valid {
-            return (status, singular, rounded);
+            return Clamped { status, singular, q: rounded };
         }
         let out = self.settle(&self.target(&e), F32_STEP, |out| {
             // Rounding may tip an output a quarter turn away out of the input's hemisphere.
@@ -124,17 +146,20 @@ impl Joint {
             let r = if DQuat::from_array(r.map(f64::from)).dot(e.q) < 0.0 { r.map(|c| -c) } else { r };
             (self.status_only(r.map(f64::from)) == Status::Valid).then_some(r)
         });
-        (status, singular, out)
+        Clamped { status, singular, q: out }
     }
 
     /// The f64 clamp of `q` in the form a file stores it (for example a BVH joint's Euler
     /// angles in degrees): `accept` turns a candidate into that form, or refuses one whose form
     /// would not classify valid; the first of the clamp and its inward steps (from 1e-15 rad,
-    /// doubling, as the f64 clamp's own) that it takes. `None` for a valid or invalid input
-    /// (a valid one needs no clamp).
+    /// doubling up to 1e-2 rad, as the f64 clamp's own) that it takes. `None` for a valid or
+    /// invalid input (a valid one needs no clamp), and where it takes none.
     pub fn clamp_through<T>(&self, q: [f64; 4], accept: impl Fn([f64; 4]) -> Option<T>) -> Option<T> {
         let e = self.evaluate(q, None, Find::ClampTarget)?;
-        (e.classification.status != Status::Valid).then(|| self.settle(&self.target(&e), F64_STEP, accept))
+        if e.classification.status == Status::Valid {
+            return None;
+        }
+        self.try_settle(&self.target(&e), F64_STEP, accept)
     }
 
     /// The clamp target of an invalid (or, for f32 output, rounded-invalid) evaluation.
@@ -303,24 +328,24 @@ impl Joint {
     /// the exact target is taken: a plain target's larger steps may land inside by rounding's
     /// luck, farther, and near a singular point the nudged one may turn the twist far.
     fn settle<T>(&self, target: &Target, first: f64, accept: impl Fn([f64; 4]) -> Option<T>) -> T {
+        self.try_settle(target, first, accept)
+            .unwrap_or_else(|| panic!("clamp of {:?} found no valid result", target.input))
+    }
+
+    /// [`Self::settle`], `None` where `accept` takes no step up to [`LARGEST_STEP`].
+    fn try_settle<T>(&self, target: &Target, first: f64, accept: impl Fn([f64; 4]) -> Option<T>) -> Option<T> {
         let exact = self.moved_inward(target, 0.0);
         if let Some(out) = accept(exact) {
-            return out;
+            return Some(out);
         }
         let plain = self.doubling(target, first, &accept);
         let nudged = self.nudged(target).and_then(|t| self.doubling(&t, first, &accept));
         let exact = DQuat::from_array(exact);
         let off = |candidate: &[f64; 4]| orientation_angle(exact, DQuat::from_array(*candidate));
         match (plain, nudged) {
-            (Some(p), Some(n)) => {
-                if off(&n.0) < off(&p.0) {
-                    n.1
-                } else {
-                    p.1
-                }
-            }
-            (Some((_, out)), None) | (None, Some((_, out))) => out,
-            (None, None) => panic!("clamp of {:?} found no valid result", target.input),
+            (Some(p), Some(n)) => Some(if off(&n.0) < off(&p.0) { n.1 } else { p.1 }),
+            (Some((_, out)), None) | (None, Some((_, out))) => Some(out),
+            (None, None) => None,
         }
     }
 

@@ -124,14 +124,18 @@ impl KernelOutput for ClampResult {
         let (q, verdicts) = lanes.clamp(raw, precision);
         let q = [values(q[0]), values(q[1]), values(q[2]), values(q[3])];
         for (i, o) in out.iter_mut().enumerate() {
-            *o = ClampResult((Status::ALL[verdicts.code(i) as usize], false, [q[0][i], q[1][i], q[2][i], q[3][i]]));
+            *o = ClampResult(Clamped {
+                status: Status::ALL[verdicts.code(i) as usize],
+                singular: false,
+                q: [q[0][i], q[1][i], q[2][i], q[3][i]],
+            });
         }
         verdicts.handed_back
     }
     fn reference(joint: &Joint, precision: Precision, q: [f64; 4]) -> Self {
         ClampResult(finish::reference_clamp(joint, q, precision, None))
     }
-    const EMPTY: Self = ClampResult((Status::InvalidInput, false, [f64::NAN; 4]));
+    const EMPTY: Self = ClampResult(Clamped::INVALID);
 }
 
 /// The results of a block: groups of `L::WIDTH` through the lanes (the last one padded with

@@ -60,7 +60,12 @@ impl AtomicOutput {
         let mut list = partial();
         // The OS's error alone: tempfile's adds the temporary file's name, which is no name of
         // the user's.
-        let os_error = |e: std::io::Error| e.raw_os_error().map_or(e, std::io::Error::from_raw_os_error);
+        // tempfile keeps the OS's error only in its message, before " at path ".
+        let os_error = |e: std::io::Error| {
+            let text = e.to_string();
+            let message = text.split(" at path ").next().unwrap_or(&text).to_string();
+            std::io::Error::new(e.kind(), message)
+        };
         let tmp = builder.tempfile_in(dir).map_err(|e| Error::io(dest, os_error(e)))?;
         list.push((tmp.path().to_path_buf(), dest.to_path_buf()));
         Ok(AtomicOutput { tmp: Some(tmp), dest: dest.to_path_buf() })

@@ -1,6 +1,7 @@
 //! CSV orientations: one `x,y,z,w` quaternion a row, with an optional `x,y,z,w` header line;
 //! blank lines are skipped, and so is a UTF-8 byte-order mark at the start.
 
+use super::npy::Dtype;
 use std::path::Path;
 
 /// Parses lines one at a time, remembering whether the first non-blank line has been seen.
@@ -41,9 +42,14 @@ impl LineParser {
 }
 
 /// Formats one quaternion as a CSV row, each number in the shortest form that reads back to
-/// the same f64 ([`swingtwist_core::numbers::shortest`]).
-pub fn format_row(q: &[f64; 4]) -> String {
-    let [x, y, z, w] = q.map(swingtwist_core::numbers::shortest);
+/// the same value of `dtype` ([`swingtwist_core::numbers::shortest`], `shortest_f32` for
+/// float32 rows, which hold float32 values).
+pub fn format_row(q: &[f64; 4], dtype: Dtype) -> String {
+    use swingtwist_core::numbers::{shortest, shortest_f32};
+    let [x, y, z, w] = match dtype {
+        Dtype::F32 => q.map(|c| shortest_f32(c as f32)),
+        _ => q.map(shortest),
+    };
     format!("{x},{y},{z},{w}\n")
 }
 

@@ -109,6 +109,19 @@ pub fn parse_orientation_header(bytes: &[u8]) -> Result<OrientationHeader, (Stri
             return err("header", format!("dtype '{other}' is not supported: orientations must be float32 or float64"));
         }
     };
+    let PyValue::Tuple(shape) = shape else { return err("header", "'shape' is not a tuple".into()) };
+    // Quaternions in columns (often `q.T`, which NumPy saves in Fortran order): the shape,
+    // not the order, is what to change.
+    if let [4, n] = shape.as_slice()
+        && *n != 4
+    {
+        return err(
+            "header",
+            format!(
+                "shape (4, {n}) holds the quaternions in columns; orientations are rows (N, 4): save the transpose (q.T)"
+            ),
+        );
+    }
     match fortran {
         PyValue::Bool(false) => {}
         PyValue::Bool(true) => {
@@ -116,7 +129,6 @@ pub fn parse_orientation_header(bytes: &[u8]) -> Result<OrientationHeader, (Stri
         }
         _ => return err("header", "'fortran_order' is not True or False".into()),
     }
-    let PyValue::Tuple(shape) = shape else { return err("header", "'shape' is not a tuple".into()) };
     let rows = match shape.as_slice() {
         [n, 4] => *n,
         other => return err("header", format!("shape {other:?} must be (N, 4): one [x, y, z, w] quaternion a row")),

@@ -23,6 +23,7 @@ pub use summary::JointRecord;
 pub use writer::BvhWriter;
 
 use crate::evaluator::Evaluator;
+pub use crate::summary::Corrections;
 use glam::DQuat;
 use std::path::Path;
 use swingtwist_core::Result;
@@ -33,7 +34,7 @@ use swingtwist_devices::finish::Precision;
 /// The columns of `motion check --per-frame`.
 pub const PER_FRAME_COLUMNS: [&str; 8] = [
     "frame",
-    "joint",
+    "bvh_joint",
     "status",
     "swing_margin",
     "twist_margin",
@@ -91,24 +92,6 @@ pub fn classify_chunk(
     joints.iter().map(|j| evaluator.classify_slice(&j.limits, &orientations(j, frames, values_per_frame))).collect()
 }
 
-/// What `motion clamp` did to one rigged joint.
-#[derive(Clone, Debug, Default)]
-pub struct Corrections {
-    /// Frames whose rotation channels changed.
-    pub frames_changed: usize,
-    /// The largest rotation between a frame's orientation and its clamp (radians).
-    pub largest: f64,
-    /// The sum of those rotations (radians), for the mean.
-    pub total: f64,
-}
-
-impl Corrections {
-    /// The mean correction of the frames changed (0 when none).
-    pub fn mean(&self) -> f64 {
-        if self.frames_changed == 0 { 0.0 } else { self.total / self.frames_changed as f64 }
-    }
-}
-
 /// Clamps rigged joints' rotations frame by frame, keeping each joint's last channel values
 /// so that the Euler solution chosen stays nearest the previous frame's across chunks.
 pub struct Clamper {
@@ -153,15 +136,13 @@ impl Clamper {
                     self.previous[k] = Some(original);
                     continue;
                 }
-                let written = written_clamp(joint, *q, *c, previous);
+                let decimals = frames.lines.get(f).and_then(|line| channel_decimals(line, &joint.value_index));
+                let written = written_clamp(joint, *q, *c, previous, decimals);
                 for (i, v) in joint.value_index.iter().zip(written) {
                     frame[*i] = v;
                 }
                 let angle = orientation_angle(DQuat::from_array(*q), DQuat::from_array(joint.orientation(frame)));
-                let record = &mut self.corrections[k];
-                record.frames_changed += 1;
-                record.largest = record.largest.max(angle);
-                record.total += angle;
+                self.corrections[k].add_angle(angle);
                 self.previous[k] = Some(written);
                 changed[f] = true;
             }
@@ -172,18 +153,38 @@ impl Clamper {
 
 /// The channel values of the clamp `c` of `q`, nearest `previous`, that classify valid as
 /// written: the device's clamp when its values do, else the reference's clamp moved inward by
-/// the least step whose values do.
-fn written_clamp(joint: &RiggedJoint, q: [f64; 4], c: [f64; 4], previous: [f64; 3]) -> [f64; 3] {
-    let values = joint.channels(c, previous);
+/// the least step whose values do. With `decimals` (the frame's own precision), the values are
+/// rounded to that many decimals, so that a clamped line reads as the clip's others do; where
+/// no inward step survives that rounding, they keep every digit.
+fn written_clamp(joint: &RiggedJoint, q: [f64; 4], c: [f64; 4], previous: [f64; 3], decimals: Option<u32>) -> [f64; 3] {
     let valid = |v: [f64; 3]| joint.limits.status_only(joint.orientation_of(v)) == Status::Valid;
-    if valid(values) {
-        return values;
-    }
-    joint
-        .limits
-        .clamp_through(q, |out| {
-            let v = joint.channels(out, previous);
+    let settle = |round: &dyn Fn([f64; 3]) -> [f64; 3]| {
+        let values = round(joint.channels(c, previous));
+        if valid(values) {
+            return Some(values);
+        }
+        joint.limits.clamp_through(q, |out| {
+            let v = round(joint.channels(out, previous));
             valid(v).then_some(v)
         })
-        .unwrap_or(values)
+    };
+    let rounded = decimals.and_then(|d| {
+        let scale = 10f64.powi(d as i32);
+        settle(&|v: [f64; 3]| v.map(|x| (x * scale).round() / scale))
+    });
+    rounded.or_else(|| settle(&|v| v)).unwrap_or_else(|| joint.channels(c, previous))
+}
+
+/// The most decimals among a frame line's values at `indices` (a rigged joint's rotation
+/// channels); `None` where one is not plain decimal digits (an exponent form).
+fn channel_decimals(line: &str, indices: &[usize; 3]) -> Option<u32> {
+    let tokens: Vec<&str> = line.split_ascii_whitespace().collect();
+    indices.iter().try_fold(0, |most, &i| {
+        let token = tokens.get(i)?;
+        if token.contains(['e', 'E']) {
+            return None;
+        }
+        let decimals = token.split_once('.').map_or(0, |(_, fraction)| fraction.len() as u32);
+        Some(most.max(decimals))
+    })
 }

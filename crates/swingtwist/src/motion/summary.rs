@@ -53,9 +53,7 @@ impl JointRecord {
     pub fn json(&self) -> Value {
         let mut out = serde_json::Map::new();
         out.insert("frames".into(), json!(self.frames));
-        for status in Status::ALL {
-            out.insert(status.name().into(), json!(self.statuses[status as usize]));
-        }
+        out.insert("counts".into(), crate::summary::status_counts_json(&self.statuses.map(|n| n as u64)));
         out.insert("singular".into(), json!(self.singular));
         out.insert("worst_swing_margin".into(), json!(self.worst_swing.map(|w| w.0)));
         out.insert("worst_swing_frame".into(), json!(self.worst_swing.map(|w| w.1)));

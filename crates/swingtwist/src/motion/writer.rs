@@ -1,6 +1,7 @@
 //! Writing a clip back: the header as it was read, each unchanged frame line as it was
-//! written, and in a changed line only the values that changed (in Rust's shortest form that
-//! reads back to the same f64, so that the file holds exactly the values checked).
+//! written, and in a changed line only the values that changed, each exactly as checked: with
+//! the decimals of the value it replaces where those hold it exactly (the clamp rounds to
+//! them where it can), else in Rust's shortest form that reads back to the same f64.
 
 use super::bvh::{Frames, Hierarchy};
 use crate::io::TextWriter;
@@ -40,7 +41,15 @@ impl BvhWriter {
                     if token.parse::<f64>().is_ok_and(|v| v == *value) {
                         self.line.push_str(token);
                     } else {
-                        write!(self.line, "{value}").expect("writing to a String");
+                        // As many decimals as the value it replaces where that is exact (the
+                        // clamp rounds to them when it can), else the shortest exact form.
+                        let decimals = token.split_once('.').map_or(0, |(_, f)| f.len());
+                        let same_width = format!("{value:.decimals$}");
+                        if same_width.parse::<f64>().is_ok_and(|v| v == *value) {
+                            self.line.push_str(&same_width);
+                        } else {
+                            write!(self.line, "{value}").expect("writing to a String");
+                        }
                     }
                 }
                 self.out.write_str(&self.line)?;

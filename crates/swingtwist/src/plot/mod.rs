@@ -120,6 +120,9 @@ impl PlotSpec {
         if self.views.is_empty() {
             return bad("no views: give at least one of front, side, rear, other-side".into());
         }
+        if let Some(view) = self.views.iter().enumerate().find_map(|(k, v)| self.views[..k].contains(v).then_some(v)) {
+            return bad(format!("view `{}` is listed twice: give each view once", view.name()));
+        }
         if self.has(Layer::Density) && self.has(Layer::TwistMap) {
             return bad("density and twist-map are both colour layers: choose one".into());
         }

@@ -35,7 +35,7 @@ pub fn report(
         failures += a.failures;
         progress(a.samples as u64);
         rows.push(json!({
-            "family": family.name, "count": a.samples,
+            "family": family.name, "samples": a.samples,
             "outside_band": a.outside_band, "outside_band_agree": a.outside_band_agree,
             "in_band": a.in_band, "in_band_disagreements": a.in_band_disagreements,
             "singular": a.singular, "max_swing_margin_diff": a.worst_swing_margin,
