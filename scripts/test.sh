@@ -33,5 +33,7 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 pip=("$venv/bin/python" -m pip --disable-pip-version-check)
 "${pip[@]}" install --quiet numpy scipy pytest "dask[distributed]"
-"${pip[@]}" install --quiet ./python
+# With the library's test hooks, as the Rust tests built it: one build of the library for both
+# (a user's `pip install ./python` has no hooks and compiles its own).
+MATURIN_PEP517_ARGS="--features test-hooks" "${pip[@]}" install --quiet ./python
 "$venv/bin/python" -m pytest -q python/tests

@@ -445,7 +445,7 @@ fn the_twins_rows_equal_the_gpus() {
                 found.examples.push(format!("{what} of {:?}: GPU {a:?}, twin {b:?}", qs[i]));
             }
         };
-        for i in 0..qs.len() {
+        for (i, q) in qs.iter().enumerate() {
             let (a, b) = (&gpu.classified[i], &twin.classified[i]);
             let uncertain = |r: &ClassifyRow| {
                 r.status & WORD_UNCERTAIN != 0 || r.swing_margin.abs() <= band || r.twist_margin.abs() <= band
@@ -488,7 +488,7 @@ fn the_twins_rows_equal_the_gpus() {
             } else if let (Some(x), Some(y)) = (normalize_quat(a.q.map(f64::from)), normalize_quat(b.q.map(f64::from)))
             {
                 let apart = orientation_angle(x, y);
-                let input = normalize_quat(qs[i].map(f64::from)).expect("a certain clamp has a rotation for input");
+                let input = normalize_quat(q.map(f64::from)).expect("a certain clamp has a rotation for input");
                 if apart <= 1e-5 {
                     found.worst_clamp = found.worst_clamp.max(apart);
                 } else if (orientation_angle(input, x) - orientation_angle(input, y)).abs() <= 1e-5 || {

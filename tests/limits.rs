@@ -5,7 +5,7 @@ mod common;
 use common::{joint, rot};
 use glam::DVec3;
 use std::f64::consts::{FRAC_PI_2, PI};
-use swingtwist::limits::{Ellipse, SwingLimit, TwistLimit};
+use swingtwist::limits::{Ellipse, SwingLimit, SwingShape, TwistLimit};
 use swingtwist::{Joint, Parametrization, Status};
 
 const DEG: f64 = PI / 180.0;
@@ -355,8 +355,13 @@ fn points_within_the_boundary_tolerance_of_a_polygon_edge_count_as_on_it() {
             let normal = (b - a).perp().normalize();
             for t in [0.25, 0.5, 0.75] {
                 let on = a + (b - a) * t;
-                let outward = if p.contains((on + normal * 1e-6).to_array()) { -normal } else { normal };
-                let at = |d: f64| p.contains((on + outward * d).to_array());
+                let outward = if p.contains(Parametrization::AxisAngle, (on + normal * 1e-6).to_array(), glam::DVec3::Z)
+                {
+                    -normal
+                } else {
+                    normal
+                };
+                let at = |d: f64| p.contains(Parametrization::AxisAngle, (on + outward * d).to_array(), glam::DVec3::Z);
                 assert!(at(0.5 * BOUNDARY_TOLERANCE), "{spec}, edge {i} at {t}: just outside, within the tolerance");
                 assert!(!at(10.0 * BOUNDARY_TOLERANCE), "{spec}, edge {i} at {t}: beyond the tolerance");
                 assert!(at(-1e-9), "{spec}, edge {i} at {t}: inside");
@@ -382,10 +387,14 @@ fn polygon_boundary_points_are_corners_at_vertices_and_curves_between() {
             let b = v[(i + 1) % v.len()];
             let normal = (b - a).perp().normalize();
             let mid = 0.5 * (a + b);
-            let outward = if p.contains((mid + normal * 1e-6).to_array()) { -normal } else { normal };
+            let outward = if p.contains(Parametrization::AxisAngle, (mid + normal * 1e-6).to_array(), glam::DVec3::Z) {
+                -normal
+            } else {
+                normal
+            };
             // Just outside an edge's middle: the nearest point is inside that edge.
             let d = param.swing_direction((mid + outward * 1e-3).to_array());
-            let hit = p.nearest_boundary(param, d, None, Aim::Point);
+            let hit = p.nearest(param, param.swing_from_direction(d), d, None, Aim::Point).0;
             assert!(
                 matches!(hit.place, Place::Curve { piece, t } if piece == i && t > 0.0 && t < 1.0),
                 "{}: edge {i}: {:?}",
@@ -396,7 +405,7 @@ fn polygon_boundary_points_are_corners_at_vertices_and_curves_between() {
             // Beyond a vertex, along the edge it ends: where the vertex is the nearest point,
             // it is a corner.
             let d = param.swing_direction((b + (b - a).normalize() * 2e-2).to_array());
-            let hit = p.nearest_boundary(param, d, None, Aim::Point);
+            let hit = p.nearest(param, param.swing_from_direction(d), d, None, Aim::Point).0;
             if hit.point.distance(param.swing_direction(b.to_array())) < 1e-9 {
                 assert!(
                     matches!(hit.place, Place::Corner { .. }),

@@ -405,7 +405,12 @@ fn zero_twist_and_twist_arcs_follow_the_parametrization() {
         assert!(arcs.len() >= 5, "{}: {} arcs", joint.name, arcs.len());
         for arc in arcs {
             let swing = param.swing_from_direction(arc.at);
-            assert!(joint.swing.contains(swing, arc.at), "{}: an arc outside the region at {}", joint.name, arc.at);
+            assert!(
+                joint.swing.contains(joint.parametrization, swing, arc.at),
+                "{}: an arc outside the region at {}",
+                joint.name,
+                arc.at
+            );
             let range = joint.twist.range_at(arc.at).unwrap();
             let [x, y] = marks::zero_twist_frame(param, arc.at);
             assert_eq!(arc.arc.len(), marks::ARC_POINTS);

@@ -9,7 +9,8 @@ mod common;
 
 use common::{Rng, joint};
 use glam::DVec3;
-use swingtwist::limits::{Place, SwingLimit};
+use swingtwist::Parametrization;
+use swingtwist::limits::{Aim, Place, SwingLimit, SwingShape};
 
 fn polygon(name: &str, vertices: &[DVec3]) -> swingtwist::Joint {
     let list: Vec<String> = vertices.iter().map(|v| format!("[{}, {}, {}]", v.x, v.y, v.z)).collect();
@@ -101,7 +102,7 @@ fn nearest_feature_matches_every_feature_measured() {
         let SwingLimit::SphericalPolygon(p) = &j.swing else { unreachable!() };
         let (mut worst, mut sided) = (0.0f64, 0);
         for d in directions(&vertices, &mut rng) {
-            let (hit, inside) = p.nearest_boundary(d);
+            let (hit, inside) = p.nearest(Parametrization::AxisAngle, [0.0; 2], d, None, Aim::Point);
             let expected = brute_distance(&vertices, d);
             let error = (hit.distance - expected).abs();
             assert!(error < 1e-12, "{name}, d = {d}: distance {} vs every feature's {expected}", hit.distance);

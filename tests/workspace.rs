@@ -28,10 +28,14 @@ fn resolved(selection: &[&str], edges: &str) -> BTreeMap<String, String> {
 #[test]
 fn the_python_package_resolves_the_features_of_the_workspace_build() {
     let workspace = resolved(&["--workspace"], "normal,build,dev");
-    let package = resolved(&["--package", "swingtwist-python"], "normal,build");
+    // scripts/test.sh builds the package with the tests' hooks (MATURIN_PEP517_ARGS).
+    let package = resolved(&["--package", "swingtwist-python", "--features", "test-hooks"], "normal,build");
     assert!(package.len() > 50, "the package's resolution: {package:?}");
     let differ: Vec<String> = package
         .iter()
+        // The package's own crate is compiled for the wheel either way; the library under it
+        // is what must not be compiled twice.
+        .filter(|(name, _)| !name.starts_with("swingtwist-python "))
         .filter(|(name, features)| workspace.get(*name) != Some(features))
         .map(|(name, features)| {
             format!("{name}: [{features}] for the package, {:?} for the workspace", workspace.get(name))
@@ -41,5 +45,21 @@ fn the_python_package_resolves_the_features_of_the_workspace_build() {
         differ.is_empty(),
         "features differ between `cargo test --workspace` and the Python package's build:\n{}",
         differ.join("\n")
+    );
+}
+
+#[test]
+fn the_binary_and_a_library_users_build_have_no_test_hooks() {
+    for package in ["swingtwist-cli", "swingtwist", "swingtwist-python"] {
+        let resolution = resolved(&["--package", package], "normal,build");
+        let hooked: Vec<&String> =
+            resolution.iter().filter(|(_, features)| features.contains("test-hooks")).map(|(name, _)| name).collect();
+        assert!(hooked.is_empty(), "{package}'s own build turns on test-hooks in {hooked:?}");
+        assert!(resolution.keys().any(|name| name.starts_with("swingtwist-devices")), "{package}: {resolution:?}");
+    }
+    let tests = resolved(&["--workspace"], "normal,build,dev");
+    assert!(
+        tests.iter().any(|(name, features)| name.starts_with("swingtwist-devices") && features.contains("test-hooks")),
+        "the tests' build lacks the hooks they use: {tests:?}"
     );
 }

@@ -56,6 +56,9 @@ def cli_seconds(cli, repeats, args):
 
 
 def main():
+    if not hasattr(_native, "library_seconds"):
+        sys.exit("bench_python.py times the library call with _native.library_seconds, which only a build "
+                 "with the test-hooks feature has: MATURIN_PEP517_ARGS=\"--features test-hooks\" pip install ./python")
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--rows", type=int, default=10_000_000)
     parser.add_argument("--device", default="cpu", choices=["auto", "gpu", "cpu", "reference"])

@@ -322,7 +322,9 @@ fn clamped<'py, T: numpy::Element + Copy + Send>(
 
 /// Seconds that the library call `Joint.classify` (op "classify" or "status") or
 /// `Joint.clamp` ("clamp") wraps takes over the whole of `q` (float64) at once, its results
-/// kept in Rust: the baseline of the Python benchmark (`python/benchmarks/bench_python.py`).
+/// kept in Rust: the baseline of the Python benchmark (`python/benchmarks/bench_python.py`),
+/// in builds with the `test-hooks` feature only (scripts/test.sh's).
+#[cfg(feature = "test-hooks")]
 #[pyfunction]
 #[pyo3(signature = (joint, q, op, device = "auto", adapter = None))]
 fn library_seconds(
@@ -508,6 +510,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(twist_map, m)?)?;
     m.add_function(wrap_pyfunction!(decompose, m)?)?;
+    #[cfg(feature = "test-hooks")]
     m.add_function(wrap_pyfunction!(library_seconds, m)?)?;
     m.add("JointError", m.py().get_type::<JointError>())?;
     Ok(())

@@ -5,7 +5,9 @@
 //!   parametrizations (axis-angle, XY Euler), over [`simd`] numbers ([`math`]: atan2 and sin/cos
 //!   written once for one f64 and for SIMD registers).
 //! - [`limits`]: one file per limit model (ellipse, parameter-plane polygon, spherical polygon,
-//!   twist ranges) and [`limits::curve`], the certified nearest point on a mapped boundary.
+//!   twist ranges), each swing shape answering [`limits::SwingShape`] (contains, nearest,
+//!   tangent, area, one signature each), and [`limits::curve`], the certified nearest point on
+//!   a mapped boundary.
 //! - [`joint`]: a [`Joint`] and its f64 reference operations, one file each: classify
 //!   (`joint/mod.rs`), [`joint::clamp`], [`joint::gradient`], the TOML format
 //!   ([`joint::file`]) and the summary `check` prints ([`joint::summary`]).

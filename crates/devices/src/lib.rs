@@ -11,12 +11,15 @@
 //! - [`kernels`]: the f64 kernels over SIMD lanes (`swingtwist_core::simd`: AVX-512, AVX2, NEON,
 //!   scalar), the CPU path chosen at run time.
 //! - [`finish`]: the host's finishing of f32 rows (the reference where f32 cannot decide), so
-//!   that every device keeps the README's contract.
+//!   that every device keeps the contract stated once in the README ("The contract on every
+//!   device"; the `swingtwist` crate's documentation shows it).
 //! - [`tally`]: the reductions every device produces (tallies, comparison counts, volume counts
 //!   and their exact merge).
 //!
 //! It builds on `swingtwist-core`; the `swingtwist` crate chooses among these devices
-//! (its `evaluator` and `backend`).
+//! (its `evaluator` and `backend`). The `test-hooks` feature adds what the workspace's tests
+//! plant and count (`twin::TwinFaults`, `gpu::Gpu::with_planted_faults`, poisoned outputs);
+//! no user's build has it.
 
 #![warn(missing_docs)]
 

@@ -16,7 +16,9 @@ use swingtwist_core::{Error, Result};
 use swingtwist_devices::finish::{Clamped, Precision};
 use swingtwist_devices::gpu::{Gpu, RunOptions, Stage, Timings};
 use swingtwist_devices::tally::{Comparison, Tallies};
-use swingtwist_devices::twin::{NoHooks, TwinFaults};
+use swingtwist_devices::twin::NoHooks;
+#[cfg(feature = "test-hooks")]
+use swingtwist_devices::twin::TwinFaults;
 
 pub use crate::backend::ops::to_f32;
 
@@ -60,7 +62,8 @@ enum Backends {
     Gpu(Box<GpuBackend>),
     Cpu(Cpu),
     /// The twin alone with faults planted: its own instance of the twin's code, so that
-    /// `Cpu`'s has no fault's branch.
+    /// `Cpu`'s has no fault's branch (with the `test-hooks` feature).
+    #[cfg(feature = "test-hooks")]
     PlantedTwin(Cpu<TwinFaults>),
     Reference(Reference),
 }
@@ -71,6 +74,7 @@ macro_rules! on_backend {
         match &$self.backend {
             Backends::Gpu($b) => $body,
             Backends::Cpu($b) => $body,
+            #[cfg(feature = "test-hooks")]
             Backends::PlantedTwin($b) => $body,
             Backends::Reference($b) => $body,
         }
@@ -109,7 +113,7 @@ impl Evaluator {
         Ok(Evaluator { backend, fallback })
     }
 
-    /// An evaluator on a GPU already set up, with run options (chunk size, poisoning).
+    /// An evaluator on a GPU already set up, with run options (chunk size, serial phases).
     pub fn with_gpu(gpu: Gpu, options: RunOptions) -> Evaluator {
         Evaluator { backend: Backends::Gpu(Box::new(GpuBackend { gpu, options })), fallback: None }
     }
@@ -121,7 +125,8 @@ impl Evaluator {
     }
 
     /// The twin alone with `faults` planted in it, for the test that the agreement checks
-    /// catch a wrong twin (tests/planted_faults.rs).
+    /// catch a wrong twin (tests/planted_faults.rs); with the `test-hooks` feature.
+    #[cfg(feature = "test-hooks")]
     pub fn on_planted_twin(faults: TwinFaults) -> Evaluator {
         Evaluator { backend: Backends::PlantedTwin(Cpu { twin_alone: true, hooks: faults }), fallback: None }
     }

@@ -5,7 +5,9 @@
 //!   classify, [`joint::clamp`], [`joint::gradient`], the TOML format, the summary), [`limits`],
 //!   [`swing_twist`], [`anatomy`], [`presets`], [`sampling`], [`error`];
 //! - [`evaluator`]: batches on every device (`auto`, `gpu`, `cpu`, `reference`) through one
-//!   backend interface (`backend/`, private); the devices themselves are [`devices`]
+//!   backend interface (`backend/`, private), each keeping the contract the README states
+//!   once (["The contract on every device"](#the-contract-on-every-device), below); the
+//!   devices themselves are [`devices`]
 //!   (`swingtwist-devices`: the shader ABI, the WGSL stages, the f32 twin, the f64 SIMD kernels);
 //! - [`io`] (.npy, .npz, CSV, outputs written whole or not at all), [`summary`] (the counts
 //!   commands report, one definition for the CLI and Python), [`volume`] (volumes and

@@ -26,7 +26,7 @@ pub fn twist_map(joint: &Joint, directions: u32) -> Vec<TwistMapRow> {
 
 /// The allowed twist at the unit limb direction `d`.
 pub fn twist_map_row(joint: &Joint, d: glam::DVec3) -> TwistMapRow {
-    let swing_inside = joint.swing.contains(joint.parametrization.swing_from_direction(d), d);
+    let swing_inside = joint.swing.contains(joint.parametrization, joint.parametrization.swing_from_direction(d), d);
     let range = joint.twist.range_at(d);
     let width =
         range.map_or(std::f64::consts::TAU, |r| if r.is_full() { std::f64::consts::TAU } else { r.max - r.min });

@@ -235,7 +235,10 @@ impl Joint {
             crate::Parametrization::EulerXy => [swing[0], swing[1] * (1.0 - 1e-6)],
         };
         let toward = param.swing_direction(nearer_centre);
-        self.swing.contains(nearer_centre, toward).then(|| (toward - d * toward.dot(d)).try_normalize()).flatten()
+        self.swing
+            .contains(param, nearer_centre, toward)
+            .then(|| (toward - d * toward.dot(d)).try_normalize())
+            .flatten()
     }
 
     /// A unit tangent at the boundary point `b` pointing into the region: for a limb `from`
@@ -270,7 +273,7 @@ impl Joint {
     /// Whether the limb 1e-7 rad from `p` along the unit tangent `v` is allowed.
     fn probe_inside(&self, p: DVec3, v: DVec3) -> bool {
         let probe = (p + v * 1e-7).normalize();
-        self.swing.contains(self.parametrization.swing_from_direction(probe), probe)
+        self.swing.contains(self.parametrization, self.parametrization.swing_from_direction(probe), probe)
     }
 
     /// At (or within 1e-6 rad of) a spherical polygon's vertex, the unit tangent along its

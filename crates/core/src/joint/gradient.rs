@@ -59,7 +59,11 @@ impl Joint {
             // the swing is allowed, outward where not.
             Some(normal) if g < NEAR => {
                 let probe = (b + normal * 1e-6).normalize();
-                let inward = if self.swing.contains(self.parametrization.swing_from_direction(probe), probe) {
+                let inward = if self.swing.contains(
+                    self.parametrization,
+                    self.parametrization.swing_from_direction(probe),
+                    probe,
+                ) {
                     normal
                 } else {
                     -normal

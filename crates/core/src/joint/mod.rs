@@ -197,7 +197,10 @@ impl Joint {
         let (swing, swing_margin) = match find {
             // The direct test decides as the search would (`SwingLimit::contains`), at a
             // fraction of its cost.
-            Find::ClampTarget if !self.swing.decides_by_search() && self.swing.contains(parts.swing, direction) => {
+            Find::ClampTarget
+                if !self.swing.decides_by_search()
+                    && self.swing.contains(self.parametrization, parts.swing, direction) =>
+            {
                 (None, if matches!(self.swing, SwingLimit::Unlimited) { f64::INFINITY } else { f64::NAN })
             }
             _ => {
@@ -233,7 +236,7 @@ impl Joint {
         let param = self.parametrization;
         let parts = param.decompose(q);
         let direction = limb_direction(q);
-        let swing_in = self.swing.contains(parts.swing, direction);
+        let swing_in = self.swing.contains(self.parametrization, parts.swing, direction);
         let twist_in = self.twist.range_at(direction).is_none_or(|r| r.margin(parts.twist) >= -BOUNDARY_TOLERANCE);
         status_of(swing_in, twist_in)
     }
@@ -282,7 +285,7 @@ impl Joint {
                 ));
             }
         }
-        let allowed = |d: DVec3| self.swing.contains(param.swing_from_direction(d), d);
+        let allowed = |d: DVec3| self.swing.contains(param, param.swing_from_direction(d), d);
         let neutral = limb_direction(self.neutral());
         if matches!(self.swing, SwingLimit::SphericalPolygon(_))
             && self.swing_area() > 2.0 * std::f64::consts::PI

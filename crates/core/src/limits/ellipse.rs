@@ -5,6 +5,7 @@ use super::curve::piece::{Piece, PieceCurve};
 use super::curve::quarter::QuarterArc;
 use super::curve::root::Aim;
 use super::curve::{BoundaryPoint, Place};
+use super::shape::SwingShape;
 use crate::simd::Lane;
 use crate::swing_twist::Parametrization;
 use crate::{Error, Result};
@@ -51,20 +52,13 @@ impl Ellipse {
         self.radii
     }
 
-    /// Whether swing parameters lie inside or on the ellipse, or within
-    /// [`BOUNDARY_TOLERANCE`](super::BOUNDARY_TOLERANCE) outside it (inside the ellipse whose
-    /// radii are that much larger).
-    pub fn contains(&self, swing: [f64; 2]) -> bool {
-        Self::contains_lanes(self.tolerant_inverse_radii(), swing)
-    }
-
-    /// 1/(r + ε) for the radii r widened by the boundary tolerance ε, as [`Self::contains`]
-    /// tests against.
+    /// 1/(r + ε) for the radii r widened by the boundary tolerance ε, as
+    /// [`SwingShape::contains`] tests against.
     pub fn tolerant_inverse_radii(&self) -> [f64; 2] {
         self.radii.map(|r| 1.0 / (r + super::BOUNDARY_TOLERANCE))
     }
 
-    /// [`Self::contains`] over any [`Lane`], given [`Self::tolerant_inverse_radii`].
+    /// [`SwingShape::contains`] over any [`Lane`], given [`Self::tolerant_inverse_radii`].
     #[inline(always)]
     pub fn contains_lanes<L: Lane>([k1, k2]: [L; 2], [s1, s2]: [L; 2]) -> L::Mask {
         let (u, v) = (s1 * k1, s2 * k2);
@@ -74,25 +68,6 @@ impl Ellipse {
     /// The quarter arc under `param`, prepared (and its certificate checked) on first use.
     pub fn arc(&self, param: Parametrization) -> &QuarterArc {
         self.arcs[param as usize].get_or_init(|| QuarterArc::new(param, self.radii))
-    }
-
-    /// The boundary point nearest to the unit limb direction `d`; `seed`, the ellipse angle
-    /// of a point believed near it, starts the search.
-    pub fn nearest_boundary(&self, param: Parametrization, d: DVec3, seed: Option<f64>, aim: Aim) -> BoundaryPoint {
-        let hit = self.arc(param).nearest(d, seed, aim);
-        let place = if hit.corner { Place::Corner { piece: 0, t: hit.t } } else { Place::Curve { piece: 0, t: hit.t } };
-        BoundaryPoint::found(d, hit.point, place, aim)
-    }
-
-    /// The boundary's tangent at ellipse angle t (not normalized).
-    pub fn tangent(&self, param: Parametrization, t: f64) -> DVec3 {
-        PieceCurve::Ellipse { radii: self.radii }.frame(param, t).b1
-    }
-
-    /// Area of the allowed region of limb directions, steradians.
-    pub fn area(&self, param: Parametrization) -> f64 {
-        let whole = Piece { curve: PieceCurve::Ellipse { radii: self.radii }, span: [0.0, std::f64::consts::TAU] };
-        area_integral(param, &whole, AREA_PIECES).abs()
     }
 
     /// The f32 cosine status test of this ellipse under the axis-angle parametrization (see
@@ -149,4 +124,43 @@ fn cosine_band(radii: [f64; 2]) -> Option<f64> {
     let slope = 0.5 * largest.powi(4) * (1.0 / (radii[0] * radii[0]) - 1.0 / (radii[1] * radii[1])).abs();
     let band = 4.0 * (16.0 * eps + 1e-6 + slope * (8.0 * eps / sin_least + 4.0 * eps));
     (4.0 * band < (0.5 * smallest).cos() - smallest.cos()).then_some(band)
+}
+
+/// Places on the ellipse are its angle t (piece 0): the quarter arc's search starts from a
+/// seed's t.
+impl SwingShape for Ellipse {
+    /// Inside the ellipse whose radii are [`BOUNDARY_TOLERANCE`](super::BOUNDARY_TOLERANCE)
+    /// larger.
+    fn contains(&self, _: Parametrization, swing: [f64; 2], _: DVec3) -> bool {
+        Self::contains_lanes(self.tolerant_inverse_radii(), swing)
+    }
+
+    fn nearest(
+        &self,
+        param: Parametrization,
+        swing: [f64; 2],
+        d: DVec3,
+        seed: Option<Place>,
+        aim: Aim,
+    ) -> (BoundaryPoint, bool) {
+        let t = match seed {
+            Some(Place::Curve { t, .. } | Place::Corner { t, .. }) => Some(t),
+            _ => None,
+        };
+        let hit = self.arc(param).nearest(d, t, aim);
+        let place = if hit.corner { Place::Corner { piece: 0, t: hit.t } } else { Place::Curve { piece: 0, t: hit.t } };
+        (BoundaryPoint::found(d, hit.point, place, aim), self.contains(param, swing, d))
+    }
+
+    fn tangent(&self, param: Parametrization, place: Place) -> Option<DVec3> {
+        match place {
+            Place::Curve { t, .. } => Some(PieceCurve::Ellipse { radii: self.radii }.frame(param, t).b1),
+            _ => None,
+        }
+    }
+
+    fn area(&self, param: Parametrization) -> f64 {
+        let whole = Piece { curve: PieceCurve::Ellipse { radii: self.radii }, span: [0.0, std::f64::consts::TAU] };
+        area_integral(param, &whole, AREA_PIECES).abs()
+    }
 }

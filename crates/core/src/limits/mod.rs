@@ -4,6 +4,7 @@ pub mod curve;
 pub mod ellipse;
 pub mod outline;
 pub mod param_polygon;
+pub mod shape;
 pub mod spherical_polygon;
 pub mod twist;
 
@@ -11,6 +12,7 @@ pub use curve::root::Aim;
 pub use curve::{BoundaryPoint, Place};
 pub use ellipse::Ellipse;
 pub use param_polygon::ParamPolygon;
+pub use shape::SwingShape;
 pub use spherical_polygon::SphericalPolygon;
 pub use twist::{TwistLimit, TwistRange, TwistSample, VaryingTwist};
 
@@ -94,27 +96,7 @@ impl SwingLimit {
         seed: Option<Place>,
         aim: Aim,
     ) -> Option<SwingQuery> {
-        let (nearest, inside) = match self {
-            SwingLimit::Unlimited => return None,
-            SwingLimit::Ellipse(e) => {
-                let t = match seed {
-                    Some(Place::Curve { t, .. } | Place::Corner { t, .. }) => Some(t),
-                    _ => None,
-                };
-                (e.nearest_boundary(param, d, t, aim), e.contains(swing))
-            }
-            SwingLimit::Polygon(p) => {
-                let at = match seed {
-                    Some(Place::Curve { piece, t } | Place::Corner { piece, t }) => Some((piece, t)),
-                    _ => None,
-                };
-                (p.nearest_boundary(param, d, at, aim), p.contains(swing))
-            }
-            SwingLimit::SphericalPolygon(p) => {
-                let (nearest, inside) = p.nearest_boundary(d);
-                (nearest, inside || nearest.distance <= BOUNDARY_TOLERANCE)
-            }
-        };
+        let (nearest, inside) = self.shape()?.nearest(param, swing, d, seed, aim);
         let margin = if inside { nearest.distance } else { -nearest.distance };
         Some(SwingQuery { margin, nearest, allowed: inside })
     }
@@ -135,34 +117,34 @@ impl SwingLimit {
         matches!(self, SwingLimit::SphericalPolygon(_))
     }
 
-    /// Whether the unit limb direction `d`, with swing parameters `swing`, is allowed (on the
-    /// boundary and within [`BOUNDARY_TOLERANCE`] of it counts as inside): the sign of
-    /// [`Self::query`]'s margin, without its nearest-point search where the shape has a
-    /// direct test.
-    pub fn contains(&self, swing: [f64; 2], d: DVec3) -> bool {
+    /// The region's shape; `None` when the swing is unlimited.
+    pub fn shape(&self) -> Option<&dyn SwingShape> {
+        match self {
+            SwingLimit::Unlimited => None,
+            SwingLimit::Ellipse(e) => Some(e),
+            SwingLimit::Polygon(p) => Some(p),
+            SwingLimit::SphericalPolygon(p) => Some(p),
+        }
+    }
+
+    /// Whether the unit limb direction `d`, with swing parameters `swing` under `param`, is
+    /// allowed (on the boundary and within [`BOUNDARY_TOLERANCE`] of it counts as inside): the
+    /// sign of [`Self::query`]'s margin, without its nearest-point search where the shape has
+    /// a direct test ([`SwingShape::contains`]); always for an unlimited swing.
+    pub fn contains(&self, param: Parametrization, swing: [f64; 2], d: DVec3) -> bool {
+        // Matched rather than through `shape`: the reference's status test, per row.
         match self {
             SwingLimit::Unlimited => true,
-            SwingLimit::Ellipse(e) => e.contains(swing),
-            SwingLimit::Polygon(p) => p.contains(swing),
-            SwingLimit::SphericalPolygon(p) => {
-                let (nearest, inside) = p.nearest_boundary(d);
-                inside || nearest.distance <= BOUNDARY_TOLERANCE
-            }
+            SwingLimit::Ellipse(e) => e.contains(param, swing, d),
+            SwingLimit::Polygon(p) => p.contains(param, swing, d),
+            SwingLimit::SphericalPolygon(p) => p.contains(param, swing, d),
         }
     }
 
     /// The boundary's tangent (not normalized) at a place [`Self::query`] returned, or `None`
-    /// at a corner or vertex, where it has none.
+    /// at a corner or vertex, where it has none ([`SwingShape::tangent`]).
     pub fn tangent(&self, param: Parametrization, place: Place) -> Option<DVec3> {
-        match (self, place) {
-            (SwingLimit::Ellipse(e), Place::Curve { t, .. }) => Some(e.tangent(param, t)),
-            (SwingLimit::Polygon(p), Place::Curve { piece, t }) => Some(p.tangent(param, piece, t)),
-            (SwingLimit::SphericalPolygon(p), Place::Edge(i)) => {
-                let v = p.vertices();
-                Some(v[(i + 1) % v.len()] - v[i])
-            }
-            _ => None,
-        }
+        self.shape()?.tangent(param, place)
     }
 
     /// Swing parameters inside the region beside a point of a parameter-plane boundary (a
@@ -194,12 +176,7 @@ impl SwingLimit {
 
     /// Area of the allowed region of limb directions, steradians (4π when unlimited).
     pub fn area(&self, param: Parametrization) -> f64 {
-        match self {
-            SwingLimit::Unlimited => 4.0 * PI,
-            SwingLimit::Ellipse(e) => e.area(param),
-            SwingLimit::Polygon(p) => p.area(param),
-            SwingLimit::SphericalPolygon(p) => p.area(),
-        }
+        self.shape().map_or(4.0 * PI, |shape| shape.area(param))
     }
 
     /// The limit reflected through the limit frame's xz-plane (y ↦ −y; swing parameters

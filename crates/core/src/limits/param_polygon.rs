@@ -5,6 +5,7 @@ use super::curve::piece::{Piece, PieceCurve};
 use super::curve::root::Aim;
 use super::curve::sampled::SampledCurve;
 use super::curve::{BoundaryPoint, Place};
+use super::shape::SwingShape;
 use super::{BOUNDARY_TOLERANCE, INSIDE_STEP};
 use crate::simd::Lane;
 use crate::swing_twist::Parametrization;
@@ -107,13 +108,7 @@ impl ParamPolygon {
         (0..n).map(move |i| (self.vertices[i], self.vertices[(i + 1) % n]))
     }
 
-    /// Whether swing parameters lie inside the polygon (even-odd rule), on it, or within
-    /// [`BOUNDARY_TOLERANCE`] of an edge.
-    pub fn contains(&self, swing: [f64; 2]) -> bool {
-        self.contains_lanes(swing)
-    }
-
-    /// [`Self::contains`] for each lane's swing parameters.
+    /// [`SwingShape::contains`] for each lane's swing parameters.
     #[inline(always)]
     pub fn contains_lanes<L: Lane>(&self, [x, y]: [L; 2]) -> L::Mask {
         // No closures: in the fast path's kernels they would not inherit its target features.
@@ -185,34 +180,45 @@ impl ParamPolygon {
     pub fn sampled(&self, param: Parametrization) -> &SampledCurve {
         self.curves[param as usize].get_or_init(|| SampledCurve::new(param, &self.pieces()))
     }
+}
 
-    /// The boundary point nearest to the unit limb direction `d`; `seed` (edge, t) is a point
-    /// believed near it, searched first.
-    pub fn nearest_boundary(
+/// Places on the polygon are an edge (its piece) and the parameter t along it; the sampled
+/// boundary's search starts from a seed's edge and t.
+impl SwingShape for ParamPolygon {
+    /// Inside (even-odd rule), on an edge, or within [`BOUNDARY_TOLERANCE`] of one.
+    fn contains(&self, _: Parametrization, swing: [f64; 2], _: DVec3) -> bool {
+        self.contains_lanes(swing)
+    }
+
+    fn nearest(
         &self,
         param: Parametrization,
+        swing: [f64; 2],
         d: DVec3,
-        seed: Option<(usize, f64)>,
+        seed: Option<Place>,
         aim: Aim,
-    ) -> BoundaryPoint {
-        let hit = self.sampled(param).nearest(d, seed, aim);
+    ) -> (BoundaryPoint, bool) {
+        let at = match seed {
+            Some(Place::Curve { piece, t } | Place::Corner { piece, t }) => Some((piece, t)),
+            _ => None,
+        };
+        let hit = self.sampled(param).nearest(d, at, aim);
         let place = if hit.t == 0.0 || hit.t == 1.0 {
             Place::Corner { piece: hit.piece, t: hit.t }
         } else {
             Place::Curve { piece: hit.piece, t: hit.t }
         };
-        BoundaryPoint::found(d, hit.point, place, aim)
+        (BoundaryPoint::found(d, hit.point, place, aim), self.contains(param, swing, d))
     }
 
-    /// The tangent of edge `piece`'s image at t (not normalized).
-    pub fn tangent(&self, param: Parametrization, piece: usize, t: f64) -> DVec3 {
+    fn tangent(&self, param: Parametrization, place: Place) -> Option<DVec3> {
+        let Place::Curve { piece, t } = place else { return None };
         let n = self.vertices.len();
         let curve = PieceCurve::Segment { a: self.vertices[piece % n], b: self.vertices[(piece + 1) % n] };
-        curve.frame(param, t).b1
+        Some(curve.frame(param, t).b1)
     }
 
-    /// Area of the allowed region of limb directions, steradians.
-    pub fn area(&self, param: Parametrization) -> f64 {
+    fn area(&self, param: Parametrization) -> f64 {
         let chords = AREA_PIECES / self.vertices.len() + 64;
         self.pieces().iter().map(|piece| area_integral(param, piece, chords)).sum::<f64>().abs()
     }

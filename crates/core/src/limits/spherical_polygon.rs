@@ -1,9 +1,12 @@
 //! Korein's spherical polygon: great-arc edges, inside on the left, convex or concave.
 
+use super::BOUNDARY_TOLERANCE;
+use super::curve::root::Aim;
 use super::curve::{BoundaryPoint, Place};
+use super::shape::SwingShape;
 use crate::math;
 use crate::simd::{Lane, V3};
-use crate::swing_twist::great_circle_angle;
+use crate::swing_twist::{Parametrization, great_circle_angle};
 use crate::{Error, Result};
 use glam::DVec3;
 use std::f64::consts::{PI, TAU};
@@ -137,24 +140,13 @@ impl SphericalPolygon {
         &self.turning
     }
 
-    /// The nearest boundary point to the unit direction `d`, and whether `d` is inside.
+    /// [`SwingShape::nearest`] over any [`Lane`] (the reference is its one-lane case), the
+    /// side without the boundary tolerance.
     ///
     /// The side is read off the nearest feature: the geodesic from `d` to its nearest boundary
     /// point meets the boundary nowhere else, so `d` is inside exactly when it lies on the
     /// inner side there: left of the edge's great circle for an edge point; for a vertex, left
     /// of both edges at a convex vertex and of either at a reflex one.
-    pub fn nearest_boundary(&self, d: DVec3) -> (BoundaryPoint, bool) {
-        let hit = self.nearest_lanes(V3::new(d.x, d.y, d.z));
-        let place = if hit.feature >= 0.0 {
-            Place::Edge(hit.feature as usize)
-        } else {
-            Place::Vertex((-hit.feature - 1.0) as usize)
-        };
-        let point = DVec3::new(hit.point.x, hit.point.y, hit.point.z);
-        (BoundaryPoint { distance: hit.distance, point, place }, hit.inside)
-    }
-
-    /// [`Self::nearest_boundary`] over any [`Lane`] (the reference is its one-lane case).
     ///
     /// Each feature's angle from `d` is known by its sine and cosine (an edge's foot: |n·d| and
     /// the foot's length; a vertex v: |d × v| and d·v), and two are compared without their
@@ -205,9 +197,35 @@ impl SphericalPolygon {
         }
         PolygonHit { distance: math::atan2(best.0, best.1), point, feature, inside }
     }
+}
 
-    /// Area of the inside, steradians: 2π minus the total turning (Gauss–Bonnet).
-    pub fn area(&self) -> f64 {
+/// A spherical polygon is a region of limb directions: it ignores the parametrization and the
+/// swing parameters, and its search needs no seed. Places are an edge or a vertex.
+impl SwingShape for SphericalPolygon {
+    /// The side of the nearest feature ([`Self::nearest_lanes`]), or within
+    /// [`BOUNDARY_TOLERANCE`] of the boundary.
+    fn contains(&self, param: Parametrization, swing: [f64; 2], d: DVec3) -> bool {
+        self.nearest(param, swing, d, None, Aim::Point).1
+    }
+
+    fn nearest(&self, _: Parametrization, _: [f64; 2], d: DVec3, _: Option<Place>, _: Aim) -> (BoundaryPoint, bool) {
+        let hit = self.nearest_lanes(V3::new(d.x, d.y, d.z));
+        let place = if hit.feature >= 0.0 {
+            Place::Edge(hit.feature as usize)
+        } else {
+            Place::Vertex((-hit.feature - 1.0) as usize)
+        };
+        let point = DVec3::new(hit.point.x, hit.point.y, hit.point.z);
+        (BoundaryPoint { distance: hit.distance, point, place }, hit.inside || hit.distance <= BOUNDARY_TOLERANCE)
+    }
+
+    fn tangent(&self, _: Parametrization, place: Place) -> Option<DVec3> {
+        let Place::Edge(i) = place else { return None };
+        Some(self.vertices[(i + 1) % self.vertices.len()] - self.vertices[i])
+    }
+
+    /// 2π minus the total turning (Gauss–Bonnet).
+    fn area(&self, _: Parametrization) -> f64 {
         TAU - self.turning.iter().sum::<f64>()
     }
 }

@@ -70,6 +70,7 @@ impl Gpu {
                 let slot = &slots[next_slot];
                 let rows = part.len() as u64;
                 self.queue.write_buffer(&slot.input, 0, bytemuck::cast_slice(part));
+                #[cfg(feature = "test-hooks")]
                 if options.poison {
                     self.queue.write_buffer(&slot.output, 0, &vec![0xff; (rows * out_size) as usize]);
                 }

@@ -45,6 +45,7 @@ impl Gpu {
         .map_err(|e| gpu_error(format!("adapter {}: no device: {e}", info.name)))?;
         Ok(Gpu {
             pipelines: Default::default(),
+            #[cfg(feature = "test-hooks")]
             faults: Vec::new(),
             max_binding: limits.max_storage_buffer_binding_size,
             max_workgroups: limits.max_compute_workgroups_per_dimension,
@@ -56,8 +57,8 @@ impl Gpu {
 
     /// This GPU with faults planted in its shaders: each `(text, replacement)` replaces every
     /// occurrence of `text` in every stage it builds. Only for the test that shows the agreement
-    /// checks catch a wrong device (tests/planted_faults.rs).
-    #[doc(hidden)]
+    /// checks catch a wrong device (tests/planted_faults.rs); with the `test-hooks` feature.
+    #[cfg(feature = "test-hooks")]
     pub fn with_planted_faults(mut self, faults: &[(&str, &str)]) -> Gpu {
         self.faults = faults.iter().map(|&(text, replacement)| (text.into(), replacement.into())).collect();
         self.pipelines.get_mut().expect("the pipeline cache").clear();
@@ -69,7 +70,9 @@ impl Gpu {
         if let Some(pipeline) = self.pipelines.lock().expect("the pipeline cache").get(&(stage, variant)) {
             return Ok(pipeline.clone());
         }
+        #[cfg_attr(not(feature = "test-hooks"), allow(unused_mut))]
         let mut source = shaders::assemble(stage.name(), &variant)?;
+        #[cfg(feature = "test-hooks")]
         for (text, replacement) in &self.faults {
             source = source.replace(text.as_str(), replacement);
         }

@@ -74,7 +74,8 @@ pub struct Gpu {
     max_workgroups: u32,
     /// Each stage's pipeline per joint variant, built on first use and kept for the run.
     pipelines: std::sync::Mutex<std::collections::HashMap<(Stage, shader_abi::Variant), wgpu::ComputePipeline>>,
-    /// Faults planted in the shaders, for tests of the checks ([`Gpu::with_planted_faults`]).
+    /// Faults planted in the shaders, for tests of the checks (`Gpu::with_planted_faults`).
+    #[cfg(feature = "test-hooks")]
     faults: Vec<(String, String)>,
 }
 
@@ -85,7 +86,8 @@ pub struct RunOptions {
     /// [`DEFAULT_CHUNK_ROWS`].
     pub chunk_rows: Option<usize>,
     /// Fill output buffers with 0xFF bytes before each dispatch, so that a test can tell that
-    /// every element was written.
+    /// every element was written (with the `test-hooks` feature).
+    #[cfg(feature = "test-hooks")]
     pub poison: bool,
     /// Wait after each phase (upload, compute, readback) instead of overlapping chunks, so that
     /// [`Timings`] measure each phase alone (for benchmarks).

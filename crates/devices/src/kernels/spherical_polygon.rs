@@ -79,7 +79,7 @@ impl Crossings {
             .chain(axes)
             .chain(spiral)
             .map(DVec3::normalize)
-            .filter(|&x| !polygon.nearest_boundary(x).1)
+            .filter(|&x| !polygon.nearest_lanes(swingtwist_core::simd::V3::new(x.x, x.y, x.z)).inside)
             .map(|x| (clearance(x), x))
             .filter(|&(c, _)| c > EXTERIOR_CLEARANCE)
             .max_by(|a, b| a.0.total_cmp(&b.0))?

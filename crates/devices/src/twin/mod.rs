@@ -23,24 +23,31 @@ use crate::shader_abi::{ClampRow, ClassifyRow, JointData, STATUS_VALID};
 use crate::tally::Comparison;
 use crate::tally::Tallies;
 use glam::Vec4;
-use joint::{Bindings, SearchWork};
-#[doc(hidden)]
+use joint::Bindings;
+#[cfg(feature = "test-hooks")]
+use joint::SearchWork;
+#[cfg(feature = "test-hooks")]
 pub use joint::{PieceRecord, SampleRecord};
-pub use planted::{CountsWork, NoHooks, TwinFault, TwinFaults, TwinHooks};
+#[cfg(feature = "test-hooks")]
+pub use planted::{CountsWork, TwinFaults};
+pub use planted::{NoHooks, TwinFault, TwinHooks};
 use rayon::prelude::*;
 use std::ops::Range;
+#[cfg(feature = "test-hooks")]
 use swingtwist_core::limits::curve::quarter::{TABLE_AZIMUTHS, TABLE_HEIGHTS};
 use swingtwist_core::sampling::Sampler;
 use swingtwist_core::simd::{AtCpuPath, CpuPath, Lane};
 
 /// One curve search of [`CpuTwin::curve_searches`].
-#[doc(hidden)]
+#[cfg(feature = "test-hooks")]
 #[derive(Clone, Copy, Debug)]
 pub struct CurveSearch {
+    /// The nearest point found.
     pub point: [f32; 3],
-    /// Where the point lies: its piece (0 on an ellipse) and parameter (the angle on the whole
-    /// ellipse), which seed the host's search.
+    /// Where the point lies: its piece (0 on an ellipse), which with `t` seeds the host's
+    /// search.
     pub piece: u32,
+    /// Its parameter on the piece (the angle on the whole ellipse).
     pub t: f32,
     /// It ran out of work with parts of the curve unsettled (the host then takes the reference's).
     pub unsettled: bool,
@@ -51,11 +58,15 @@ pub struct CurveSearch {
 }
 
 /// What [`CpuTwin::curve_records`] reads.
-#[doc(hidden)]
+#[cfg(feature = "test-hooks")]
 pub struct CurveRecords {
+    /// Each piece's record.
     pub pieces: Vec<PieceRecord>,
+    /// Each curve sample's record and its four vectors.
     pub samples: Vec<(SampleRecord, [glam::Vec3; 4])>,
+    /// An ellipse's end records (b, b′, b″ at 0, then at its end); empty for a polygon.
     pub ends: Vec<glam::Vec3>,
+    /// An ellipse's Newton start table; empty for a polygon.
     pub start_table: Vec<f32>,
 }
 
@@ -77,8 +88,9 @@ impl CpuTwin {
 }
 
 impl<H: TwinHooks> CpuTwin<H> {
-    /// A twin with `hooks`: [`TwinFaults`], deliberate errors for the test that the agreement
-    /// checks catch them (its status stage then takes the scalar path, where the faults are).
+    /// A twin with `hooks`: `TwinFaults` (feature `test-hooks`), deliberate errors for the
+    /// test that the agreement checks catch them (its status stage then takes the scalar path,
+    /// where the faults are).
     pub fn with_hooks(joint: &swingtwist_core::Joint, hooks: H) -> CpuTwin<H> {
         CpuTwin { data: JointData::new(joint), hooks }
     }
@@ -145,6 +157,7 @@ impl<H: TwinHooks> CpuTwin<H> {
     /// The nearest point of the swing limit's curve to each unit direction, with what each
     /// search evaluated: for the tests that bound the twin's work, which no result shows. None
     /// where the swing limit has no curve (unlimited, spherical polygon).
+    #[cfg(feature = "test-hooks")]
     pub fn curve_searches(&self, directions: &[[f32; 3]]) -> Option<Vec<CurveSearch>> {
         let kernel = Bindings::new(&self.data, CountsWork);
         if ![joint::SWING_ELLIPSE, joint::SWING_POLYGON].contains(&kernel.limits.kind[1]) {
@@ -170,7 +183,7 @@ impl<H: TwinHooks> CpuTwin<H> {
     /// reads what the layout wrote: every piece, every sample with its boxes (B₂ low, high,
     /// B₃ low, high), and for an ellipse its six end records (b, b′, b″ at 0, then at its end)
     /// and its start table.
-    #[doc(hidden)]
+    #[cfg(feature = "test-hooks")]
     pub fn curve_records(&self) -> CurveRecords {
         let k = self.bindings();
         let [_, pieces, samples, _] = k.limits.counts;

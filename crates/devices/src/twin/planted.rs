@@ -1,9 +1,11 @@
 //! What tests hook into the twin: faults planted for the test that the agreement checks catch a
-//! wrong twin (tests/planted_faults.rs), as [`crate::gpu::Gpu::with_planted_faults`] plants
-//! them in the shaders, and a count of the curve searches' work. The twin is generic over its
+//! wrong twin (tests/planted_faults.rs), as `Gpu::with_planted_faults` plants them in the
+//! shaders, and a count of the curve searches' work. The twin is generic over its
 //! [`TwinHooks`]: every run's twin has [`NoHooks`], whose answers are constants, so that its
 //! build has no fault's branch and no counter; the tests' twins are other instances of the
-//! same code ([`TwinFaults`], and the work count of `CpuTwin::curve_searches`).
+//! same code (`TwinFaults`, and the work count of `CpuTwin::curve_searches`), which exist only
+//! with the `test-hooks` feature (the workspace's tests turn it on; a library user's build has
+//! none of them).
 
 /// One deliberate error in the twin, at the place its name says.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,9 +63,11 @@ impl TwinFault {
 const _: () = assert!(TwinFault::ALL.len() == TwinFault::TwistRangeAtNearest as usize + 1);
 
 /// A set of planted faults, for the planted-fault tests.
+#[cfg(feature = "test-hooks")]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct TwinFaults(u32);
 
+#[cfg(feature = "test-hooks")]
 impl TwinFaults {
     /// The set of `faults`.
     pub fn of(faults: &[TwinFault]) -> TwinFaults {
@@ -109,6 +113,7 @@ impl TwinHooks for NoHooks {
     const COUNTS_WORK: bool = false;
 }
 
+#[cfg(feature = "test-hooks")]
 impl TwinHooks for TwinFaults {
     #[inline]
     fn planted(self, fault: TwinFault) -> bool {
@@ -121,9 +126,11 @@ impl TwinHooks for TwinFaults {
 }
 
 /// The twin of `CpuTwin::curve_searches`: no fault, its searches' work counted.
+#[cfg(feature = "test-hooks")]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CountsWork;
 
+#[cfg(feature = "test-hooks")]
 impl TwinHooks for CountsWork {
     fn planted(self, _: TwinFault) -> bool {
         false

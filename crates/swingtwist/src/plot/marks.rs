@@ -59,7 +59,7 @@ pub fn twist_arcs(joint: &Joint, radius: f64) -> Vec<TwistArc> {
         None => vec![DVec3::Z, DVec3::X, DVec3::Y, DVec3::NEG_X, DVec3::NEG_Y],
         Some(line) => {
             let ring = &line[..line.len() - 1];
-            let inside = |d: DVec3| joint.swing.contains(param.swing_from_direction(d), d);
+            let inside = |d: DVec3| joint.swing.contains(param, param.swing_from_direction(d), d);
             let centre = region_centre(joint, ring);
             let boundary: Vec<DVec3> =
                 (0..6).map(|k| ring[k * ring.len() / 6]).map(|b| slerp(b, centre, 0.06)).collect();

@@ -291,7 +291,7 @@ fn singular_directions(joints: &[&Joint]) -> Vec<DVec3> {
 }
 
 fn inside_colour(joints: &[&Joint], d: DVec3) -> RGBColor {
-    let inside = |j: &Joint| j.swing.contains(j.parametrization.swing_from_direction(d), d);
+    let inside = |j: &Joint| j.swing.contains(j.parametrization, j.parametrization.swing_from_direction(d), d);
     match joints {
         [a] => {
             if inside(a) {
